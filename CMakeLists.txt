@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(Acumen VERSION 0.1.0 DESCRIPTION "Acumen in C++: modelling and simulation of cyber-physical systems" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ACUMEN_BUILD_IDE "Build the Qt6 IDE" ON)
+option(ACUMEN_BUILD_TESTS "Build the tests" ON)
+option(ACUMEN_BUILD_BENCH "Build the benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Warnings)
+include(Dependencies)
+include(AcumenTesting)
+
+# Simulation results must match Acumen 2013 bit for bit: IEEE doubles, no fused multiply-add.
+add_compile_options(-ffp-contract=off)
+
+add_subdirectory(core)
+add_subdirectory(render)
+add_subdirectory(app)
+if(ACUMEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ACUMEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

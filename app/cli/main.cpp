@@ -1,0 +1,56 @@
+// acumen-cli: the headless front end. Each subcommand lives in its own file.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include "app/cli/command.h"
+
+namespace acumen::cli {
+
+std::vector<Command>& commands() {
+  static std::vector<Command> list;
+  return list;
+}
+
+int usageError(const std::string& message) {
+  std::cerr << "acumen-cli: error: " << message << "\n"
+            << "Try 'acumen-cli --help' for more information.\n";
+  return 2;
+}
+
+static void printHelp() {
+  auto list = commands();
+  std::sort(list.begin(), list.end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::cout << "Usage: acumen-cli COMMAND [ARGS...]\n\n"
+               "Acumen in C++ " ACUMEN_VERSION
+               ": check, simulate and render Acumen (2013) models.\n\nCommands:\n";
+  for (const auto& c : list) std::cout << "  " << c.synopsis << "\n";
+  std::cout << "\nOptions:\n  --help     show this help\n  --version  show the version\n"
+               "\nExit status: 0 success, 1 error in a model, 2 usage error.\n";
+}
+
+}  // namespace acumen::cli
+
+int main(int argc, char** argv) {
+  using namespace acumen::cli;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    printHelp();
+    return 2;
+  }
+  const std::string& first = args[0];
+  if (first == "--help" || first == "-h" || first == "help") {
+    printHelp();
+    return 0;
+  }
+  if (first == "--version") {
+    std::cout << "acumen-cli " ACUMEN_VERSION "\n";
+    return 0;
+  }
+  for (const auto& c : commands()) {
+    if (c.name == first) return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
+  if (!first.empty() && first[0] == '-') return usageError("unknown option '" + first + "'");
+  return usageError("unknown command '" + first + "'");
+}

@@ -1,0 +1,9 @@
+# Benchmarks: separate executables that print ratios against hand-written C++ loops.
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  acumen_set_warnings(${name})
+  target_link_libraries(${name} PRIVATE acumen::render acumen::core)
+  target_compile_definitions(${name} PRIVATE ACUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,87 @@
+// Run-time values (spec section 5). Immutable; copying a Value is cheap (scalars inline,
+// strings and vectors shared). Object references are store indices; their printed id
+// (#0.1) comes from the object store.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace acumen {
+
+enum class ValueKind : uint8_t {
+  Int,         // 32-bit two's complement
+  Double,      // IEEE binary64
+  Bool,
+  String,
+  Vector,      // elements of any kinds (a matrix is a vector of vectors)
+  List,        // only produced by `children`: object references
+  ObjRef,      // a live (or dangling) object; objectIndex() into the store
+  None,        // #none, the parent of Main
+  ClassName,   // a class as a value; className()
+  ResultType,  // @Discrete, @FixedPoint, @Continuous
+};
+
+enum class ResultType : uint8_t { Discrete, FixedPoint, Continuous };
+const char* resultTypeSpelling(ResultType r);  // "@Discrete" ...
+
+class Value;
+using ValueVec = std::vector<Value>;
+
+class Value {
+ public:
+  Value() : kind_(ValueKind::Int) { u_.i = 0; }
+
+  static Value integer(int32_t v) { Value x(ValueKind::Int); x.u_.i = v; return x; }
+  static Value real(double v) { Value x(ValueKind::Double); x.u_.d = v; return x; }
+  static Value boolean(bool v) { Value x(ValueKind::Bool); x.u_.b = v; return x; }
+  static Value string(std::string s);
+  static Value vector(ValueVec elems);
+  static Value list(ValueVec objrefs);
+  static Value object(uint32_t storeIndex) { Value x(ValueKind::ObjRef); x.u_.o = storeIndex; return x; }
+  static Value none() { return Value(ValueKind::None); }
+  // `name` must outlive the value (class names are interned by the compiled model).
+  static Value className(const std::string* name) { Value x(ValueKind::ClassName); x.u_.cls = name; return x; }
+  static Value resultType(ResultType r) { Value x(ValueKind::ResultType); x.u_.r = r; return x; }
+
+  ValueKind kind() const { return kind_; }
+  bool isInt() const { return kind_ == ValueKind::Int; }
+  bool isDouble() const { return kind_ == ValueKind::Double; }
+  bool isNumber() const { return kind_ == ValueKind::Int || kind_ == ValueKind::Double; }
+  bool isBool() const { return kind_ == ValueKind::Bool; }
+  bool isString() const { return kind_ == ValueKind::String; }
+  bool isVector() const { return kind_ == ValueKind::Vector; }
+  bool isList() const { return kind_ == ValueKind::List; }
+  bool isObject() const { return kind_ == ValueKind::ObjRef; }
+
+  int32_t asInt() const { return u_.i; }
+  double asDouble() const { return kind_ == ValueKind::Int ? static_cast<double>(u_.i) : u_.d; }
+  bool asBool() const { return u_.b; }
+  uint32_t objectIndex() const { return u_.o; }
+  const std::string& className() const { return *u_.cls; }
+  ResultType resultType() const { return u_.r; }
+  const std::string& str() const;
+  const ValueVec& elems() const;  // Vector and List
+  size_t size() const { return elems().size(); }
+
+  // Structural, kind-sensitive equality of spec 5.2 (1 == 1.0 is false; NaN ~= NaN).
+  friend bool operator==(const Value& a, const Value& b);
+  // Same, but doubles compare by bit pattern (FIX-14), for the "did anything change" test.
+  static bool sameBits(const Value& a, const Value& b);
+
+ private:
+  explicit Value(ValueKind k) : kind_(k) { u_.i = 0; }
+  ValueKind kind_;
+  union {
+    int32_t i;
+    double d;
+    bool b;
+    uint32_t o;
+    const std::string* cls;
+    ResultType r;
+  } u_;
+  std::shared_ptr<const void> heap_;  // std::string or ValueVec
+};
+
+}  // namespace acumen

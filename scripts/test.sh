@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Command (b) of the README: install, build and run the whole test suite.
+# GUI and offscreen-render tests run under Xvfb, so no display is needed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh
+xvfb-run -a -s "-screen 0 1600x1200x24" ctest --preset default "$@"

@@ -1,0 +1,25 @@
+# One test executable per test source (tests mirror sources one to one), so each stage
+# builds and runs its tests on its own: tests/core/parser_test.cpp -> core_parser_test.
+function(acumen_tests_in dir prefix)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  foreach(src ${srcs})
+    get_filename_component(stem ${src} NAME_WE)
+    acumen_add_gtest(NAME ${prefix}_${stem} SOURCES ${src} LIBS ${ARGN} LABELS ${prefix})
+  endforeach()
+endfunction()
+
+acumen_tests_in(core core acumen::core)
+acumen_tests_in(render render acumen::render)
+
+# Command-line tests run the real acumen-cli binary.
+file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
+foreach(src ${CLI_TEST_SOURCES})
+  get_filename_component(stem ${src} NAME_WE)
+  acumen_add_gtest(NAME cli_${stem} SOURCES ${src} LIBS acumen::core LABELS cli)
+  add_dependencies(cli_${stem} acumen-cli)
+  target_compile_definitions(cli_${stem} PRIVATE ACUMEN_CLI="$<TARGET_FILE:acumen-cli>")
+endforeach()
+
+if(ACUMEN_BUILD_IDE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
+  add_subdirectory(app)
+endif()
