@@ -91,6 +91,10 @@ enum class StmtKind : uint8_t {
   Move,       // move exprs[0] exprs[1]
   Implicit,   // EXT: implicit names... equations (exprs pairs: lhs, rhs) end
   Lagrange,   // EXT: lagrange exprs[0] over names... [forces exprs[1..]]
+  // Produced by the symbolic pass (core/sym) from Implicit/Lagrange, never by the parser:
+  // solve A u = -b for the unknowns `names` (n of them) in the continuous phase, where
+  // exprs[0 .. n*n) are A row-major and exprs[n*n .. n*n+n) are b (spec 14.3).
+  SolveLinear,
 };
 
 struct Stmt;
