@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,8 +12,8 @@
 namespace acumen {
 
 enum class ValueKind : uint8_t {
-  Int,         // 32-bit two's complement
-  Double,      // IEEE binary64
+  Int,     // 32-bit two's complement
+  Double,  // IEEE binary64
   Bool,
   String,
   Vector,      // elements of any kinds (a matrix is a vector of vectors)
@@ -33,17 +34,41 @@ class Value {
  public:
   Value() : kind_(ValueKind::Int) { u_.i = 0; }
 
-  static Value integer(int32_t v) { Value x(ValueKind::Int); x.u_.i = v; return x; }
-  static Value real(double v) { Value x(ValueKind::Double); x.u_.d = v; return x; }
-  static Value boolean(bool v) { Value x(ValueKind::Bool); x.u_.b = v; return x; }
+  static Value integer(int32_t v) {
+    Value x(ValueKind::Int);
+    x.u_.i = v;
+    return x;
+  }
+  static Value real(double v) {
+    Value x(ValueKind::Double);
+    x.u_.d = v;
+    return x;
+  }
+  static Value boolean(bool v) {
+    Value x(ValueKind::Bool);
+    x.u_.b = v;
+    return x;
+  }
   static Value string(std::string s);
   static Value vector(ValueVec elems);
   static Value list(ValueVec objrefs);
-  static Value object(uint32_t storeIndex) { Value x(ValueKind::ObjRef); x.u_.o = storeIndex; return x; }
+  static Value object(uint32_t storeIndex) {
+    Value x(ValueKind::ObjRef);
+    x.u_.o = storeIndex;
+    return x;
+  }
   static Value none() { return Value(ValueKind::None); }
   // `name` must outlive the value (class names are interned by the compiled model).
-  static Value className(const std::string* name) { Value x(ValueKind::ClassName); x.u_.cls = name; return x; }
-  static Value resultType(ResultType r) { Value x(ValueKind::ResultType); x.u_.r = r; return x; }
+  static Value className(const std::string* name) {
+    Value x(ValueKind::ClassName);
+    x.u_.cls = name;
+    return x;
+  }
+  static Value resultType(ResultType r) {
+    Value x(ValueKind::ResultType);
+    x.u_.r = r;
+    return x;
+  }
 
   ValueKind kind() const { return kind_; }
   bool isInt() const { return kind_ == ValueKind::Int; }
@@ -83,5 +108,14 @@ class Value {
   } u_;
   std::shared_ptr<const void> heap_;  // std::string or ValueVec
 };
+
+// Java's Double.toString formatting (spec 11.9, 12.4): 0.01, 1.0E-4, 10.009999999999831.
+std::string formatDouble(double d);
+// A value in source form ("Fly", [1, 2.5], #0.2, Ball, @Continuous); objectName prints the id
+// of a store index (without it references print as #<index>).
+std::string formatValue(const Value& v,
+                        const std::function<std::string(uint32_t)>& objectName = nullptr);
+// "integer", "double", "vector", ... for error messages.
+const char* valueKindName(ValueKind k);
 
 }  // namespace acumen
