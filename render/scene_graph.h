@@ -1,0 +1,79 @@
+// Scene -> OpenSceneGraph subgraph, updated in place from frame to frame (spec 10.6-10.9).
+// Independent of any GL context: the offscreen renderer (offscreen.h) and the IDE's
+// QOpenGLWidget host the same graph.
+//
+// Hosting rules for any viewer:
+//  * add root() as the scene data; turn off the viewer's own headlight
+//    (view.setLightingMode(osg::View::NO_LIGHT)): the graph carries the lights of 10.6;
+//  * set the camera with applyCamera() every frame (the `_3DView` may change per frame);
+//    mouse rotation/zoom (10.7) can be put on top by post-multiplying the view matrix,
+//    see viewMatrix().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <osg/Camera>
+#include <osg/Group>
+#include <osg/MatrixTransform>
+#include <osg/Matrixd>
+#include <osg/Switch>
+
+#include "core/scene/scene.h"
+
+namespace acumen::render {
+
+class ShapeFactory;  // shapes.h
+
+// Background of 10.6 (light grey).
+osg::Vec4 backgroundColour();
+// Model -> eye transform of the frame's camera (10.7). For the default camera this is the
+// rigid equivalent of q = Rx(-3.5pi/8) * 0.35 * Rz(pi/10) * p with the eye at q = (0,0,2.414).
+osg::Matrixd viewMatrix(const scene::Camera& c);
+// Perspective with a 45-degree horizontal field of view for the given width/height ratio.
+osg::Matrixd projectionMatrix(double aspect, double zNear = 0.05, double zFar = 500.0);
+// Sets view, projection and clear colour of `cam` for a viewport of width x height pixels.
+void applyCamera(osg::Camera& cam, const scene::Camera& c, int width, int height);
+
+class SceneGraph {
+ public:
+  SceneGraph();
+  ~SceneGraph();
+  SceneGraph(const SceneGraph&) = delete;
+  SceneGraph& operator=(const SceneGraph&) = delete;
+
+  // Root to hand to a viewer: lights, the fixed elements (10.8) and the shapes.
+  osg::Group* root() const { return root_.get(); }
+
+  // Makes the graph show `s`: shapes with a new id appear, shapes whose id is gone disappear,
+  // existing shapes are updated in place (their nodes are reused). Returns false if some
+  // shape could not be built (e.g. an OBJ that osgDB cannot parse); such shapes are left out
+  // and the reason is in warnings().
+  bool update(const scene::Scene& s);
+
+  void setAxesVisible(bool on);
+  bool axesVisible() const;
+
+  size_t shapeCount() const { return nodes_.size(); }
+  // The node of a shape currently shown (nullptr if none), for tests that check node reuse.
+  const osg::MatrixTransform* nodeOf(scene::ShapeId id) const;
+
+  // Non-fatal problems so far (missing font -> fallback, unreadable OBJ ...), each once.
+  const std::vector<std::string>& warnings() const;
+
+ private:
+  struct Slot;
+  void updateSlot(Slot& slot, const scene::Shape& shape);
+
+  osg::ref_ptr<osg::Group> root_;
+  osg::ref_ptr<osg::Switch> fixed_;
+  osg::ref_ptr<osg::Group> shapes_;
+  std::unique_ptr<ShapeFactory> factory_;
+  std::unordered_map<uint64_t, std::unique_ptr<Slot>> nodes_;
+  uint64_t generation_ = 0;
+};
+
+}  // namespace acumen::render
