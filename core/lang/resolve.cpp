@@ -1,0 +1,561 @@
+// Name resolution (4.1, 4.2), assignment-target checks (4.3), derivative expansion (4.4, and
+// the 2012 local rule of spec 9), simulator-parameter filtering (4.5), intervals and claims
+// (4.6), and the static errors of 4.8.
+#include "core/lang/resolve.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+namespace acumen {
+
+namespace {
+
+const char* const kFunctions[] = {
+    "not",  "xor",   "atan2", "dot",  "cross", "norm",   "length", "sin",       "cos",      "tan",
+    "asin", "acos",  "atan",  "sinh", "cosh",  "tanh",   "exp",    "log",       "log10",    "sqrt",
+    "cbrt", "floor", "ceil",  "rint", "round", "signum", "abs",    "toRadians", "toDegrees"};
+
+const char* const kEnclosureParams[] = {"bigDecimalDigits",
+                                        "startTime",
+                                        "initialPicardPadding",
+                                        "picardImprovements",
+                                        "maxPicardIterations",
+                                        "maxEventTreeSize",
+                                        "minTimeStep",
+                                        "minSolverStep",
+                                        "minLocalizationStep",
+                                        "maxTimeStep",
+                                        "minComputationImprovement",
+                                        "splittingDegree",
+                                        "maxIterations"};
+
+const char* const kConstants[] = {"pi",    "red",    "green", "blue",   "white",
+                                  "black", "yellow", "cyan",  "magenta"};
+
+ExprPtr mk(ExprKind k, SourceRange r) {
+  return std::make_unique<Expr>(k, r);
+}
+
+ExprPtr selfExpr(SourceRange r) {
+  auto e = mk(ExprKind::Var, r);
+  e->name = {"self", 0};
+  return e;
+}
+
+ExprPtr selfField(const Name& n, SourceRange r) {
+  auto e = mk(ExprKind::Field, r);
+  e->name = n;
+  e->args.push_back(selfExpr(r));
+  return e;
+}
+
+ExprPtr constantExpr(const std::string& id, SourceRange r) {
+  if (id == "pi") {
+    auto e = mk(ExprKind::FloatLit, r);
+    e->dval = 3.141592653589793;
+    e->text = "pi";
+    return e;
+  }
+  double c[3] = {0, 0, 0};
+  if (id == "red")
+    c[0] = 1;
+  else if (id == "green")
+    c[1] = 1;
+  else if (id == "blue")
+    c[2] = 1;
+  else if (id == "white")
+    c[0] = c[1] = c[2] = 1;
+  else if (id == "yellow")
+    c[0] = c[1] = 1;
+  else if (id == "cyan")
+    c[1] = c[2] = 1;
+  else if (id == "magenta")
+    c[0] = c[2] = 1;
+  auto v = mk(ExprKind::Vector, r);
+  for (double x : c) {
+    auto f = mk(ExprKind::FloatLit, r);
+    f->dval = x;
+    f->text = x == 0 ? "0.0" : "1.0";
+    v->args.push_back(std::move(f));
+  }
+  return v;
+}
+
+enum class Mode { Top, Local2012 };
+
+class Resolver {
+ public:
+  Resolver(const Program& p, Diagnostics& d, ResolvedProgram& out)
+      : prog_(p), diags_(d), out_(out) {}
+
+  bool run() {
+    size_t before = diags_.errorCount();
+    collectClasses();
+    for (size_t i = 0; i < prog_.classes.size(); ++i) declareFields(i);
+    checkMain();
+    for (size_t i = 0; i < out_.classes.size(); ++i) resolveClass(out_.classes[i]);
+    return diags_.errorCount() == before;
+  }
+
+ private:
+  const Program& prog_;
+  Diagnostics& diags_;
+  ResolvedProgram& out_;
+  std::map<std::string, int> classIndex_;
+  // Per-class resolution state.
+  ResolvedClass* cls_ = nullptr;
+  bool initScope_ = false;  // private initialisers see only the parameters
+  bool report_ = true;      // report errors in the first of the two desugarings only
+  bool inMain_ = false;
+  bool filterSimulator_ = true;
+  std::vector<Name> locals_;
+
+  void error(DiagKind k, SourceRange r, std::string msg) {
+    if (report_) diags_.error(k, r, std::move(msg));
+  }
+
+  void collectClasses() {
+    for (const ClassDecl& c : prog_.classes) {
+      if (classIndex_.count(c.name)) {
+        diags_.error(DiagKind::DuplicateClass, c.nameRange, "class " + c.name + " defined twice");
+        continue;
+      }
+      classIndex_[c.name] = static_cast<int>(out_.classes.size());
+      ResolvedClass rc;
+      rc.decl = &c;
+      rc.name = c.name;
+      out_.classes.push_back(std::move(rc));
+    }
+    auto it = classIndex_.find("Main");
+    out_.mainClass = it == classIndex_.end() ? -1 : it->second;
+  }
+
+  void declareFields(size_t declIndex) {
+    const ClassDecl& c = prog_.classes[declIndex];
+    auto it = classIndex_.find(c.name);
+    if (it == classIndex_.end() || out_.classes[it->second].decl != &c) return;
+    ResolvedClass& rc = out_.classes[it->second];
+    auto add = [&](const Name& n, SourceRange r) {
+      if (n.id == "className" || n.id == "parent" || n.id == "children") {
+        if (n.primes == 0) {
+          diags_.error(DiagKind::DuplicateDeclaration, r,
+                       n.str() + " is an implicit field and cannot be declared");
+          return;
+        }
+      }
+      if (rc.slotOf(n) >= 0) {
+        diags_.error(DiagKind::DuplicateDeclaration, r, n.str() + " declared twice");
+        return;
+      }
+      rc.fields.push_back(n);
+      rc.fieldRanges.push_back(r);
+    };
+    for (const Param& p : c.params) add(p.name, p.range);
+    rc.paramCount = rc.fields.size();
+    for (const PrivateInit& pi : c.privates) add(pi.name, pi.nameRange);
+    // FIX-5: every lower derivative of a declared variable must be declared.
+    for (size_t i = 0; i < rc.fields.size(); ++i) {
+      const Name& n = rc.fields[i];
+      if (n.primes == 0) continue;
+      Name lower{n.id, n.primes - 1};
+      if (rc.slotOf(lower) < 0)
+        diags_.error(DiagKind::MissingLowerDerivative, rc.fieldRanges[i],
+                     n.str() + " declared without " + lower.str());
+    }
+  }
+
+  void checkMain() {
+    if (out_.mainClass < 0) {
+      diags_.error(DiagKind::NoMain, SourceRange{0, 0}, "no class Main");
+      return;
+    }
+    const ClassDecl& m = *out_.classes[out_.mainClass].decl;
+    if (m.params.size() != 1)
+      diags_.error(
+          DiagKind::MainArity, m.nameRange,
+          "Main must have exactly one parameter (it has " + std::to_string(m.params.size()) + ")");
+  }
+
+  bool isLocal(const Name& n) const {
+    if (n.id == "self" && n.primes == 0) return true;
+    return std::find(locals_.begin(), locals_.end(), n) != locals_.end();
+  }
+
+  bool isField(const Name& n) const {
+    int s = cls_->slotOf(n);
+    if (s < 0)
+      return n.primes == 0 && !initScope_ &&
+             (n.id == "className" || n.id == "parent" || n.id == "children");
+    return !initScope_ || static_cast<size_t>(s) < cls_->paramCount;
+  }
+
+  // --- expressions ---------------------------------------------------------------------
+
+  ExprPtr var(const Expr& e) {
+    const Name& n = e.name;
+    if (isLocal(n)) {
+      auto v = mk(ExprKind::Var, e.range);
+      v->name = n;
+      return v;
+    }
+    if (classIndex_.count(n.id)) {
+      if (n.primes > 0)
+        error(DiagKind::PrimesAfterClassName, e.range, "primes after the class name " + n.id);
+      auto t = mk(ExprKind::TypeOf, e.range);
+      t->name = {n.id, 0};
+      return t;
+    }
+    if (isField(n)) return selfField(n, e.range);
+    if (std::find(std::begin(kConstants), std::end(kConstants), n.id) != std::end(kConstants))
+      return constantExpr(n.id, e.range);
+    error(DiagKind::UndeclaredVariable, e.range, "variable " + n.str() + " not declared");
+    auto v = mk(ExprKind::Var, e.range);
+    v->name = n;
+    return v;
+  }
+
+  void args(const Expr& e, Expr& out, size_t from = 0) {
+    for (size_t i = from; i < e.args.size(); ++i) out.args.push_back(expr(*e.args[i]));
+  }
+
+  ExprPtr createExpr(const Expr& e) {
+    auto out = mk(ExprKind::Create, e.range);
+    out->name = e.name;
+    const Name cn{e.name.id, 0};
+    auto it = classIndex_.find(e.name.id);
+    if (it == classIndex_.end() && (isLocal(cn) || isField(cn))) {
+      out->text = kDynamicCreate;
+      Expr v(ExprKind::Var, e.range);
+      v.name = cn;
+      out->args.push_back(var(v));
+      args(e, *out);
+      return out;
+    }
+    if (it == classIndex_.end()) {
+      error(DiagKind::UndefinedClass, e.range, "class " + e.name.id + " not defined");
+    } else {
+      const ResolvedClass& c = out_.classes[it->second];
+      if (c.paramCount != e.args.size() && c.decl->params.size() == c.paramCount)
+        error(DiagKind::CreateArity, e.range,
+              std::string(e.args.size() > c.paramCount ? "too many" : "not enough") +
+                  " arguments to create " + c.name + " (expected " + std::to_string(c.paramCount) +
+                  ", got " + std::to_string(e.args.size()) + ")");
+    }
+    args(e, *out);
+    return out;
+  }
+
+  ExprPtr expr(const Expr& e) {
+    switch (e.kind) {
+      case ExprKind::IntLit:
+      case ExprKind::FloatLit:
+      case ExprKind::StringLit:
+      case ExprKind::BoolLit: {
+        auto c = mk(e.kind, e.range);
+        c->ival = e.ival;
+        c->dval = e.dval;
+        c->bval = e.bval;
+        c->text = e.text;
+        return c;
+      }
+      case ExprKind::Var:
+        return var(e);
+      case ExprKind::Call: {
+        if (isLocal(e.name) || isField(e.name)) {
+          auto out = mk(ExprKind::Call, e.range);
+          out->name = {kIndexCall, 0};
+          Expr base(ExprKind::Var, e.range);
+          base.name = e.name;
+          out->args.push_back(var(base));
+          args(e, *out);
+          return out;
+        }
+        if (!isKnownFunction(e.name.id) || e.name.primes > 0)
+          error(DiagKind::UnknownFunction, e.range, "unknown function " + e.name.str());
+        auto out = mk(ExprKind::Call, e.range);
+        out->name = e.name;
+        args(e, *out);
+        return out;
+      }
+      case ExprKind::Interval: {
+        // [a .. b] -> (a + b) / 2 (4.6)
+        auto sum = mk(ExprKind::Binary, e.range);
+        sum->op = BinOp::Add;
+        args(e, *sum);
+        auto two = mk(ExprKind::IntLit, e.range);
+        two->ival = 2;
+        auto div = mk(ExprKind::Binary, e.range);
+        div->op = BinOp::Div;
+        div->args.push_back(std::move(sum));
+        div->args.push_back(std::move(two));
+        return div;
+      }
+      case ExprKind::TypeOf: {
+        if (!classIndex_.count(e.name.id))
+          error(DiagKind::UndefinedClass, e.range, "class " + e.name.id + " not defined");
+        auto t = mk(ExprKind::TypeOf, e.range);
+        t->name = {e.name.id, 0};
+        return t;
+      }
+      case ExprKind::Binary:
+        if (e.op == BinOp::PlusMinus) return expr(*e.args[0]);  // m +/- r -> m (4.6)
+        [[fallthrough]];
+      case ExprKind::Vector:
+      case ExprKind::Field:
+      case ExprKind::Neg:
+      case ExprKind::Range: {
+        auto out = mk(e.kind, e.range);
+        out->name = e.name;
+        out->op = e.op;
+        args(e, *out);
+        return out;
+      }
+      case ExprKind::Sum: {
+        // sum args[0] for name in args[1] [if args[2]]: the collection is in the outer scope.
+        auto out = mk(ExprKind::Sum, e.range);
+        out->name = e.name;
+        ExprPtr coll = expr(*e.args[1]);
+        locals_.push_back(e.name);
+        out->args.push_back(expr(*e.args[0]));
+        out->args.push_back(std::move(coll));
+        if (e.args.size() > 2) out->args.push_back(expr(*e.args[2]));
+        locals_.pop_back();
+        return out;
+      }
+      case ExprKind::Let: {
+        auto out = mk(ExprKind::Let, e.range);
+        out->names = e.names;
+        for (size_t i = 0; i + 1 < e.args.size(); ++i) out->args.push_back(expr(*e.args[i]));
+        for (const Name& n : e.names) locals_.push_back(n);
+        out->args.push_back(expr(*e.args.back()));
+        locals_.resize(locals_.size() - e.names.size());
+        return out;
+      }
+      case ExprKind::Create:
+        return createExpr(e);
+    }
+    return mk(ExprKind::IntLit, e.range);
+  }
+
+  // --- statements ----------------------------------------------------------------------
+
+  bool isSimulatorParam(const Expr& target, std::string* param) const {
+    if (!inMain_ || target.kind != ExprKind::Field) return false;
+    const Expr& o = *target.args[0];
+    if (o.kind != ExprKind::Var || isLocal(o.name)) return false;
+    if (cls_->slotOf(o.name) != 0) return false;
+    *param = target.name.str();
+    return true;
+  }
+
+  void stmts(const std::vector<StmtPtr>& in, std::vector<StmtPtr>& out, Mode mode) {
+    for (const StmtPtr& s : in) stmt(*s, out, mode);
+  }
+
+  static StmtPtr increment(const Expr& target, int primes, SourceRange r) {
+    // target_obj.f^(primes-1) =[i] target_obj.f^(primes)
+    auto s = std::make_unique<Stmt>(StmtKind::Assign, r);
+    s->assign = AssignKind::EqI;
+    auto lhs = mk(ExprKind::Field, r);
+    lhs->name = {target.name.id, primes - 1};
+    lhs->args.push_back(cloneTree(*target.args[0]));
+    auto rhs = mk(ExprKind::Field, r);
+    rhs->name = {target.name.id, primes};
+    rhs->args.push_back(cloneTree(*target.args[0]));
+    s->exprs.push_back(std::move(lhs));
+    s->exprs.push_back(std::move(rhs));
+    return s;
+  }
+
+  static ExprPtr cloneTree(const Expr& e) {
+    auto c = mk(e.kind, e.range);
+    c->name = e.name;
+    c->names = e.names;
+    c->text = e.text;
+    c->ival = e.ival;
+    c->dval = e.dval;
+    c->bval = e.bval;
+    c->op = e.op;
+    for (const ExprPtr& a : e.args) c->args.push_back(cloneTree(*a));
+    return c;
+  }
+
+  void assign(const Stmt& s, std::vector<StmtPtr>& out, Mode mode) {
+    std::string param;
+    if (s.assign == AssignKind::Discrete && filterSimulator_ &&
+        isSimulatorParam(*s.exprs[0], &param) && isEnclosureOnlyParameter(param))
+      return;  // 4.5: meant for another semantics
+    auto a = std::make_unique<Stmt>(StmtKind::Assign, s.range);
+    a->assign = s.assign == AssignKind::Continuous ? AssignKind::EqT : s.assign;
+    ExprPtr target = expr(*s.exprs[0]);
+    if (target->kind != ExprKind::Field) {
+      bool cont = s.assign != AssignKind::Discrete;
+      error(cont ? DiagKind::ContinuousTargetNotField : DiagKind::DiscreteTargetNotField,
+            s.exprs[0]->range,
+            std::string("target of a ") + (cont ? "continuous" : "discrete") +
+                " assignment is not a field");
+    }
+    bool expandLocally = mode == Mode::Local2012 && s.assign == AssignKind::Continuous &&
+                         target->kind == ExprKind::Field && target->name.primes > 0;
+    Name tn = target->name;
+    a->exprs.push_back(std::move(target));
+    a->exprs.push_back(expr(*s.exprs[1]));
+    const Expr& t = *a->exprs[0];
+    std::vector<StmtPtr> incs;
+    if (expandLocally)
+      for (int k = tn.primes; k >= 1; --k) incs.push_back(increment(t, k, s.range));
+    out.push_back(std::move(a));
+    for (auto& i : incs) out.push_back(std::move(i));
+  }
+
+  void stmt(const Stmt& s, std::vector<StmtPtr>& out, Mode mode) {
+    switch (s.kind) {
+      case StmtKind::Assign:
+        assign(s, out, mode);
+        return;
+      case StmtKind::If: {
+        auto n = std::make_unique<Stmt>(StmtKind::If, s.range);
+        n->exprs.push_back(expr(*s.exprs[0]));
+        stmts(s.body, n->body, mode);
+        n->hasElse = s.hasElse;
+        stmts(s.elseBody, n->elseBody, mode);
+        out.push_back(std::move(n));
+        return;
+      }
+      case StmtKind::Switch: {
+        auto n = std::make_unique<Stmt>(StmtKind::Switch, s.range);
+        n->exprs.push_back(expr(*s.exprs[0]));
+        for (const SwitchCase& c : s.cases) {
+          SwitchCase nc;
+          nc.range = c.range;
+          nc.label = expr(*c.label);  // claims are ignored (4.6)
+          stmts(c.body, nc.body, mode);
+          n->cases.push_back(std::move(nc));
+        }
+        out.push_back(std::move(n));
+        return;
+      }
+      case StmtKind::For: {
+        auto n = std::make_unique<Stmt>(StmtKind::For, s.range);
+        n->name = s.name;
+        n->exprs.push_back(expr(*s.exprs[0]));
+        locals_.push_back(s.name);
+        stmts(s.body, n->body, mode);
+        locals_.pop_back();
+        out.push_back(std::move(n));
+        return;
+      }
+      case StmtKind::Create:
+      case StmtKind::Terminate:
+      case StmtKind::Move: {
+        auto n = std::make_unique<Stmt>(s.kind, s.range);
+        for (const ExprPtr& e : s.exprs) n->exprs.push_back(expr(*e));
+        if (s.kind == StmtKind::Move && n->exprs[0]->kind != ExprKind::Field)
+          error(DiagKind::Other, s.exprs[0]->range, "move must have the form move o.x p");
+        out.push_back(std::move(n));
+        return;
+      }
+      case StmtKind::SolveLinear: {
+        auto n = std::make_unique<Stmt>(s.kind, s.range);
+        n->names = s.names;
+        n->nameRanges = s.nameRanges;
+        for (size_t i = 0; i < s.names.size(); ++i)
+          if (cls_->slotOf(s.names[i]) < 0)
+            error(DiagKind::UndeclaredVariable, i < s.nameRanges.size() ? s.nameRanges[i] : s.range,
+                  "variable " + s.names[i].str() + " not declared");
+        for (const ExprPtr& e : s.exprs) n->exprs.push_back(expr(*e));
+        out.push_back(std::move(n));
+        return;
+      }
+      case StmtKind::Implicit:
+      case StmtKind::Lagrange:
+        error(DiagKind::Other, s.range,
+              "implicit and lagrange need the symbolic pass, which did not rewrite this statement");
+        return;
+    }
+  }
+
+  bool assignsSimulatorItself(const std::vector<StmtPtr>& ss) const {
+    for (const StmtPtr& s : ss) {
+      if (s->kind == StmtKind::Assign && s->exprs[0]->kind == ExprKind::Var &&
+          cls_->slotOf(s->exprs[0]->name) == 0)
+        return true;
+      if (assignsSimulatorItself(s->body) || assignsSimulatorItself(s->elseBody)) return true;
+      for (const SwitchCase& c : s->cases)
+        if (assignsSimulatorItself(c.body)) return true;
+    }
+    return false;
+  }
+
+  void resolveClass(ResolvedClass& rc) {
+    cls_ = &rc;
+    const ClassDecl& c = *rc.decl;
+    inMain_ = &rc == &out_.classes[static_cast<size_t>(std::max(out_.mainClass, 0))] &&
+              out_.mainClass >= 0 && !rc.fields.empty();
+    filterSimulator_ = true;
+    if (inMain_ && assignsSimulatorItself(c.body)) {
+      filterSimulator_ = false;
+      diags_.warning(
+          DiagKind::SimulatorAssigned, c.nameRange,
+          "assignment to the simulator itself turns off the filtering of simulator parameters");
+    }
+    report_ = true;
+    initScope_ = true;
+    for (const PrivateInit& pi : c.privates) {
+      int slot = rc.slotOf(pi.name);
+      ResolvedInit ri{slot, pi.range, expr(*pi.value)};
+      rc.inits.push_back(std::move(ri));
+    }
+    initScope_ = false;
+    stmts(c.body, rc.body, Mode::Top);
+    report_ = false;
+    stmts(c.body, rc.body2012, Mode::Local2012);
+    report_ = true;
+    // 4.4: for each identifier, the chain of its most-primed declaration, highest first.
+    std::set<std::string> done;
+    for (const Name& n : rc.fields) {
+      if (done.count(n.id)) continue;
+      done.insert(n.id);
+      int top = -1;
+      for (const Name& m : rc.fields)
+        if (m.id == n.id) top = std::max(top, m.primes);
+      for (int k = top; k >= 1; --k) {
+        int tgt = rc.slotOf({n.id, k - 1});
+        int src = rc.slotOf({n.id, k});
+        if (tgt < 0 || src < 0) continue;  // FIX-5 already reported it
+        rc.integrations.push_back({tgt, src, rc.fieldRanges[static_cast<size_t>(src)]});
+      }
+    }
+  }
+};
+
+}  // namespace
+
+int ResolvedClass::slotOf(const Name& n) const {
+  for (size_t i = 0; i < fields.size(); ++i)
+    if (fields[i] == n) return static_cast<int>(i);
+  return -1;
+}
+
+int ResolvedProgram::classIndex(std::string_view name) const {
+  for (size_t i = 0; i < classes.size(); ++i)
+    if (classes[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool isKnownFunction(std::string_view name) {
+  return std::find(std::begin(kFunctions), std::end(kFunctions), name) != std::end(kFunctions);
+}
+
+bool isEnclosureOnlyParameter(std::string_view name) {
+  return std::find(std::begin(kEnclosureParams), std::end(kEnclosureParams), name) !=
+         std::end(kEnclosureParams);
+}
+
+bool resolve(const Program& program, Diagnostics& diags, ResolvedProgram& out) {
+  out = ResolvedProgram{};
+  return Resolver(program, diags, out).run();
+}
+
+}  // namespace acumen

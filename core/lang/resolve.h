@@ -1,0 +1,69 @@
+// Resolver: AST -> ResolvedProgram (spec 4.1 to 4.6 and the static errors of 4.8, with FIX-3,
+// FIX-4, FIX-5, FIX-6, FIX-11 and FIX-16). Every error carries a source range.
+//
+// The output is a desugared copy of each class body, still in AST form, in which:
+//  * a variable that is a field is written `self.x` (ExprKind::Field over Var "self");
+//  * a class name used as a value is ExprKind::TypeOf; a constant (pi, red, ...) is a literal;
+//  * indexing `v(i, j)` is a Call named kIndexCall with args {v, i, j} (4.2);
+//  * `create c(...)` through a variable holding a class name is an ExprKind::Create whose
+//    `text` is kDynamicCreate and whose args[0] is the class expression;
+//  * intervals are `(a + b) / 2`, `m +/- r` is `m`, claims are dropped (4.6);
+//  * `=` is `=[t]` (4.4), and simulator parameters of other semantics are deleted (4.5);
+//  * the appended integration of 4.4 is listed separately (ResolvedClass::integrations), while
+//    the 2012 local expansion is written into body2012 as `=[i]` statements (spec 9).
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "core/lang/ast.h"
+#include "core/support/diagnostics.h"
+
+namespace acumen {
+
+inline constexpr const char* kIndexCall = "()";
+inline constexpr const char* kDynamicCreate = "dynamic";
+
+struct ResolvedInit {
+  int slot;  // field slot written by this initialiser
+  SourceRange range;
+  ExprPtr value;  // desugared; may be a Create expression
+};
+
+// One step of an appended integration chain: fields[target] =[i] fields[source].
+struct Integration {
+  int target;
+  int source;
+  SourceRange range;  // the declaration of the source
+};
+
+struct ResolvedClass {
+  const ClassDecl* decl = nullptr;
+  std::string name;
+  std::vector<Name> fields;  // slot order: parameters, then private variables
+  std::vector<SourceRange> fieldRanges;
+  size_t paramCount = 0;
+  std::vector<ResolvedInit> inits;        // declaration order
+  std::vector<StmtPtr> body;              // top-level expansion (Traditional, 4.4)
+  std::vector<StmtPtr> body2012;          // local expansion (Traditional 2012, spec 9)
+  std::vector<Integration> integrations;  // appended after `body`, in this order (4.4)
+
+  int slotOf(const Name& n) const;  // -1 when not a field
+};
+
+struct ResolvedProgram {
+  std::vector<ResolvedClass> classes;
+  int mainClass = -1;
+  int classIndex(std::string_view name) const;  // -1 when not declared
+};
+
+// Runs passes 4.1 to 4.6 and the checks of 4.8. Returns false when an error was reported.
+bool resolve(const Program& program, Diagnostics& diags, ResolvedProgram& out);
+
+// The built-in function names of spec 6 (FIX-3 reports calls of any other name).
+bool isKnownFunction(std::string_view name);
+
+// The simulator parameters that only the enclosure semantics knows (4.5).
+bool isEnclosureOnlyParameter(std::string_view name);
+
+}  // namespace acumen
