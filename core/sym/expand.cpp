@@ -1,0 +1,1072 @@
+// The symbolic pass: AST -> DAG (definitions expanded), differentiation, linear extraction,
+// DAG -> AST. One Graph per class, so every expansion in a class shares its nodes.
+#include "core/sym/expand.h"
+
+#include <map>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/sym/diff.h"
+#include "core/sym/emit.h"
+#include "core/sym/expr.h"
+#include "core/sym/simplify.h"
+
+namespace acumen {
+namespace sym {
+
+namespace {
+
+bool isDiffName(const std::string& id) {
+  return id == "partial" || id == "ddt" || id == "dif";
+}
+
+// Is this call the EXT operator (as opposed to a call of something else)? Arity decides
+// between the two meanings of `dif`.
+bool isPartialCall(const Expr& e) {
+  return e.kind == ExprKind::Call && e.name.primes == 0 && e.args.size() == 2 &&
+         (e.name.id == "partial" || e.name.id == "dif");
+}
+bool isDdtCall(const Expr& e) {
+  return e.kind == ExprKind::Call && e.name.primes == 0 && e.args.size() == 1 &&
+         (e.name.id == "ddt" || e.name.id == "dif");
+}
+
+std::optional<std::vector<double>> colour(const std::string& id) {
+  static const std::map<std::string, std::vector<double>> kColours = {
+      {"red", {1, 0, 0}},   {"green", {0, 1, 0}},  {"blue", {0, 0, 1}}, {"white", {1, 1, 1}},
+      {"black", {0, 0, 0}}, {"yellow", {1, 1, 0}}, {"cyan", {0, 1, 1}}, {"magenta", {1, 0, 1}},
+  };
+  auto it = kColours.find(id);
+  if (it == kColours.end()) return std::nullopt;
+  return it->second;
+}
+
+Name primed(const Name& n, int more = 1) {
+  return Name{n.id, n.primes + more};
+}
+
+class ClassExpander {
+ public:
+  ClassExpander(const std::set<std::string>& classNames, ClassDecl& cls, Diagnostics& diags,
+                const ExpandOptions& opts)
+      : classNames_(classNames), cls_(cls), diags_(diags), opts_(opts), g_(opts.maxNodes) {}
+
+  static bool needsExpansion(const ClassDecl& cls);
+  void run();
+
+ private:
+  // ---- facts about the class
+  void collectFacts();
+  void countAssignments(const std::vector<StmtPtr>& body, bool topLevel);
+  std::optional<Name> targetName(const Expr& target) const;
+
+  // ---- AST -> DAG
+  bool convert(const Expr& e, SymVal& out);
+  bool lookupName(const Expr& e, const Name& n, bool viaSelf, SymVal& out);
+  bool fieldValue(const Name& n, SourceRange use, SymVal& out);
+  bool expandDefinition(const Name& w, SourceRange use, SymVal& out);
+  bool convertBinary(const Expr& e, SymVal& out);
+  bool convertCall(const Expr& e, SymVal& out);
+  bool convertIndexing(const Expr& e, SymVal& out);
+  bool convertChildren(const Expr& e, std::vector<SymVal>& kids);
+  SymVal makeExt(const Expr& e, std::vector<SymVal> kids, bool otherObject = false,
+                 int emitCount = -1);
+  bool isLocal(const Name& n) const;
+
+  // ---- operators
+  bool partialOf(const Expr& call, SymVal& out);
+  bool ddtOf(const Expr& call, SymVal& out);
+  bool ddtValue(const SymVal& v, SourceRange range, SymVal& out);
+  bool coordinateOf(const Expr& arg, Name& out);
+  void reportDiffFailure(const DiffFailure& f, SourceRange range);
+  bool checkBudget(SourceRange range);
+
+  // ---- rewriting the class body
+  void rewriteStmts(std::vector<StmtPtr>& body);
+  void rewriteStmt(StmtPtr& st);
+  void rewriteExpr(ExprPtr& e);
+  bool replaceCall(ExprPtr& e);
+  void beginSite();
+  ExprPtr emit(const SymVal& v, SourceRange range);
+  bool expandImplicit(Stmt& st);
+  bool expandLagrange(Stmt& st);
+  bool buildSolve(Stmt& st, const std::vector<Name>& unknowns, const std::vector<SymVal>& residuals,
+                  const std::vector<SourceRange>& eqRanges);
+  bool checkUnknowns(const Stmt& st, const std::vector<Name>& unknowns,
+                     const std::vector<SourceRange>& ranges);
+  void recordDerived(const Stmt& st, const std::vector<Name>& unknowns,
+                     const std::vector<NodeId>& A, const std::vector<NodeId>& b);
+  void checkPrivateInits();
+
+  const std::set<std::string>& classNames_;
+  ClassDecl& cls_;
+  Diagnostics& diags_;
+  const ExpandOptions& opts_;
+  Graph g_;
+
+  std::set<Name> fields_;
+  std::set<Name> params_;
+  std::map<Name, int> shape_;         // vector length of fields initialised with a vector literal
+  std::map<Name, int> contAssigned_;  // number of continuous assignments (implicit unknowns too)
+  std::map<Name, const Expr*> definitions_;
+  std::map<Name, SourceRange> definitionRanges_;
+  std::string tempPrefix_ = "_t";
+
+  // Conversion state: scopes of the expression being converted (innermost last).
+  std::vector<std::map<Name, SymVal>> scopes_;
+  std::optional<Name> exclude_;  // the variable of the enclosing partial: never expanded
+  std::map<std::pair<std::optional<Name>, Name>, SymVal> defCache_;
+  std::vector<Name> defStack_;
+  std::set<Name> cycleReported_;
+  bool budgetReported_ = false;
+
+  // Rewriting state: locals at the current point of the class body.
+  std::vector<Name> siteLocals_;
+};
+
+// ------------------------------------------------------------------ facts
+
+bool hasSymbolic(const Expr& e) {
+  if (e.kind == ExprKind::Call && e.name.primes == 0 && isDiffName(e.name.id)) return true;
+  for (const ExprPtr& a : e.args) {
+    if (a && hasSymbolic(*a)) return true;
+  }
+  return false;
+}
+
+bool hasSymbolic(const std::vector<StmtPtr>& body) {
+  for (const StmtPtr& st : body) {
+    if (st->kind == StmtKind::Implicit || st->kind == StmtKind::Lagrange) return true;
+    for (const ExprPtr& e : st->exprs) {
+      if (e && hasSymbolic(*e)) return true;
+    }
+    if (hasSymbolic(st->body) || hasSymbolic(st->elseBody)) return true;
+    for (const SwitchCase& c : st->cases) {
+      if (hasSymbolic(c.body) || (c.claim && hasSymbolic(*c.claim))) return true;
+    }
+  }
+  return false;
+}
+
+bool ClassExpander::needsExpansion(const ClassDecl& cls) {
+  if (hasSymbolic(cls.body)) return true;
+  for (const PrivateInit& p : cls.privates) {
+    if (p.value && hasSymbolic(*p.value)) return true;
+  }
+  return false;
+}
+
+std::optional<Name> ClassExpander::targetName(const Expr& t) const {
+  if (t.kind == ExprKind::Var) return t.name;
+  if (t.kind == ExprKind::Field && t.args.size() == 1 && t.args[0]->kind == ExprKind::Var &&
+      t.args[0]->name == Name{"self", 0}) {
+    return t.name;
+  }
+  return std::nullopt;
+}
+
+void ClassExpander::countAssignments(const std::vector<StmtPtr>& body, bool topLevel) {
+  for (const StmtPtr& st : body) {
+    switch (st->kind) {
+      case StmtKind::Assign: {
+        if (st->assign == AssignKind::Discrete || st->exprs.size() < 2) break;
+        std::optional<Name> n = targetName(*st->exprs[0]);
+        if (!n) break;
+        if (++contAssigned_[*n] == 1 && topLevel && st->assign == AssignKind::Continuous) {
+          definitions_[*n] = st->exprs[1].get();
+          definitionRanges_[*n] = st->range;
+        }
+        break;
+      }
+      case StmtKind::Implicit:
+        for (const Name& n : st->names) contAssigned_[n]++;
+        break;
+      case StmtKind::Lagrange:
+        for (const Name& n : st->names) contAssigned_[primed(n, 2)]++;
+        break;
+      default:
+        break;
+    }
+    countAssignments(st->body, false);
+    countAssignments(st->elseBody, false);
+    for (const SwitchCase& c : st->cases) countAssignments(c.body, false);
+  }
+}
+
+void ClassExpander::collectFacts() {
+  for (const Param& p : cls_.params) {
+    fields_.insert(p.name);
+    params_.insert(p.name);
+  }
+  for (const PrivateInit& p : cls_.privates) {
+    fields_.insert(p.name);
+    if (p.value && p.value->kind == ExprKind::Vector) {
+      bool flat = true;
+      for (const ExprPtr& a : p.value->args) flat = flat && a->kind != ExprKind::Vector;
+      if (flat) shape_[p.name] = static_cast<int>(p.value->args.size());
+    }
+  }
+  for (const char* implicitField : {"className", "parent", "children"}) {
+    fields_.insert(Name{implicitField, 0});
+  }
+  countAssignments(cls_.body, true);
+  // A definition: exactly one continuous assignment, at the top level, no declared derivative.
+  for (auto it = definitions_.begin(); it != definitions_.end();) {
+    const Name& n = it->first;
+    if (contAssigned_[n] != 1 || fields_.count(primed(n)) || !fields_.count(n)) {
+      it = definitions_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // Temporaries must not capture a name of the class.
+  auto clashes = [&](const std::string& prefix) {
+    for (const Name& f : fields_) {
+      if (f.id.rfind(prefix, 0) == 0) return true;
+    }
+    return false;
+  };
+  while (clashes(tempPrefix_)) tempPrefix_ += "_";
+}
+
+// ------------------------------------------------------------------ AST -> DAG
+
+bool ClassExpander::isLocal(const Name& n) const {
+  for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
+    if (it->count(n)) return true;
+  }
+  return false;
+}
+
+SymVal ClassExpander::makeExt(const Expr& e, std::vector<SymVal> kids, bool otherObject,
+                              int emitCount) {
+  ExtEntry entry;
+  entry.shape = copyShape(e);
+  entry.children = std::move(kids);
+  entry.otherObjectField = otherObject;
+  entry.emitCount = emitCount;
+  return SymVal::scalar(g_.ext(std::move(entry)));
+}
+
+bool ClassExpander::convertChildren(const Expr& e, std::vector<SymVal>& kids) {
+  for (const ExprPtr& a : e.args) {
+    if (!a) continue;
+    SymVal v;
+    if (!convert(*a, v)) return false;
+    kids.push_back(std::move(v));
+  }
+  return true;
+}
+
+bool ClassExpander::expandDefinition(const Name& w, SourceRange use, SymVal& out) {
+  auto key = std::make_pair(exclude_, w);
+  auto cached = defCache_.find(key);
+  if (cached != defCache_.end()) {
+    out = cached->second;
+    return true;
+  }
+  for (size_t i = 0; i < defStack_.size(); ++i) {
+    if (defStack_[i] != w) continue;
+    if (cycleReported_.insert(w).second) {
+      Diagnostic d;
+      d.kind = DiagKind::DefinitionCycle;
+      d.range = definitionRanges_[w];
+      d.message = "definition cycle through " + w.str();
+      for (size_t j = i; j < defStack_.size(); ++j) {
+        const Name& next = j + 1 < defStack_.size() ? defStack_[j + 1] : w;
+        d.notes.push_back(DiagNote{definitionRanges_[defStack_[j]],
+                                   defStack_[j].str() + " is defined using " + next.str()});
+      }
+      diags_.add(std::move(d));
+    }
+    (void)use;
+    return false;
+  }
+  defStack_.push_back(w);
+  std::vector<std::map<Name, SymVal>> saved;
+  saved.swap(scopes_);  // the right side of a definition sees the class's top-level scope
+  bool ok = convert(*definitions_.at(w), out);
+  scopes_.swap(saved);
+  defStack_.pop_back();
+  if (!ok) return false;
+  defCache_[key] = out;
+  return true;
+}
+
+bool ClassExpander::fieldValue(const Name& n, SourceRange use, SymVal& out) {
+  if (definitions_.count(n) && n != exclude_) return expandDefinition(n, use, out);
+  auto s = shape_.find(n);
+  if (s != shape_.end()) {
+    std::vector<SymVal> elems;
+    for (int k = 0; k < s->second; ++k) elems.push_back(SymVal::scalar(g_.symbol(n, k)));
+    out = SymVal::vec(std::move(elems));
+    return true;
+  }
+  out = SymVal::scalar(g_.symbol(n));
+  return true;
+}
+
+// Name resolution of spec 4.1, inside the expression being differentiated.
+bool ClassExpander::lookupName(const Expr& e, const Name& n, bool viaSelf, SymVal& out) {
+  if (!viaSelf) {
+    for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
+      auto f = it->find(n);
+      if (f != it->end()) {
+        out = f->second;
+        return true;
+      }
+    }
+    if (n == Name{"self", 0} || (n.primes == 0 && classNames_.count(n.id))) {
+      out = makeExt(e, {});  // an object or a class value (QUIRK-6: class names win)
+      return true;
+    }
+  }
+  if (fields_.count(n)) return fieldValue(n, e.range, out);
+  if (!viaSelf && n.primes == 0) {
+    if (n.id == "pi") {
+      out = SymVal::scalar(g_.constant(std::numbers::pi));
+      return true;
+    }
+    if (auto c = colour(n.id)) {
+      std::vector<SymVal> elems;
+      for (double x : *c) elems.push_back(SymVal::scalar(g_.constant(x)));
+      out = SymVal::vec(std::move(elems));
+      return true;
+    }
+  }
+  out = makeExt(e, {});  // undeclared: the resolver reports it
+  return true;
+}
+
+// Element-wise application with the broadcasting of 6.4/6.6 (FIX-9) and QUIRK-8 truncation.
+bool elementwise(Graph& g, Op op, const SymVal& a, const SymVal& b, SymVal& out) {
+  if (!a.isVec && !b.isVec) {
+    out = SymVal::scalar(g.apply(op, a.node, b.node));
+    return true;
+  }
+  std::vector<SymVal> elems;
+  if (a.isVec && b.isVec) {
+    size_t n = std::min(a.elems.size(), b.elems.size());
+    for (size_t i = 0; i < n; ++i) {
+      SymVal r;
+      if (!elementwise(g, op, a.elems[i], b.elems[i], r)) return false;
+      elems.push_back(std::move(r));
+    }
+  } else {
+    const SymVal& v = a.isVec ? a : b;
+    for (const SymVal& x : v.elems) {
+      SymVal r;
+      if (!elementwise(g, op, a.isVec ? x : a, a.isVec ? b : x, r)) return false;
+      elems.push_back(std::move(r));
+    }
+  }
+  out = SymVal::vec(std::move(elems));
+  return true;
+}
+
+SymVal mapUnary(Graph& g, Op op, const SymVal& v) {
+  if (!v.isVec) return SymVal::scalar(g.apply(op, v.node));
+  std::vector<SymVal> elems;
+  for (const SymVal& x : v.elems) elems.push_back(mapUnary(g, op, x));
+  return SymVal::vec(std::move(elems));
+}
+
+bool allScalar(const SymVal& v) {
+  if (!v.isVec) return false;
+  for (const SymVal& x : v.elems) {
+    if (x.isVec) return false;
+  }
+  return true;
+}
+
+NodeId dotNodes(Graph& g, const SymVal& u, const SymVal& v) {
+  NodeId s = g.constant(0, true);
+  size_t n = std::min(u.elems.size(), v.elems.size());
+  for (size_t i = 0; i < n; ++i) s = g.add(s, g.mul(u.elems[i].node, v.elems[i].node));
+  return s;
+}
+
+bool ClassExpander::convertBinary(const Expr& e, SymVal& out) {
+  SymVal a, b;
+  if (!convert(*e.args[0], a) || !convert(*e.args[1], b)) return false;
+  Op op = Op::Count;
+  bool vecVec = false;  // defined on two vectors, element by element
+  switch (e.op) {
+    case BinOp::Add:
+    case BinOp::EAdd:
+      op = Op::Add, vecVec = true;
+      break;
+    case BinOp::Sub:
+    case BinOp::ESub:
+      op = Op::Sub, vecVec = true;
+      break;
+    case BinOp::Mul:
+      op = Op::Mul;
+      break;
+    case BinOp::EMul:
+      op = Op::Mul, vecVec = true;
+      break;
+    case BinOp::Div:
+      op = Op::Div;
+      break;
+    case BinOp::EDiv:
+      op = Op::Div, vecVec = true;
+      break;
+    case BinOp::Pow:
+      op = Op::Pow;
+      break;
+    case BinOp::EPow:
+      op = Op::Pow, vecVec = true;
+      break;
+    default:
+      break;
+  }
+  // `^` on a vector, `*` and `/` of two vectors: not element-wise in 2013 (an error there, a
+  // matrix product later), so left to the evaluator.
+  bool plainPowOnVector = e.op == BinOp::Pow && (a.isVec || b.isVec);
+  if (op == Op::Count || (a.isVec && b.isVec && !vecVec) || plainPowOnVector) {
+    out = makeExt(e, {std::move(a), std::move(b)});
+    return true;
+  }
+  return elementwise(g_, op, a, b, out);
+}
+
+// v(i, j): element access with constant indices is differentiable (14.3: u(k)).
+bool ClassExpander::convertIndexing(const Expr& e, SymVal& out) {
+  SymVal base;
+  Expr nameExpr(ExprKind::Var, e.range);
+  nameExpr.name = e.name;
+  if (!lookupName(nameExpr, e.name, false, base)) return false;
+  bool plainField = !isLocal(e.name) && fields_.count(e.name) &&
+                    !(definitions_.count(e.name) && e.name != exclude_);
+  std::vector<SymVal> idx;
+  for (const ExprPtr& a : e.args) {
+    SymVal v;
+    if (!convert(*a, v)) return false;
+    idx.push_back(std::move(v));
+  }
+  SymVal cur = base;
+  bool constantPath = true;
+  for (const SymVal& i : idx) {
+    bool k = !i.isVec && g_.isConst(i.node) && g_.node(i.node).isInt;
+    if (!k) {
+      constantPath = false;
+      break;
+    }
+    auto kv = static_cast<long long>(g_.node(i.node).value);
+    if (cur.isVec && kv >= 0 && kv < static_cast<long long>(cur.elems.size())) {
+      SymVal next = cur.elems[static_cast<size_t>(kv)];
+      cur = std::move(next);
+      continue;
+    }
+    if (!cur.isVec && g_.node(cur.node).op == Op::Sym && g_.symbolInfo(cur.node).index < 0 &&
+        kv >= 0) {
+      cur = SymVal::scalar(g_.symbol(g_.symbolInfo(cur.node).name, static_cast<int>(kv)));
+      continue;
+    }
+    constantPath = false;
+    break;
+  }
+  if (constantPath) {
+    out = std::move(cur);
+    return true;
+  }
+  // A variable index: only a plain field or a local can be indexed by name in the output.
+  bool byName =
+      plainField || (isLocal(e.name) && !base.isVec && g_.node(base.node).op == Op::Local);
+  if (!byName) {
+    diags_.error(DiagKind::CannotDifferentiate, e.range,
+                 "cannot differentiate " + e.name.str() +
+                     "(...): an expanded vector can only be indexed by a constant");
+    return false;
+  }
+  int count = static_cast<int>(idx.size());
+  idx.push_back(std::move(base));  // a dependency reached by name
+  out = makeExt(e, std::move(idx), false, count);
+  return true;
+}
+
+bool ClassExpander::convertCall(const Expr& e, SymVal& out) {
+  if (isLocal(e.name) || fields_.count(e.name)) return convertIndexing(e, out);
+  if (isPartialCall(e)) return partialOf(e, out);
+  if (isDdtCall(e)) return ddtOf(e, out);
+  std::vector<SymVal> args;
+  if (!convertChildren(e, args)) return false;
+  const std::string& f = e.name.primes == 0 ? e.name.id : std::string();
+  Op op = functionOp(f, static_cast<int>(args.size()));
+  if (op != Op::Count && op != Op::Signum) {
+    if (args.size() == 1) {
+      out = mapUnary(g_, op, args[0]);
+      return true;
+    }
+    if (!args[0].isVec && !args[1].isVec) {
+      out = SymVal::scalar(g_.apply(op, args[0].node, args[1].node));
+      return true;
+    }
+  }
+  if (f == "dot" && args.size() == 2 && allScalar(args[0]) && allScalar(args[1])) {
+    out = SymVal::scalar(dotNodes(g_, args[0], args[1]));
+    return true;
+  }
+  if (f == "norm" && args.size() == 1 && allScalar(args[0])) {
+    out = SymVal::scalar(g_.apply(Op::Sqrt, dotNodes(g_, args[0], args[0])));
+    return true;
+  }
+  if (f == "cross" && args.size() == 2 && allScalar(args[0]) && allScalar(args[1]) &&
+      args[0].elems.size() == 3 && args[1].elems.size() == 3) {
+    auto c = [&](size_t i) { return args[0].elems[i].node; };
+    auto d = [&](size_t i) { return args[1].elems[i].node; };
+    auto comp = [&](size_t i, size_t j) {
+      return SymVal::scalar(g_.sub(g_.mul(c(i), d(j)), g_.mul(c(j), d(i))));
+    };
+    out = SymVal::vec({comp(1, 2), comp(2, 0), comp(0, 1)});
+    return true;
+  }
+  out = makeExt(e, std::move(args));
+  return true;
+}
+
+bool ClassExpander::convert(const Expr& e, SymVal& out) {
+  if (g_.overflowed()) {
+    out = SymVal::scalar(0);
+    return true;  // the caller reports the exhausted budget once
+  }
+  switch (e.kind) {
+    case ExprKind::IntLit:
+      out = SymVal::scalar(g_.constant(e.ival, true));
+      return true;
+    case ExprKind::FloatLit:
+      out = SymVal::scalar(g_.constant(e.dval, false));
+      return true;
+    case ExprKind::Var:
+      return lookupName(e, e.name, false, out);
+    case ExprKind::Field: {
+      const Expr& obj = *e.args[0];
+      if (obj.kind == ExprKind::Var && obj.name == Name{"self", 0} && !isLocal(obj.name)) {
+        return lookupName(e, e.name, true, out);
+      }
+      std::vector<SymVal> kids;
+      if (!convertChildren(e, kids)) return false;
+      out = makeExt(e, std::move(kids), true);
+      return true;
+    }
+    case ExprKind::Neg: {
+      SymVal a;
+      if (!convert(*e.args[0], a)) return false;
+      out = mapUnary(g_, Op::Neg, a);
+      return true;
+    }
+    case ExprKind::Binary:
+      return convertBinary(e, out);
+    case ExprKind::Call:
+      return convertCall(e, out);
+    case ExprKind::Vector: {
+      std::vector<SymVal> elems;
+      if (!convertChildren(e, elems)) return false;
+      out = SymVal::vec(std::move(elems));
+      return true;
+    }
+    case ExprKind::Let: {
+      // Expanded: the right sides in the outer scope (6.7), then the body sees them all.
+      std::map<Name, SymVal> frame;
+      for (size_t i = 0; i < e.names.size(); ++i) {
+        SymVal v;
+        if (!convert(*e.args[i], v)) return false;
+        frame[e.names[i]] = std::move(v);
+      }
+      scopes_.push_back(std::move(frame));
+      bool ok = convert(*e.args.back(), out);
+      scopes_.pop_back();
+      return ok;
+    }
+    case ExprKind::Sum: {
+      // Kept as a sum: body, collection[, filter]; the index is a local leaf.
+      std::vector<SymVal> kids(1);
+      SymVal coll;
+      if (!convert(*e.args[1], coll)) return false;
+      scopes_.push_back({{e.name, SymVal::scalar(g_.local(e.name.str()))}});
+      bool ok = convert(*e.args[0], kids[0]);
+      kids.push_back(std::move(coll));
+      if (ok && e.args.size() > 2 && e.args[2]) {
+        SymVal filter;
+        ok = convert(*e.args[2], filter);
+        kids.push_back(std::move(filter));
+      }
+      scopes_.pop_back();
+      if (!ok) return false;
+      out = makeExt(e, std::move(kids));
+      return true;
+    }
+    default: {
+      std::vector<SymVal> kids;
+      if (!convertChildren(e, kids)) return false;
+      out = makeExt(e, std::move(kids));
+      return true;
+    }
+  }
+}
+
+// ------------------------------------------------------------------ operators
+
+bool ClassExpander::checkBudget(SourceRange range) {
+  if (!g_.overflowed()) return true;
+  if (!budgetReported_) {
+    budgetReported_ = true;
+    diags_.error(DiagKind::ExpansionTooLarge, range,
+                 "symbolic expansion too large: more than " + std::to_string(g_.maxNodes()) +
+                     " expression nodes in class " + cls_.name);
+  }
+  return false;
+}
+
+void ClassExpander::reportDiffFailure(const DiffFailure& f, SourceRange range) {
+  if (f.node == kNoNode) return;  // already reported
+  SourceRange where = range;
+  if (g_.node(f.node).op == Op::Ext) where = g_.extEntry(f.node).shape->range;
+  EmitOptions eo;
+  eo.range = where;
+  eo.share = false;
+  std::string text = printExpr(*emitExpr(g_, SymVal::scalar(f.node), eo));
+  Diagnostic d;
+  d.kind = DiagKind::CannotDifferentiate;
+  d.range = where;
+  d.message = "cannot differentiate " + text;
+  if (!(where == range)) d.notes.push_back(DiagNote{range, "in this derivative"});
+  diags_.add(std::move(d));
+}
+
+// The variable of partial(e, v): a field of self, possibly primed.
+bool ClassExpander::coordinateOf(const Expr& arg, Name& out) {
+  std::optional<Name> n;
+  if (arg.kind == ExprKind::Var && !isLocal(arg.name)) n = arg.name;
+  if (arg.kind == ExprKind::Field) n = targetName(arg);
+  if (!n || !fields_.count(*n)) {
+    diags_.error(DiagKind::CannotDifferentiate, arg.range,
+                 "cannot differentiate with respect to " + printExpr(arg) +
+                     ": it must be a field of class " + cls_.name);
+    return false;
+  }
+  if (shape_.count(*n)) {
+    diags_.error(DiagKind::CannotDifferentiate, arg.range,
+                 "cannot differentiate with respect to the vector " + n->str() +
+                     ": the variable must be a scalar field");
+    return false;
+  }
+  out = *n;
+  return true;
+}
+
+bool ClassExpander::partialOf(const Expr& call, SymVal& out) {
+  Name v;
+  if (!coordinateOf(*call.args[1], v)) return false;
+  std::optional<Name> saved = exclude_;
+  exclude_ = v;
+  SymVal e;
+  bool ok = convert(*call.args[0], e);
+  exclude_ = saved;
+  if (!ok || !checkBudget(call.range)) return false;
+  DiffFailure fail;
+  if (!partial(g_, e, g_.symbol(v), out, &fail)) {
+    if (checkBudget(call.range)) reportDiffFailure(fail, call.range);
+    return false;
+  }
+  return checkBudget(call.range);
+}
+
+bool ClassExpander::ddtValue(const SymVal& v, SourceRange range, SymVal& out) {
+  std::vector<NodeId> roots;
+  flatten(v, roots);
+  for (NodeId n : topoOrder(g_, roots)) {
+    if (g_.node(n).op == Op::Ext && g_.extEntry(n).otherObjectField) {
+      const Expr& shape = *g_.extEntry(n).shape;
+      diags_.error(DiagKind::TimeDerivativeUnknown, shape.range,
+                   "time derivative of ." + shape.name.str() +
+                       " unknown: ddt cannot differentiate a field of another object");
+      return false;
+    }
+  }
+  RateFn rate = [&](NodeId s, NodeId& r) {
+    const Symbol& sym = g_.symbolInfo(s);
+    Name next = primed(sym.name);
+    if (fields_.count(next)) {
+      r = g_.symbol(next, sym.index);
+      return true;
+    }
+    if (contAssigned_.count(sym.name)) {
+      diags_.error(DiagKind::TimeDerivativeUnknown, range,
+                   "time derivative of " + sym.name.str() + " unknown: " + next.str() +
+                       " is not declared, but " + sym.name.str() + " is assigned continuously");
+      return false;
+    }
+    r = kNoNode;  // changes only discretely, or never: a constant
+    return true;
+  };
+  DiffFailure fail;
+  if (!totalDerivative(g_, v, rate, out, &fail)) {
+    if (checkBudget(range)) reportDiffFailure(fail, range);
+    return false;
+  }
+  return checkBudget(range);
+}
+
+bool ClassExpander::ddtOf(const Expr& call, SymVal& out) {
+  SymVal e;
+  if (!convert(*call.args[0], e) || !checkBudget(call.range)) return false;
+  return ddtValue(e, call.range, out);
+}
+
+// ------------------------------------------------------------------ rewriting
+
+void ClassExpander::beginSite() {
+  scopes_.clear();
+  std::map<Name, SymVal> frame;
+  for (const Name& n : siteLocals_) frame[n] = SymVal::scalar(g_.local(n.str()));
+  scopes_.push_back(std::move(frame));
+  exclude_.reset();
+}
+
+ExprPtr ClassExpander::emit(const SymVal& v, SourceRange range) {
+  EmitOptions eo;
+  eo.range = range;
+  eo.share = opts_.share;
+  eo.tempPrefix = tempPrefix_;
+  std::vector<Name> locals = siteLocals_;
+  eo.shadowed = [locals](const Name& n) {
+    for (const Name& l : locals) {
+      if (l == n) return true;
+    }
+    return false;
+  };
+  return emitExpr(g_, v, eo);
+}
+
+bool ClassExpander::replaceCall(ExprPtr& e) {
+  beginSite();
+  SymVal v;
+  bool ok = isPartialCall(*e) ? partialOf(*e, v) : ddtOf(*e, v);
+  if (!ok) return false;
+  e = emit(v, e->range);
+  return true;
+}
+
+void ClassExpander::rewriteExpr(ExprPtr& e) {
+  if (!e) return;
+  bool named = std::find(siteLocals_.begin(), siteLocals_.end(), e->name) != siteLocals_.end() ||
+               fields_.count(e->name);
+  if ((isPartialCall(*e) || isDdtCall(*e)) && !named) {
+    replaceCall(e);
+    return;
+  }
+  switch (e->kind) {
+    case ExprKind::Let: {
+      for (size_t i = 0; i + 1 < e->args.size(); ++i) rewriteExpr(e->args[i]);
+      size_t mark = siteLocals_.size();
+      for (const Name& n : e->names) siteLocals_.push_back(n);
+      rewriteExpr(e->args.back());
+      siteLocals_.resize(mark);
+      return;
+    }
+    case ExprKind::Sum: {
+      rewriteExpr(e->args[1]);
+      siteLocals_.push_back(e->name);
+      rewriteExpr(e->args[0]);
+      if (e->args.size() > 2) rewriteExpr(e->args[2]);
+      siteLocals_.pop_back();
+      return;
+    }
+    default:
+      for (ExprPtr& a : e->args) rewriteExpr(a);
+  }
+}
+
+void ClassExpander::rewriteStmts(std::vector<StmtPtr>& body) {
+  for (StmtPtr& st : body) rewriteStmt(st);
+}
+
+void ClassExpander::rewriteStmt(StmtPtr& st) {
+  switch (st->kind) {
+    case StmtKind::Implicit:
+      expandImplicit(*st);
+      return;
+    case StmtKind::Lagrange:
+      expandLagrange(*st);
+      return;
+    case StmtKind::For: {
+      rewriteExpr(st->exprs[0]);
+      siteLocals_.push_back(st->name);
+      rewriteStmts(st->body);
+      siteLocals_.pop_back();
+      return;
+    }
+    default:
+      break;
+  }
+  for (ExprPtr& e : st->exprs) rewriteExpr(e);
+  rewriteStmts(st->body);
+  rewriteStmts(st->elseBody);
+  for (SwitchCase& c : st->cases) {
+    rewriteExpr(c.claim);
+    rewriteStmts(c.body);
+  }
+}
+
+bool ClassExpander::checkUnknowns(const Stmt& st, const std::vector<Name>& unknowns,
+                                  const std::vector<SourceRange>& ranges) {
+  bool ok = true;
+  for (size_t j = 0; j < unknowns.size(); ++j) {
+    SourceRange r = j < ranges.size() ? ranges[j] : st.range;
+    const Name& u = unknowns[j];
+    if (!fields_.count(u)) {
+      diags_.error(DiagKind::BadCoordinate, r,
+                   "unknown " + u.str() + " is not a field of class " + cls_.name);
+      ok = false;
+    } else if (shape_.count(u)) {
+      diags_.error(DiagKind::BadCoordinate, r,
+                   "unknown " + u.str() + " is a vector; only scalar unknowns are supported");
+      ok = false;
+    }
+    for (size_t k = 0; k < j; ++k) {
+      if (unknowns[k] == u) {
+        diags_.error(DiagKind::BadCoordinate, r, "unknown " + u.str() + " is listed twice");
+        ok = false;
+      }
+    }
+  }
+  return ok;
+}
+
+bool ClassExpander::expandImplicit(Stmt& st) {
+  if (!checkUnknowns(st, st.names, st.nameRanges)) return false;
+  beginSite();
+  std::vector<SymVal> residuals;
+  std::vector<SourceRange> eqRanges;
+  for (size_t i = 0; i + 1 < st.exprs.size(); i += 2) {
+    SymVal lhs, rhs, r;
+    if (!convert(*st.exprs[i], lhs) || !convert(*st.exprs[i + 1], rhs)) return false;
+    if (!checkBudget(st.range)) return false;
+    elementwise(g_, Op::Sub, lhs, rhs, r);
+    residuals.push_back(std::move(r));
+    eqRanges.push_back(SourceRange::cover(st.exprs[i]->range, st.exprs[i + 1]->range));
+  }
+  return buildSolve(st, st.names, residuals, eqRanges);
+}
+
+bool ClassExpander::expandLagrange(Stmt& st) {
+  bool ok = true;
+  for (size_t j = 0; j < st.names.size(); ++j) {
+    SourceRange r = j < st.nameRanges.size() ? st.nameRanges[j] : st.range;
+    const Name& q = st.names[j];
+    if (q.primes != 0) {
+      diags_.error(DiagKind::BadCoordinate, r,
+                   "coordinate " + q.str() + " must be written without primes");
+      ok = false;
+      continue;
+    }
+    for (int p = 0; p <= 2; ++p) {
+      if (!fields_.count(primed(q, p))) {
+        diags_.error(DiagKind::BadCoordinate, r,
+                     "coordinate " + q.str() + " must be declared with " + q.str() + ", " +
+                         primed(q).str() + " and " + primed(q, 2).str() + " (" +
+                         primed(q, p).str() + " is not declared)");
+        ok = false;
+        break;
+      }
+    }
+  }
+  size_t forces = st.exprs.size() - 1;
+  if (forces != 0 && forces != st.names.size()) {
+    diags_.error(
+        DiagKind::UnknownsEquationsMismatch, st.range,
+        std::to_string(st.names.size()) + " coordinates but " + std::to_string(forces) + " forces");
+    ok = false;
+  }
+  std::vector<Name> unknowns;
+  for (const Name& q : st.names) unknowns.push_back(primed(q, 2));
+  if (!ok || !checkUnknowns(st, unknowns, st.nameRanges)) return false;
+
+  beginSite();
+  SymVal L;
+  if (!convert(*st.exprs[0], L) || !checkBudget(st.range)) return false;
+  if (L.isVec) {
+    diags_.error(DiagKind::CannotDifferentiate, st.exprs[0]->range,
+                 "the Lagrangian " + printExpr(*st.exprs[0]) + " is a vector, not a number");
+    return false;
+  }
+  // d/dt (dL/dq') - dL/dq = Q, for each coordinate q.
+  std::vector<SymVal> residuals;
+  std::vector<SourceRange> eqRanges;
+  for (size_t j = 0; j < st.names.size(); ++j) {
+    const Name& q = st.names[j];
+    DiffFailure fail;
+    SymVal dq, dqdot, ddt;
+    if (!partial(g_, L, g_.symbol(primed(q)), dqdot, &fail) ||
+        !partial(g_, L, g_.symbol(q), dq, &fail)) {
+      if (checkBudget(st.range)) reportDiffFailure(fail, st.exprs[0]->range);
+      return false;
+    }
+    if (!checkBudget(st.range) || !ddtValue(dqdot, st.range, ddt)) return false;
+    NodeId r = g_.sub(ddt.node, dq.node);
+    SourceRange eqRange = j < st.nameRanges.size() ? st.nameRanges[j] : st.range;
+    if (forces) {
+      SymVal Q;
+      if (!convert(*st.exprs[1 + j], Q)) return false;
+      if (Q.isVec) {
+        diags_.error(DiagKind::UnknownsEquationsMismatch, st.exprs[1 + j]->range,
+                     "the force for " + q.str() + " is a vector, not a number");
+        return false;
+      }
+      r = g_.sub(r, Q.node);
+      eqRange = st.exprs[1 + j]->range;
+    }
+    residuals.push_back(SymVal::scalar(r));
+    eqRanges.push_back(eqRange);
+  }
+  return buildSolve(st, unknowns, residuals, eqRanges);
+}
+
+bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
+                               const std::vector<SymVal>& residuals,
+                               const std::vector<SourceRange>& eqRanges) {
+  std::vector<NodeId> r;
+  std::vector<SourceRange> rRange;
+  for (size_t i = 0; i < residuals.size(); ++i) {
+    size_t before = r.size();
+    flatten(residuals[i], r);
+    rRange.insert(rRange.end(), r.size() - before, eqRanges[i]);
+  }
+  size_t n = unknowns.size(), m = r.size();
+  if (m != n) {
+    diags_.error(DiagKind::UnknownsEquationsMismatch, st.range,
+                 std::to_string(n) + (n == 1 ? " unknown" : " unknowns") + " but " +
+                     std::to_string(m) + (m == 1 ? " equation" : " equations"));
+    return false;
+  }
+  std::vector<NodeId> u;
+  std::unordered_set<NodeId> unknownSet;
+  std::unordered_map<NodeId, NodeId> toZero;
+  for (const Name& name : unknowns) {
+    u.push_back(g_.symbol(name));
+    unknownSet.insert(u.back());
+    toZero[u.back()] = g_.constant(0, true);
+  }
+  std::vector<NodeId> A(n * n), b(n);
+  bool ok = true;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) {
+      DiffFailure fail;
+      NodeId a = partial(g_, r[i], u[j], &fail);
+      if (a == kNoNode) {
+        if (checkBudget(st.range)) reportDiffFailure(fail, rRange[i]);
+        return false;
+      }
+      if (!checkBudget(st.range)) return false;
+      if (reachesAny(g_, a, unknownSet)) {
+        diags_.error(
+            DiagKind::NotLinear, rRange[i],
+            "equation " + std::to_string(i + 1) + " is not linear in " + unknowns[j].str());
+        ok = false;
+      }
+      A[i * n + j] = a;
+    }
+    b[i] = substitute(g_, r[i], toZero);
+  }
+  if (!ok || !checkBudget(st.range)) return false;
+
+  auto out = std::make_unique<Stmt>(StmtKind::SolveLinear, st.range);
+  out->names = unknowns;
+  out->nameRanges = st.nameRanges;
+  for (size_t k = 0; k < n * n; ++k)
+    out->exprs.push_back(emit(SymVal::scalar(A[k]), rRange[k / n]));
+  for (size_t k = 0; k < n; ++k) out->exprs.push_back(emit(SymVal::scalar(b[k]), rRange[k]));
+  if (opts_.derived) recordDerived(st, unknowns, A, b);
+  st = std::move(*out);
+  return true;
+}
+
+NodeId det(Graph& g, const std::vector<NodeId>& m, size_t n) {
+  if (n == 1) return m[0];
+  if (n == 2) return g.sub(g.mul(m[0], m[3]), g.mul(m[1], m[2]));
+  NodeId s = g.constant(0, true);
+  for (size_t j = 0; j < n; ++j) {
+    std::vector<NodeId> minor;
+    for (size_t i = 1; i < n; ++i) {
+      for (size_t k = 0; k < n; ++k) {
+        if (k != j) minor.push_back(m[i * n + k]);
+      }
+    }
+    NodeId t = g.mul(m[j], det(g, minor, n - 1));
+    s = j % 2 ? g.sub(s, t) : g.add(s, t);
+  }
+  return s;
+}
+
+void ClassExpander::recordDerived(const Stmt& st, const std::vector<Name>& unknowns,
+                                  const std::vector<NodeId>& A, const std::vector<NodeId>& b) {
+  DerivedSystem d;
+  d.className = cls_.name;
+  d.range = st.range;
+  d.unknowns = unknowns;
+  size_t n = unknowns.size();
+  for (NodeId a : A) d.A.push_back(emit(SymVal::scalar(a), st.range));
+  for (NodeId x : b) d.b.push_back(emit(SymVal::scalar(x), st.range));
+  if (n <= 3) {
+    // Cramer's rule on A u = -b.
+    NodeId D = det(g_, A, n);
+    for (size_t j = 0; j < n; ++j) {
+      std::vector<NodeId> Aj = A;
+      for (size_t i = 0; i < n; ++i) Aj[i * n + j] = g_.neg(b[i]);
+      NodeId uj = g_.div(det(g_, Aj, n), D);
+      if (g_.overflowed()) return;
+      d.solved.push_back(emit(SymVal::scalar(uj), st.range));
+    }
+  }
+  opts_.derived->push_back(std::move(d));
+}
+
+void ClassExpander::checkPrivateInits() {
+  for (PrivateInit& p : cls_.privates) {
+    if (!p.value || !hasSymbolic(*p.value)) continue;
+    // Only parameters are in scope there (4.1): a parameter named partial makes it indexing.
+    std::function<void(const Expr&)> find = [&](const Expr& e) {
+      if ((isPartialCall(e) || isDdtCall(e)) && !params_.count(e.name)) {
+        diags_.error(DiagKind::CannotDifferentiate, e.range,
+                     e.name.id + " cannot be used in a private initialiser (only in the body)");
+        return;
+      }
+      for (const ExprPtr& a : e.args) {
+        if (a) find(*a);
+      }
+    };
+    find(*p.value);
+  }
+}
+
+void ClassExpander::run() {
+  collectFacts();
+  checkPrivateInits();
+  rewriteStmts(cls_.body);
+}
+
+}  // namespace
+
+bool expandSymbolic(Program& program, Diagnostics& diags, const ExpandOptions& opts) {
+  size_t before = diags.errorCount();
+  std::set<std::string> classNames;
+  for (const ClassDecl& c : program.classes) classNames.insert(c.name);
+  for (ClassDecl& c : program.classes) {
+    if (!ClassExpander::needsExpansion(c)) continue;
+    ClassExpander(classNames, c, diags, opts).run();
+  }
+  return diags.errorCount() == before;
+}
+
+}  // namespace sym
+
+bool expandSymbolic(Program& program, Diagnostics& diags) {
+  return sym::expandSymbolic(program, diags, sym::ExpandOptions{});
+}
+
+}  // namespace acumen

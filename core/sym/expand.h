@@ -1,0 +1,44 @@
+// THE symbolic pass (EXT, spec 14.3): runs after parsing and before the resolver.
+//
+//  1. Every `partial(e, v)` / `dif(e, v)` and `ddt(e)` / `dif(e)` call (when no field or local
+//     of that name makes it indexing, 4.2) is replaced by an ordinary expression: definitions
+//     expanded, differentiated on the DAG, simplified, shared subexpressions bound by `let`.
+//  2. Every `implicit` and `lagrange` statement becomes a StmtKind::SolveLinear (A row-major,
+//     then b; the engine solves A u = -b), after the static checks: unknowns are distinct
+//     declared scalar fields, as many equations as unknowns, each equation linear in them,
+//     coordinates declared with two primes.
+// Every error is a Diagnostic with a source range (Appendix B, EXT group).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/lang/ast.h"
+#include "core/support/diagnostics.h"
+
+namespace acumen {
+
+bool expandSymbolic(Program& program, Diagnostics& diags);
+
+namespace sym {
+
+// One derived system, for `acumen-cli derive` and the IDE's "Derived equations" view.
+struct DerivedSystem {
+  std::string className;
+  SourceRange range;            // the implicit / lagrange statement
+  std::vector<Name> unknowns;   // u_1 .. u_n
+  std::vector<ExprPtr> A;       // n*n, row-major
+  std::vector<ExprPtr> b;       // n
+  std::vector<ExprPtr> solved;  // u_j = solved[j] (Cramer's rule), only when n <= 3
+};
+
+struct ExpandOptions {
+  size_t maxNodes = 500000;  // DAG budget per class: beyond it, ExpansionTooLarge
+  bool share = true;         // bind shared subexpressions by let
+  std::vector<DerivedSystem>* derived = nullptr;  // filled when not null
+};
+
+bool expandSymbolic(Program& program, Diagnostics& diags, const ExpandOptions& opts);
+
+}  // namespace sym
+}  // namespace acumen
