@@ -1,0 +1,801 @@
+// The interpreter loop (spec 7 and 8). Expressions are evaluated by a switch over compact
+// nodes whose operands are pre-resolved slot, local and name indices.
+#include "core/eval/vm.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace acumen {
+
+namespace {
+
+struct Located {
+  RuntimeError e;
+};
+
+bool sameBitsScalar(const Value& a, const Value& b) {
+  return Value::sameBits(a, b);
+}
+
+std::string shortText(const Value& v, const Store& st) {
+  std::string s = formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+}  // namespace
+
+std::string Machine::describeObject(uint32_t obj) const {
+  if (obj >= store.objects.size()) return "?";
+  const ObjectRec& r = store.objects[obj];
+  return r.idText + " : " + m_->classes[static_cast<size_t>(r.cls)].name;
+}
+
+std::string Machine::fieldName(uint32_t obj, int32_t slot) const {
+  if (obj >= store.objects.size() || slot < 0) return {};
+  const ClassInfo& c = m_->classes[static_cast<size_t>(store.objects[obj].cls)];
+  return static_cast<size_t>(slot) < c.fields.size() ? c.fields[static_cast<size_t>(slot)].str()
+                                                     : std::string();
+}
+
+void Machine::fail(const std::string& msg, SourceRange r) {
+  RuntimeError e;
+  e.message = msg;
+  e.range = r;
+  e.object = self_;
+  if (curField_ >= 0) e.field = fieldName(self_, curField_);
+  throw e;
+}
+
+void Machine::ensureScratch() {
+  size_t n = store.slots.size();
+  if (stamp_.size() < n) {
+    size_t cap = std::max(n, stamp_.size() * 2);
+    stamp_.resize(cap, 0);
+    pendIndex_.resize(cap, 0);
+    eStamp_.resize(cap, 0);
+    pinned.resize(cap, false);
+  }
+}
+
+void Machine::setFrameFor(int32_t cls) {
+  size_t need = frame_ + m_->classes[static_cast<size_t>(cls)].localCount;
+  if (locals_.size() < need) locals_.resize(std::max(need, locals_.size() * 2 + 8));
+}
+
+void Machine::checkCancel() {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled{};
+}
+
+// --- start-up (7.3) -------------------------------------------------------------------------
+
+void Machine::initialStore() {
+  store = Store{};
+  const ClassInfo& mainCls = m_->classes[static_cast<size_t>(m_->mainClass)];
+  uint32_t mainObj = store.add(m_->mainClass, kNoObject, mainCls.fields.size(), {0});
+  store.objects[mainObj].nextChild = 1;
+  const ClassInfo& simCls = m_->classes[static_cast<size_t>(m_->simulatorClass)];
+  uint32_t sim = store.add(m_->simulatorClass, mainObj, simCls.fields.size(), {0, 0});
+  store.slot(sim, kSimTime) = Value::real(0.0);
+  store.slot(sim, kSimTimeStep) = Value::real(0.01);
+  store.slot(sim, kSimEndTime) = Value::real(10.0);
+  store.slot(sim, kSimResultType) = Value::resultType(ResultType::Discrete);
+  store.slot(sim, kSimOutputRows) = Value::string("WhenChanged");
+  store.slot(sim, kSimContinuousSkip) = Value::integer(0);
+  store.slot(sim, kSimExpects) = Value::integer(0);
+  store.slot(sim, kSimObserves) = Value::integer(0);
+  if (!mainCls.fields.empty()) store.slot(mainObj, 0) = Value::object(sim);
+  ensureScratch();
+  self_ = mainObj;
+  selfBase_ = store.objects[mainObj].base;
+  selfClass_ = m_->mainClass;
+  frame_ = 0;
+  setFrameFor(m_->mainClass);
+  try {
+    for (size_t i = 0; i < mainCls.inits.size(); ++i) {
+      curField_ = mainCls.inits[i].first;
+      Value v = eval(mainCls.inits[i].second);
+      store.slot(mainObj, mainCls.inits[i].first) = std::move(v);
+    }
+  } catch (Located& l) {
+    throw l.e;
+  }
+  curField_ = -1;
+  ensureScratch();
+}
+
+// --- traversal (8.3) ------------------------------------------------------------------------
+
+void Machine::traverse(Phase ph) {
+  try {
+    std::vector<std::pair<uint32_t, uint32_t>> stackLocal;
+    auto& stack = stackLocal;
+    runBody(Store::kMain, ph);
+    stack.push_back({Store::kMain, 0});
+    while (!stack.empty()) {
+      auto& top = stack.back();
+      const auto& kids = store.objects[top.first].children;
+      if (top.second >= kids.size()) {
+        stack.pop_back();
+        continue;
+      }
+      uint32_t c = kids[top.second++];
+      runBody(c, ph);
+      stack.push_back({c, 0});
+    }
+  } catch (Located& l) {
+    throw l.e;
+  }
+}
+
+void Machine::runBody(uint32_t obj, Phase ph) {
+  if ((++visits_ & 1023) == 0) checkCancel();
+  const ObjectRec& r = store.objects[obj];
+  const ClassInfo& c = m_->classes[static_cast<size_t>(r.cls)];
+  if (c.isSimulator) return;
+  self_ = obj;
+  selfBase_ = r.base;
+  selfClass_ = r.cls;
+  frame_ = 0;
+  setFrameFor(r.cls);
+  exec(config.body2012 ? c.body2012 : c.body, ph);
+  if (ph == Phase::Continuous && !config.body2012 && !config.skipIntegration) {
+    for (const Integration& in : c.integrations) {
+      curField_ = in.target;
+      Value e = store.slots[selfBase_ + static_cast<uint32_t>(in.source)];
+      integrate(obj, in.target, e, in.range);
+    }
+    curField_ = -1;
+  }
+}
+
+void Machine::exec(const std::vector<CStmt>& ss, Phase ph) {
+  for (const CStmt& s : ss) execStmt(s, ph);
+}
+
+void Machine::execStmt(const CStmt& s, Phase ph) {
+  switch (s.op) {
+    case StmtOp::AssignSelf:
+    case StmtOp::AssignDyn:
+      execAssign(s, ph);
+      return;
+    case StmtOp::If: {
+      Value c = eval(s.expr);
+      if (!c.isBool())
+        fail("condition is not a boolean: " + shortText(c, store),
+             m_->nodes[static_cast<size_t>(s.expr)].range);
+      exec(c.asBool() ? s.body : s.elseBody, ph);
+      return;
+    }
+    case StmtOp::Switch: {
+      Value v = eval(s.expr);
+      for (size_t i = 0; i < s.cases.size(); ++i)
+        if (m_->constants[static_cast<size_t>(s.caseLabels[i])] == v) {
+          exec(s.cases[i], ph);
+          return;
+        }
+      fail("no case matching " + shortText(v, store), s.range);
+    }
+    case StmtOp::For: {
+      Value coll = eval(s.expr);
+      if (!coll.isVector() && !coll.isList())
+        fail(shortText(coll, store) + " is neither a vector nor a list",
+             m_->nodes[static_cast<size_t>(s.expr)].range);
+      uint32_t slot = frame_ + static_cast<uint32_t>(s.local);
+      size_t n = coll.size();
+      for (size_t i = 0; i < n; ++i) {
+        if ((i & 4095) == 4095) checkCancel();
+        locals_[slot] = coll.elems()[i];
+        exec(s.body, ph);
+      }
+      return;
+    }
+    case StmtOp::CreateStmt:
+      if (ph == Phase::Discrete) eval(s.expr);
+      return;
+    case StmtOp::CreateAssign: {
+      if (ph != Phase::Discrete) return;
+      uint32_t target = self_;
+      int32_t slot = s.slot;
+      if (slot < 0) {
+        target = evalObject(s.obj, true);
+        slot = slotIn(target, s.name);
+        if (slot < 0)
+          fail("variable " + m_->nameStrings[static_cast<size_t>(s.name)] +
+                   " not declared (in object " + store.objects[target].idText + ")",
+               s.targetRange);
+      }
+      uint32_t me = self_;
+      Value ref = eval(s.expr);
+      store.slot(target, slot) = ref;  // written at once, not deferred (7.5 step 8)
+      self_ = me;
+      return;
+    }
+    case StmtOp::Terminate: {
+      if (ph != Phase::Discrete) return;
+      uint32_t o = evalObject(s.expr, true);
+      if (o == Store::kMain) fail("Main cannot be terminated", s.range);
+      uint32_t newParent = store.objects[o].parent;
+      for (uint32_t c : store.objects[o].children) reparent.push_back({c, newParent});
+      terminated.push_back(o);
+      return;
+    }
+    case StmtOp::Move: {
+      if (ph != Phase::Discrete) return;
+      if (s.obj < 0) fail("move must have the form move o.x p", s.range);
+      uint32_t o = evalObject(s.obj, true);
+      Value moved = readField(Value::object(o), s.name, m_->nodes[static_cast<size_t>(s.obj)]);
+      if (!moved.isObject()) fail(shortText(moved, store) + " is not an object", s.range);
+      uint32_t mv = moved.objectIndex();
+      checkAlive(mv);
+      if (store.objects[mv].parent != o)
+        fail("object " + store.objects[mv].idText + " is not a child of " + store.objects[o].idText,
+             s.range);
+      uint32_t p = evalObject(s.expr, true);
+      reparent.push_back({mv, p});
+      return;
+    }
+    case StmtOp::SolveLinear:
+      if (ph == Phase::Continuous) execSolve(s);
+      return;
+  }
+}
+
+int32_t Machine::slotIn(uint32_t obj, int32_t name) {
+  const ClassInfo& c = m_->classes[static_cast<size_t>(store.objects[obj].cls)];
+  return c.slotByName[static_cast<size_t>(name)];
+}
+
+void Machine::execAssign(const CStmt& s, Phase ph) {
+  bool discrete = s.assign == AssignKind::Discrete;
+  if ((ph == Phase::Discrete) != discrete) return;
+  if (s.assign == AssignKind::EqI && config.skipIntegration) return;
+  uint32_t obj = self_;
+  int32_t slot = s.slot;
+  if (s.op == StmtOp::AssignDyn) {
+    // 7.7: discrete targets must be self or a child; continuous targets are not checked.
+    obj = evalObject(s.obj, discrete);
+    slot = slotIn(obj, s.name);
+    if (slot < 0) {
+      std::string f = m_->nameStrings[static_cast<size_t>(s.name)];
+      RuntimeError e;
+      e.message = "variable " + f + " not declared (in object " + store.objects[obj].idText + ")";
+      e.range = s.targetRange;
+      e.object = self_;
+      e.field = f;
+      throw Located{e};
+    }
+  }
+  int32_t savedField = curField_;
+  curField_ = obj == self_ ? slot : -1;
+  Value v = eval(s.expr);
+  curField_ = obj == self_ ? slot : -1;
+  if (discrete)
+    discreteWrite(obj, slot, std::move(v), s.range);
+  else if (s.assign == AssignKind::EqI)
+    integrate(obj, slot, v, s.range);
+  else
+    continuousWrite(obj, slot, std::move(v), s.range);
+  curField_ = savedField;
+}
+
+void Machine::beginDiscrete() {
+  ++epoch_;
+  pending.clear();
+  terminated.clear();
+  reparent.clear();
+  created = false;
+  changed2012 = false;
+  ensureScratch();
+}
+
+void Machine::beginContinuous() {
+  ++eEpoch_;
+  eSaved_.clear();
+  deferred.clear();
+  ensureScratch();
+}
+
+void Machine::discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) {
+  uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
+  if (config.immediateDiscrete) {
+    if (abs < pinned.size() && pinned[abs]) return;
+    if (!sameBitsScalar(store.slots[abs], v)) changed2012 = true;
+    store.slots[abs] = std::move(v);
+    return;
+  }
+  ensureScratch();
+  if (stamp_[abs] == epoch_) {
+    if (!(pending[pendIndex_[abs]].value == v)) {
+      RuntimeError e;
+      e.message = "repeated discrete assignment to " + fieldName(obj, slot) + " (in object " +
+                  store.objects[obj].idText +
+                  "): " + shortText(pending[pendIndex_[abs]].value, store) + " and " +
+                  shortText(v, store);
+      e.range = r;
+      e.object = obj;
+      e.field = fieldName(obj, slot);
+      throw Located{e};
+    }
+    return;
+  }
+  stamp_[abs] = epoch_;
+  pendIndex_[abs] = static_cast<uint32_t>(pending.size());
+  pending.push_back({obj, abs, slot, std::move(v), r});
+}
+
+void Machine::continuousWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) {
+  uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
+  if (eStamp_[abs] == eEpoch_) {
+    const Value* prev = nullptr;
+    if (config.deferContinuous) {
+      for (auto it = deferred.rbegin(); it != deferred.rend(); ++it)
+        if (it->abs == abs) {
+          prev = &it->value;
+          break;
+        }
+    } else {
+      for (auto it = eSaved_.rbegin(); it != eSaved_.rend(); ++it)
+        if (it->first == abs) {
+          prev = &it->second;
+          break;
+        }
+      if (!prev) prev = &store.slots[abs];
+    }
+    if (prev && !(*prev == v)) {
+      RuntimeError e;
+      e.message = "repeated continuous assignment to " + fieldName(obj, slot) + " (in object " +
+                  store.objects[obj].idText + "): " + shortText(*prev, store) + " and " +
+                  shortText(v, store);
+      e.range = r;
+      e.object = obj;
+      e.field = fieldName(obj, slot);
+      throw Located{e};
+    }
+  }
+  eStamp_[abs] = eEpoch_;
+  if (config.deferContinuous)
+    deferred.push_back({obj, abs, slot, std::move(v), r});
+  else
+    store.slots[abs] = std::move(v);
+}
+
+// `=[i]`: c + e*h, two rounded operations (8.5). NaN or infinity reaching a state variable is
+// a run-time error (our NaN policy, documented in core/eval/README.md).
+void Machine::integrate(uint32_t obj, int32_t slot, const Value& e, SourceRange r) {
+  uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
+  const Value& c = store.slots[abs];
+  const Value& hv = store.slot(Store::kSimulator, kSimTimeStep);
+  if (!hv.isNumber()) fail("the time step is not a number: " + shortText(hv, store), r);
+  double h = hv.asDouble();
+  Value out;
+  bool finite = true;
+  if (c.isNumber()) {
+    if (!e.isNumber())
+      fail("cannot integrate " + fieldName(obj, slot) + ": its derivative " + shortText(e, store) +
+               " is not a number",
+           r);
+    double x = c.asDouble();
+    double p = e.asDouble() * h;
+    double y = x + p;
+    finite = std::isfinite(y);
+    out = Value::real(y);
+  } else if (c.isVector()) {
+    if (!e.isVector())
+      fail("cannot integrate " + fieldName(obj, slot) + ": its derivative " + shortText(e, store) +
+               " is not a vector",
+           r);
+    const ValueVec& cv = c.elems();
+    const ValueVec& ev = e.elems();
+    size_t n = std::min(cv.size(), ev.size());
+    ValueVec res;
+    res.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+      if (!cv[i].isNumber() || !ev[i].isNumber())
+        fail("cannot integrate " + fieldName(obj, slot) + ": the vectors must hold numbers", r);
+      double p = ev[i].asDouble() * h;
+      double y = cv[i].asDouble() + p;
+      finite = finite && std::isfinite(y);
+      res.push_back(Value::real(y));
+    }
+    out = Value::vector(std::move(res));
+  } else {
+    fail("cannot integrate " + fieldName(obj, slot) + ", which holds " + shortText(c, store), r);
+  }
+  if (!finite) {
+    RuntimeError err;
+    err.message = "NaN or infinity reached the state variable " + fieldName(obj, slot) + " of " +
+                  describeObject(obj) + " (derivative " + shortText(e, store) + ")";
+    err.range = r;
+    err.object = obj;
+    err.field = fieldName(obj, slot);
+    throw Located{err};
+  }
+  if (config.deferContinuous) {
+    if (eStamp_[abs] == eEpoch_) {
+      for (auto it = deferred.rbegin(); it != deferred.rend(); ++it)
+        if (it->abs == abs) {
+          RuntimeError err;
+          err.message = "repeated continuous assignment to " + fieldName(obj, slot) +
+                        " (in object " + store.objects[obj].idText +
+                        "): an equation and its integration";
+          err.range = r;
+          err.object = obj;
+          err.field = fieldName(obj, slot);
+          throw Located{err};
+        }
+    }
+    eStamp_[abs] = eEpoch_;
+    deferred.push_back({obj, abs, slot, std::move(out), r});
+    return;
+  }
+  if (eStamp_[abs] == eEpoch_) eSaved_.push_back({abs, store.slots[abs]});
+  store.slots[abs] = std::move(out);
+}
+
+void Machine::applyDeferred() {
+  for (PendingWrite& w : deferred) store.slots[w.abs] = std::move(w.value);
+  deferred.clear();
+}
+
+// Gaussian elimination with partial pivoting for SolveLinear (spec 14.3).
+void Machine::execSolve(const CStmt& s) {
+  const size_t n = s.unknownSlots.size();
+  constexpr size_t kMax = 16;
+  if (n == 0) return;
+  if (n > kMax) fail("too many unknowns in implicit equations (at most 16)", s.range);
+  double a[kMax][kMax + 1];
+  double maxAbs = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      int32_t node = s.coeffs[i * n + j];
+      Value v = eval(node);
+      if (!v.isNumber())
+        fail("implicit equations: coefficient is not a number: " + shortText(v, store),
+             m_->nodes[static_cast<size_t>(node)].range);
+      a[i][j] = v.asDouble();
+      maxAbs = std::max(maxAbs, std::fabs(a[i][j]));
+    }
+  for (size_t i = 0; i < n; ++i) {
+    int32_t node = s.coeffs[n * n + i];
+    Value v = eval(node);
+    if (!v.isNumber())
+      fail("implicit equations: constant term is not a number: " + shortText(v, store),
+           m_->nodes[static_cast<size_t>(node)].range);
+    a[i][n] = -v.asDouble();
+  }
+  for (size_t col = 0; col < n; ++col) {
+    size_t piv = col;
+    for (size_t r = col + 1; r < n; ++r)
+      if (std::fabs(a[r][col]) > std::fabs(a[piv][col])) piv = r;
+    if (!(std::fabs(a[piv][col]) > 1e-12 * maxAbs)) {
+      std::string t = formatDouble(time());
+      fail("implicit equations are singular at time " + t, s.range);
+    }
+    if (piv != col)
+      for (size_t k = 0; k <= n; ++k) std::swap(a[piv][k], a[col][k]);
+    for (size_t r = col + 1; r < n; ++r) {
+      double f = a[r][col] / a[col][col];
+      for (size_t k = col; k <= n; ++k) a[r][k] = a[r][k] - f * a[col][k];
+    }
+  }
+  double u[kMax];
+  for (size_t i = n; i-- > 0;) {
+    double acc = a[i][n];
+    for (size_t k = i + 1; k < n; ++k) acc = acc - a[i][k] * u[k];
+    u[i] = acc / a[i][i];
+  }
+  for (size_t j = 0; j < n; ++j) {
+    curField_ = s.unknownSlots[j];
+    continuousWrite(self_, s.unknownSlots[j], Value::real(u[j]), s.range);
+  }
+  curField_ = -1;
+}
+
+// --- objects -------------------------------------------------------------------------------
+
+void Machine::checkAlive(uint32_t obj) {
+  if (!store.objects[obj].alive) {
+    RuntimeError e;
+    e.message = "object " + store.objects[obj].idText + " no longer exists";
+    e.object = self_;
+    throw e;
+  }
+}
+
+void Machine::checkAccess(uint32_t obj) {
+  if (obj == self_) return;
+  checkAlive(obj);
+  if (store.objects[obj].parent == self_) return;
+  std::string kids;
+  for (uint32_t c : store.objects[self_].children)
+    kids += (kids.empty() ? "" : ", ") + store.objects[c].idText;
+  RuntimeError e;
+  e.message = "object " + store.objects[obj].idText + " is neither self nor a child of self (" +
+              store.objects[self_].idText +
+              ", whose children are: " + (kids.empty() ? "none" : kids) + ")";
+  e.object = self_;
+  throw e;
+}
+
+uint32_t Machine::evalObject(int32_t node, bool access) {
+  Value o = eval(node);
+  const Node& n = m_->nodes[static_cast<size_t>(node)];
+  if (!o.isObject()) fail(shortText(o, store) + " is not an object", n.range);
+  uint32_t obj = o.objectIndex();
+  try {
+    if (access)
+      checkAccess(obj);
+    else
+      checkAlive(obj);
+  } catch (RuntimeError& e) {
+    e.range = n.range;
+    throw Located{e};
+  }
+  return obj;
+}
+
+Value Machine::readField(const Value& o, int32_t name, const Node& n) {
+  if (!o.isObject()) fail(shortText(o, store) + " is not an object", n.range);
+  uint32_t obj = o.objectIndex();
+  try {
+    checkAccess(obj);
+  } catch (RuntimeError& e) {
+    e.range = n.range;
+    throw Located{e};
+  }
+  const ObjectRec& r = store.objects[obj];
+  int32_t slot = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(name)];
+  if (slot >= 0) return store.slots[r.base + static_cast<uint32_t>(slot)];
+  switch (slot) {
+    case kSlotClassName:
+      return Value::className(m_->classes[static_cast<size_t>(r.cls)].internedName);
+    case kSlotParent:
+      return r.parent == kNoObject ? Value::none() : Value::object(r.parent);
+    case kSlotChildren: {
+      ValueVec kids;
+      for (uint32_t c : r.children) kids.push_back(Value::object(c));
+      return Value::list(std::move(kids));
+    }
+    default:
+      break;
+  }
+  fail("variable " + m_->nameStrings[static_cast<size_t>(name)] + " not declared (in object " +
+           r.idText + ")",
+       n.range);
+}
+
+Value Machine::createObject(const Node& n) {
+  int32_t cls = n.d;
+  if (cls < 0) {
+    Value c = eval(n.c);
+    if (c.kind() != ValueKind::ClassName)
+      fail(shortText(c, store) + " is not a class name", m_->nodes[static_cast<size_t>(n.c)].range);
+    for (size_t i = 0; i < m_->classes.size(); ++i)
+      if (m_->classes[i].internedName == &c.className() || m_->classes[i].name == c.className())
+        cls = static_cast<int32_t>(i);
+    if (cls < 0 || cls == m_->simulatorClass)
+      fail(c.className() + " is not a class that can be created", n.range);
+  }
+  const ClassInfo& ci = m_->classes[static_cast<size_t>(cls)];
+  ValueVec args;
+  args.reserve(n.argCount);
+  for (uint32_t i = 0; i < n.argCount; ++i) args.push_back(eval(m_->argPool[n.argBegin + i]));
+  if (args.size() != ci.paramCount)
+    fail(std::string(args.size() > ci.paramCount ? "too many" : "not enough") +
+             " arguments to create " + ci.name + " (expected " + std::to_string(ci.paramCount) +
+             ", got " + std::to_string(args.size()) + ")",
+         n.range);
+  if (store.liveCount >= maxLiveObjects)
+    fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) +
+             "); is an object created in every discrete step?",
+         n.range);
+  uint32_t parent = self_;
+  std::vector<int32_t> id = store.objects[parent].id;
+  id.push_back(store.objects[parent].nextChild++);
+  uint32_t obj = store.add(cls, parent, ci.fields.size(), std::move(id));
+  ensureScratch();
+  for (size_t i = 0; i < args.size(); ++i)
+    store.slot(obj, static_cast<int32_t>(i)) = std::move(args[i]);
+  created = true;
+  // Private initialisers run with self = the new object (7.5 step 6).
+  uint32_t savedSelf = self_, savedBase = selfBase_, savedFrame = frame_;
+  int32_t savedClass = selfClass_, savedField = curField_;
+  frame_ = frame_ + m_->classes[static_cast<size_t>(selfClass_)].localCount;
+  self_ = obj;
+  selfBase_ = store.objects[obj].base;
+  selfClass_ = cls;
+  setFrameFor(cls);
+  for (const auto& [slot, node] : ci.inits) {
+    curField_ = slot;
+    Value v = eval(node);
+    store.slot(obj, slot) = std::move(v);
+  }
+  self_ = savedSelf;
+  selfBase_ = store.objects[savedSelf].base;
+  frame_ = savedFrame;
+  selfClass_ = savedClass;
+  curField_ = savedField;
+  (void)savedBase;
+  return Value::object(obj);
+}
+
+// --- expressions ---------------------------------------------------------------------------
+
+Value Machine::evalBinary(const Node& n) {
+  Value a = eval(n.a);
+  Value b = eval(n.b);
+  auto op = static_cast<BinOp>(n.aux);
+  if (a.isDouble() && b.isDouble()) {
+    double x = a.asDouble(), y = b.asDouble();
+    if (guards && n.guardAtom >= 0) guards->push_back({self_, n.guardAtom, x - y});
+    switch (op) {
+      case BinOp::Add:
+        return Value::real(x + y);
+      case BinOp::Sub:
+        return Value::real(x - y);
+      case BinOp::Mul:
+        return Value::real(x * y);
+      case BinOp::Div:
+        return Value::real(x / y);
+      case BinOp::Lt:
+        return Value::boolean(x < y);
+      case BinOp::Gt:
+        return Value::boolean(x > y);
+      case BinOp::Le:
+        return Value::boolean(x <= y);
+      case BinOp::Ge:
+        return Value::boolean(x >= y);
+      default:
+        break;
+    }
+  } else if (guards && n.guardAtom >= 0 && a.isNumber() && b.isNumber()) {
+    guards->push_back({self_, n.guardAtom, a.asDouble() - b.asDouble()});
+  }
+  try {
+    return binaryOp(op, a, b);
+  } catch (EvalError& e) {
+    fail(e.what(), n.range);
+  }
+}
+
+Value Machine::eval(int32_t ni) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  switch (n.op) {
+    case NodeOp::Const:
+      return m_->constants[static_cast<size_t>(n.a)];
+    case NodeOp::SelfSlot:
+      return store.slots[selfBase_ + static_cast<uint32_t>(n.a)];
+    case NodeOp::Self:
+      return Value::object(self_);
+    case NodeOp::Local:
+      return locals_[frame_ + static_cast<uint32_t>(n.a)];
+    case NodeOp::FieldDyn: {
+      Value o = eval(n.b);
+      return readField(o, n.a, n);
+    }
+    case NodeOp::Binary:
+      return evalBinary(n);
+    case NodeOp::And:
+    case NodeOp::Or: {
+      Value a = eval(n.a);
+      if (!a.isBool())
+        fail("operand of " + std::string(n.op == NodeOp::And ? "&&" : "||") +
+                 " is not a boolean: " + shortText(a, store),
+             m_->nodes[static_cast<size_t>(n.a)].range);
+      if (a.asBool() == (n.op == NodeOp::Or)) return a;
+      Value b = eval(n.b);
+      if (!b.isBool())  // FIX-8
+        fail("operand of " + std::string(n.op == NodeOp::And ? "&&" : "||") +
+                 " is not a boolean: " + shortText(b, store),
+             m_->nodes[static_cast<size_t>(n.b)].range);
+      return b;
+    }
+    case NodeOp::Neg: {
+      Value a = eval(n.a);
+      if (a.isDouble()) return Value::real(-a.asDouble());
+      try {
+        return negate(a);
+      } catch (EvalError& e) {
+        fail(e.what(), n.range);
+      }
+    }
+    case NodeOp::Call: {
+      auto f = static_cast<Builtin>(n.aux);
+      if (n.argCount == 1) {
+        Value a = eval(m_->argPool[n.argBegin]);
+        if (a.isDouble() && f == Builtin::Sqrt) return Value::real(std::sqrt(a.asDouble()));
+        try {
+          return callBuiltin(f, &a, 1);
+        } catch (EvalError& e) {
+          fail(e.what(), n.range);
+        }
+      }
+      Value args[4];
+      ValueVec more;
+      Value* p = args;
+      if (n.argCount > 4) {
+        more.resize(n.argCount);
+        p = more.data();
+      }
+      for (uint32_t i = 0; i < n.argCount; ++i) p[i] = eval(m_->argPool[n.argBegin + i]);
+      try {
+        return callBuiltin(f, p, n.argCount);
+      } catch (EvalError& e) {
+        fail(e.what(), n.range);
+      }
+    }
+    case NodeOp::Index: {
+      Value v = eval(n.a);
+      for (uint32_t i = 0; i < n.argCount; ++i) {
+        Value k = eval(m_->argPool[n.argBegin + i]);
+        try {
+          v = indexValue(v, k);
+        } catch (EvalError& e) {
+          fail(e.what(), n.range);
+        }
+      }
+      return v;
+    }
+    case NodeOp::Vector: {
+      ValueVec v;
+      v.reserve(n.argCount);
+      for (uint32_t i = 0; i < n.argCount; ++i) v.push_back(eval(m_->argPool[n.argBegin + i]));
+      return Value::vector(std::move(v));
+    }
+    case NodeOp::Range: {
+      Value a = eval(n.a);
+      Value s;
+      if (n.c >= 0) s = eval(n.c);
+      Value b = eval(n.b);
+      try {
+        return rangeValue(a, n.c >= 0 ? &s : nullptr, b);
+      } catch (EvalError& e) {
+        fail(e.what(), n.range);
+      }
+    }
+    case NodeOp::Sum: {
+      Value coll = eval(n.b);
+      if (!coll.isVector() && !coll.isList())
+        fail(shortText(coll, store) + " is neither a vector nor a list",
+             m_->nodes[static_cast<size_t>(n.b)].range);
+      Value acc = Value::real(0.0);
+      uint32_t slot = frame_ + static_cast<uint32_t>(n.d);
+      for (size_t i = 0; i < coll.size(); ++i) {
+        locals_[slot] = coll.elems()[i];
+        if (n.c >= 0) {
+          Value g = eval(n.c);
+          if (!g.isBool())
+            fail("condition is not a boolean: " + shortText(g, store),
+                 m_->nodes[static_cast<size_t>(n.c)].range);
+          if (!g.asBool()) continue;
+        }
+        Value t = eval(n.a);
+        if (acc.isDouble() && t.isDouble()) {
+          acc = Value::real(acc.asDouble() + t.asDouble());
+          continue;
+        }
+        try {
+          acc = binaryOp(BinOp::Add, acc, t);
+        } catch (EvalError& e) {
+          fail(e.what(), n.range);
+        }
+      }
+      return acc;
+    }
+    case NodeOp::Let: {
+      // All right sides first, in the outer scope; then bind.
+      ValueVec vals;
+      vals.reserve(n.argCount);
+      for (uint32_t i = 0; i < n.argCount; ++i) vals.push_back(eval(m_->argPool[n.argBegin + i]));
+      for (uint32_t i = 0; i < n.argCount; ++i)
+        locals_[frame_ + static_cast<uint32_t>(n.d) + i] = std::move(vals[i]);
+      return eval(n.a);
+    }
+    case NodeOp::Create:
+      return createObject(n);
+  }
+  return Value();
+}
+
+}  // namespace acumen

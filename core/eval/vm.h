@@ -1,0 +1,130 @@
+// The interpreter: evaluates compiled expressions and executes compiled statements of one
+// object in the discrete or continuous mode of spec 8.4/8.5, with the pending-assignment set
+// A, the continuous write set E and their conflict checks, create/terminate/move (7.5, 7.6)
+// and the access rules of 7.7. Steady-state execution does not allocate: every scratch
+// buffer keeps its capacity between steps.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/eval/program.h"
+#include "core/eval/store.h"
+
+namespace acumen {
+
+enum class Phase : uint8_t { Discrete, Continuous };
+
+// How the statements behave; the semantics of spec 8 and 9 differ only in these switches.
+struct ExecConfig {
+  bool body2012 = false;           // run the local expansion (Traditional 2012)
+  bool immediateDiscrete = false;  // `:=` writes at once, no conflict check (2012)
+  bool deferContinuous = false;    // every continuous write collected and applied at the end (Exp.)
+  bool skipIntegration = false;    // derivative evaluation: `=[i]` writes are skipped
+};
+
+// A run-time error of the model, with where it happened. Thrown inside the engine only; the
+// simulation layer turns it into a Diagnostic.
+struct RuntimeError {
+  std::string message;
+  SourceRange range;
+  uint32_t object = kNoObject;
+  std::string field;
+};
+
+// Thrown when the cancellation flag is seen.
+struct Cancelled {};
+
+struct PendingWrite {
+  uint32_t obj;
+  uint32_t abs;  // absolute slot index into Store::slots
+  int32_t slot;
+  Value value;
+  SourceRange range;
+};
+
+// A comparison atom of an if/switch condition, recorded during a continuous traversal when a
+// recorder is installed (zero-crossing detection for the solver semantics): value = lhs - rhs.
+struct GuardSample {
+  uint32_t object;
+  int32_t atom;
+  double value;
+};
+
+class Machine {
+ public:
+  explicit Machine(const CompiledModel& m) : m_(&m) {}
+
+  const CompiledModel& model() const { return *m_; }
+  Store store;
+  ExecConfig config;
+  size_t maxLiveObjects = 1'000'000;
+  const std::atomic<bool>* cancel = nullptr;
+  std::vector<GuardSample>* guards = nullptr;
+  std::vector<bool> pinned;  // per absolute slot: discrete writes ignored (CLI overrides)
+
+  // Builds #0.0 and Main and runs Main's private section (7.3).
+  void initialStore();
+
+  // One traversal of the object tree (8.3) in the given phase.
+  void traverse(Phase ph);
+
+  // Discrete step bookkeeping (8.4).
+  void beginDiscrete();
+  std::vector<PendingWrite> pending;
+  std::vector<uint32_t> terminated;
+  std::vector<std::pair<uint32_t, uint32_t>> reparent;  // (object, new parent)
+  bool created = false;
+  bool changed2012 = false;  // immediate discrete writes that changed something (2012)
+
+  // Continuous step bookkeeping (8.5).
+  void beginContinuous();
+  void applyDeferred();  // forward Euler: apply the collected writes
+  std::vector<PendingWrite> deferred;
+
+  // The time for messages.
+  double time() const { return store.slot(Store::kSimulator, kSimTime).asDouble(); }
+  std::string describeObject(uint32_t obj) const;  // "#0.1 : Ball"
+  std::string fieldName(uint32_t obj, int32_t slot) const;
+
+  void ensureScratch();  // size the per-slot tables to the store
+
+ private:
+  const CompiledModel* m_;
+  uint32_t self_ = 0;
+  uint32_t selfBase_ = 0;
+  uint32_t frame_ = 0;
+  int32_t selfClass_ = 0;
+  std::vector<Value> locals_;
+  std::vector<uint32_t> stamp_, pendIndex_;
+  uint32_t epoch_ = 1;
+  std::vector<uint32_t> eStamp_;
+  uint32_t eEpoch_ = 1;
+  std::vector<std::pair<uint32_t, Value>> eSaved_;
+  uint32_t visits_ = 0;
+  int32_t curField_ = -1;  // slot of the field being assigned, for messages
+
+  void runBody(uint32_t obj, Phase ph);
+  void exec(const std::vector<CStmt>& ss, Phase ph);
+  void execStmt(const CStmt& s, Phase ph);
+  void execAssign(const CStmt& s, Phase ph);
+  void execSolve(const CStmt& s);
+  Value eval(int32_t node);
+  Value evalBinary(const Node& n);
+  Value readField(const Value& o, int32_t name, const Node& n);
+  Value createObject(const Node& n);
+  uint32_t evalObject(int32_t node, bool checkAccess);
+  void checkAccess(uint32_t obj);
+  void checkAlive(uint32_t obj);
+  int32_t slotIn(uint32_t obj, int32_t name);
+  void discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r);
+  void continuousWrite(uint32_t obj, int32_t slot, Value v, SourceRange r);
+  void integrate(uint32_t obj, int32_t slot, const Value& e, SourceRange r);
+  void checkCancel();
+  void setFrameFor(int32_t cls);
+  [[noreturn]] void fail(const std::string& msg, SourceRange r);
+};
+
+}  // namespace acumen

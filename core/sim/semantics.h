@@ -1,0 +1,109 @@
+// The semantics interface and its registry (spec 8 and 9). A semantics is a step function
+// `step(const CompiledModel&, State&)` over the mutable simulation State; the registry lists
+// every semantics with an id, aliases, a display name and a one-line description for the CLI
+// (`acumen-cli semantics`, `--semantics ID`) and the IDE's Semantics menu.
+//
+// Built in: traditional (alias reference; spec 8, bit-faithful), forward-euler (alias
+// experimental; spec 9 "Traditional (Exp.)"), sequential-2012 (alias original; spec 9
+// "Traditional 2012", local expansion).
+//
+// Writing another semantics in its own file (see core/sim/README.md and engine.h for the hooks):
+//   class MySemantics : public Semantics { ... };
+//   void registerMySemantics(SemanticsRegistry& r) { r.add(std::make_unique<MySemantics>()); }
+// and either list it in semantics.cpp's built-in table, or (for the solver semantics) provide
+// the header core/sim/semantics_rk4.h / semantics_dopri45.h / semantics_bdf.h declaring
+// `void registerRk4Semantics(SemanticsRegistry&)` (resp. registerDopri45Semantics,
+// registerBdfSemantics): semantics.cpp includes each header that exists (__has_include) and
+// calls the function, which also makes the linker keep that object file of the static library.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/eval/program.h"
+#include "core/eval/vm.h"
+#include "core/support/diagnostics.h"
+
+namespace acumen::sim {
+
+struct SemanticsInfo {
+  std::string id;                    // "traditional"
+  std::vector<std::string> aliases;  // {"reference"}
+  std::string displayName;           // "Traditional (2013)"
+  std::string description;           // one line
+};
+
+// Per-run data a semantics may keep in the State (solver buffers, an integrator ...).
+class SemanticsData {
+ public:
+  virtual ~SemanticsData() = default;
+};
+
+enum class StepStatus { Ok, Error, Cancelled };
+
+// Options the driver passes into the State.
+struct RunLimits {
+  uint64_t maxDiscreteSteps = 100'000;  // FIX-13: discrete steps at one instant
+  size_t maxLiveObjects = 1'000'000;    // a documented bound instead of an out-of-memory kill
+};
+
+// The mutable simulation state: the store (spec 8.1) plus the interpreter's scratch buffers.
+struct State {
+  explicit State(const CompiledModel& m) : machine(m) {}
+  Machine machine;
+  ResultType resultType = ResultType::Discrete;
+  uint64_t discreteStepsAtInstant = 0;
+  RunLimits limits;
+  std::optional<Diagnostic> error;  // set when a step returns StepStatus::Error
+  RuntimeError errorInfo;           // the structured form of `error`
+  double errorTime = 0;
+  std::unique_ptr<SemanticsData> data;  // owned by the semantics that runs this state
+
+  Store& store() { return machine.store; }
+  const Store& store() const { return machine.store; }
+  double time() const;
+  double timeStep() const;
+  double endTime() const;
+  void setTime(double t);
+  void setResultType(ResultType r);  // also updates simulator.resultType
+};
+
+class Semantics {
+ public:
+  virtual ~Semantics() = default;
+  virtual const SemanticsInfo& info() const = 0;
+  // The interpreter switches this semantics runs with (expansion, discrete/continuous writes).
+  virtual ExecConfig execConfig() const { return {}; }
+  // Called once after the initial store is built (allocate solver buffers in state.data).
+  virtual StepStatus start(const CompiledModel& m, State& s) const { return StepStatus::Ok; }
+  // One step of the state machine (8.3): discrete when resultType is @Discrete or
+  // @Continuous, continuous when it is @FixedPoint. Sets state.resultType.
+  virtual StepStatus step(const CompiledModel& m, State& s) const = 0;
+};
+
+class SemanticsRegistry {
+ public:
+  void add(std::unique_ptr<Semantics> s);
+  // By id or alias; null when unknown.
+  const Semantics* find(std::string_view idOrAlias) const;
+  const std::vector<std::unique_ptr<Semantics>>& all() const { return list_; }
+  const Semantics& defaultSemantics() const;  // traditional
+
+ private:
+  std::vector<std::unique_ptr<Semantics>> list_;
+};
+
+// The process-wide registry, filled on first use with the built-in semantics and every
+// registration function described above.
+SemanticsRegistry& registry();
+
+// Static registrar, for semantics linked into an executable directly (not via the library).
+struct RegisterSemantics {
+  explicit RegisterSemantics(std::unique_ptr<Semantics> s) { registry().add(std::move(s)); }
+};
+
+}  // namespace acumen::sim
