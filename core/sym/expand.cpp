@@ -111,7 +111,8 @@ class ClassExpander {
   std::set<Name> params_;
   std::map<Name, int> shape_;         // vector length of fields initialised with a vector literal
   std::map<Name, int> contAssigned_;  // number of continuous assignments (implicit unknowns too)
-  std::map<Name, const Expr*> definitions_;
+  // Copies: rewriting replaces the partial calls inside the body's own right sides.
+  std::map<Name, ExprPtr> definitions_;
   std::map<Name, SourceRange> definitionRanges_;
   std::string tempPrefix_ = "_t";
 
@@ -176,7 +177,7 @@ void ClassExpander::countAssignments(const std::vector<StmtPtr>& body, bool topL
         std::optional<Name> n = targetName(*st->exprs[0]);
         if (!n) break;
         if (++contAssigned_[*n] == 1 && topLevel && st->assign == AssignKind::Continuous) {
-          definitions_[*n] = st->exprs[1].get();
+          definitions_[*n] = copyExpr(*st->exprs[1]);
           definitionRanges_[*n] = st->range;
         }
         break;

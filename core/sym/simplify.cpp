@@ -33,6 +33,9 @@ NodeId Graph::sub(NodeId a, NodeId b) {
   if (isConst(a, 0.0)) return neg(b);
   if (a == b) return constant(0, bothInt(*this, a, b));
   if (node(b).op == Op::Neg) return add(a, node(b).a);
+  // Canonical sign: of x-y and y-x only the one with the smaller first id is built, the other
+  // is its negation, so cos(a-b) and cos(b-a) share a node.
+  if (!isConst(a) && !isConst(b) && a > b) return make(Op::Neg, make(Op::Sub, b, a));
   return make(Op::Sub, a, b);
 }
 
@@ -67,7 +70,11 @@ NodeId Graph::div(NodeId a, NodeId b) {
 NodeId Graph::neg(NodeId a) {
   if (isConst(a)) return constant(-node(a).value, node(a).isInt);
   if (node(a).op == Op::Neg) return node(a).a;  // -(-u) -> u
-  if (node(a).op == Op::Sub) return sub(node(a).b, node(a).a);
+  if (node(a).op == Op::Sub) {
+    // -(x-y) -> y-x, unless y-x is not canonical (then the negation is the canonical form).
+    NodeId x = node(a).a, y = node(a).b;
+    if (isConst(x) || isConst(y) || y < x) return make(Op::Sub, y, x);
+  }
   return make(Op::Neg, a);
 }
 
