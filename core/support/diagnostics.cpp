@@ -79,11 +79,38 @@ static void renderOne(std::string& out, const SourceFile& file, Severity sev, So
   out += '\n';
   if (file.text().empty()) return;
   std::string line = sanitizeLine(file.lineText(lc.line));
-  out += line;
+  // Tildes run to the end of the range, clipped to the first line.
+  uint32_t lineEnd = file.lineStart(lc.line) + static_cast<uint32_t>(file.lineText(lc.line).size());
+  uint32_t end = std::min(range.end, lineEnd);
+  uint32_t tildes = 0;
+  if (end > range.begin) {
+    LineCol endLc = file.lineCol(end);
+    tildes = endLc.column > lc.column + 1 ? endLc.column - lc.column - 1 : 0;
+  }
+  // A very long line (generated code) is shown as a window around the caret.
+  constexpr uint32_t kWindow = 160, kBefore = 60;
+  std::vector<size_t> starts;  // byte offset of each character of the line
+  for (size_t i = 0; i < line.size(); ++i) {
+    if ((static_cast<unsigned char>(line[i]) & 0xC0) != 0x80) starts.push_back(i);
+  }
+  uint32_t first = 1;  // column of the first character shown
+  std::string prefix, suffix;
+  if (starts.size() > kWindow) {
+    first = lc.column > kBefore ? lc.column - kBefore : 1;
+    size_t firstIdx = std::min<size_t>(first - 1, starts.size());
+    size_t lastIdx = std::min<size_t>(firstIdx + kWindow, starts.size());
+    size_t b = firstIdx < starts.size() ? starts[firstIdx] : line.size();
+    size_t e = lastIdx < starts.size() ? starts[lastIdx] : line.size();
+    if (firstIdx > 0) prefix = "...";
+    if (lastIdx < starts.size()) suffix = "...";
+    line = line.substr(b, e - b);
+    tildes = std::min(tildes, kWindow);
+  }
+  out += prefix + line + suffix;
   out += '\n';
-  // Caret line: walk the first (column-1) characters of the line, copying tabs.
-  std::string caret;
-  uint32_t col = 1;
+  // Caret line: walk the characters before the caret, copying tabs.
+  std::string caret(prefix.size(), ' ');
+  uint32_t col = first;
   for (size_t i = 0; i < line.size() && col < lc.column; ++i) {
     unsigned char c = static_cast<unsigned char>(line[i]);
     if ((c & 0xC0) == 0x80) continue;
@@ -95,13 +122,7 @@ static void renderOne(std::string& out, const SourceFile& file, Severity sev, So
     ++col;
   }
   caret += '^';
-  // Tildes to the end of the range, clipped to the first line.
-  uint32_t lineEnd = file.lineStart(lc.line) + static_cast<uint32_t>(file.lineText(lc.line).size());
-  uint32_t end = std::min(range.end, lineEnd);
-  if (end > range.begin) {
-    LineCol endLc = file.lineCol(end);
-    for (uint32_t c = lc.column + 1; c < endLc.column; ++c) caret += '~';
-  }
+  caret.append(tildes, '~');
   out += caret;
   out += '\n';
 }

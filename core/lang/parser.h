@@ -1,0 +1,69 @@
+// Parser: tokens -> AST (spec section 3, EXT statements of 14.3).
+//
+// Recursive descent that follows the EBNF of spec 3.1-3.4; the grammar production is written
+// above each parse function, and binary operators are driven by one precedence table
+// (parser.cpp, kBinaryOps). Errors are reported in panic mode: after a syntax error the parser
+// skips to the next ';', 'end' or 'class' that can resume the enclosing construct, so one run
+// reports every independent error. The nesting depth is bounded (ParseOptions::maxDepth), so
+// no input can overflow the stack, here or in the recursive passes that walk the AST later.
+#pragma once
+
+#include "core/lang/ast.h"
+#include "core/support/diagnostics.h"
+#include "core/support/source.h"
+
+namespace acumen {
+
+// Binding levels of spec 3.4, loosest first (level 1 is `let`). The table that maps operators
+// to levels lives in parser.cpp; binaryOpLevel() exposes it to the pretty-printer.
+namespace prec {
+enum Level : int {
+  kLet = 1,
+  kOr,
+  kAnd,
+  kBitOr,
+  kBitAnd,
+  kEquality,
+  kRelational,
+  kShift,
+  kRange,  // ':' does not associate, and its operands are multiplicative (QUIRK-5)
+  kAdditive,
+  kMultiplicative,
+  kPower,      // left-associative (QUIRK-4)
+  kPlusMinus,  // m +/- r
+  kUnary,      // prefix '-', binds tighter than '^' (QUIRK-3)
+  kPostfix,    // e.f
+  kPrimary,
+};
+}  // namespace prec
+
+// The level of a binary operator (prec::kOr .. prec::kPlusMinus).
+int binaryOpLevel(BinOp op);
+
+struct ParseOptions {
+  bool ext = true;          // EXT (spec 14.3): implicit/lagrange statements, 4 reserved words
+  bool strict2013 = false;  // turn FIX-1 and FIX-2 off: their warnings become errors
+  // Bound on the nesting of the tree: nested parentheses, vectors, calls, statements and the
+  // length of left-deep operator chains all count. Exceeding it is an error
+  // ("expression nested too deeply"); the tree depth stays below about twice this value.
+  unsigned maxDepth = 1000;
+  // After this many errors (lexical and syntax together) the parser stops with a note.
+  unsigned maxErrors = 100;
+};
+
+struct ParseResult {
+  Program program;    // every class that could be parsed, possibly partial after errors
+  size_t errors = 0;  // lexical + syntax errors reported by this parse
+  size_t warnings = 0;
+  bool ok() const { return errors == 0; }
+};
+
+// Lexes and parses a whole program. Diagnostics are appended to `diags` (ranges are offsets
+// into file.text()).
+ParseResult parseProgram(const SourceFile& file, Diagnostics& diags, const ParseOptions& opts = {});
+
+// Parses text that must be exactly one expression (Expr of spec 3.4). Returns nullptr when
+// there was an error. Used by tests and tools (e.g. the symbolic stage's test fixtures).
+ExprPtr parseExpression(const SourceFile& file, Diagnostics& diags, const ParseOptions& opts = {});
+
+}  // namespace acumen
