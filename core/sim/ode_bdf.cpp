@@ -155,10 +155,11 @@ class BdfIntegrator final : public OdeIntegrator {
         break;
       case CV_ERR_FAILURE:
       case CV_CONV_FAILURE:
+        errorVariable_ = worstComponent();
         out << "step size underflow at t = " << tCur << " ("
             << (flag == CV_ERR_FAILURE ? "repeated error-test failures"
                                        : "the Newton iteration does not converge")
-            << "); the variable forcing it is " << system_->variableName(worstComponent());
+            << "); the variable forcing it is " << system_->variableName(errorVariable_);
         break;
       default:
         out << "bdf (CVODE) failed at t = " << tCur << ": " << CVodeGetReturnFlagName(flag);

@@ -217,6 +217,7 @@ class Dopri45Integrator final : public OdeIntegrator {
   }
 
   bool underflow(double h) {
+    errorVariable_ = worst_;
     std::ostringstream out;
     out.precision(17);
     out << "step size underflow at t = " << t_ << ": the step " << h
@@ -227,6 +228,7 @@ class Dopri45Integrator final : public OdeIntegrator {
   }
 
   std::string nonFiniteMessage() {
+    errorVariable_ = worst_;
     std::ostringstream out;
     out.precision(17);
     out << "the derivative is not finite near t = " << t_ << " for every step size tried; "

@@ -22,7 +22,8 @@ OdeDriver::OdeDriver(OdeIntegrator& integrator, EventPolicy policy)
 bool OdeDriver::start(OdeSystem& system, double t0, const double* y0) {
   system_ = &system;
   error_.clear();
-  systemFailed_ = false;
+  errorKind_ = DriverError::None;
+  stepPending_ = eventPending_ = needsStart_ = false;
   if (!integrator_.start(system, t0, y0)) {
     failIntegrator();
     return false;
@@ -38,16 +39,17 @@ bool OdeDriver::start(OdeSystem& system, double t0, const double* y0) {
   }
   outputStep_ = 0;  // re-anchor the output grid after the new start time
   if (m_ == 0) return true;
-  if (!evalEvents(t0, y0, gPrev_.data())) return false;
+  if (!evalEvents(t0, y0, gPrev_.data())) {
+    errorKind_ = DriverError::System;
+    return false;
+  }
   for (std::size_t j = 0; j < m_; ++j) ref_[j] = signOf(gPrev_[j]);
   return true;
 }
 
 bool OdeDriver::evalEvents(double t, const double* y, double* g) {
   ++eventEvals_;
-  if (system_->events(t, y, g)) return true;
-  systemFailed_ = true;
-  return false;
+  return system_->events(t, y, g);
 }
 
 // A function has crossed once it has the sign opposite to its reference sign; zero is not a
@@ -64,46 +66,76 @@ bool OdeDriver::crossed(std::size_t j, double g) const {
   }
 }
 
-Advance OdeDriver::advance(double tEnd, double outputStep, OdeOutput* out, bool locateEvents,
-                           bool stopEveryStep) {
+Advance OdeDriver::advance(double tEnd, double outputStep, bool locateEvents, bool stopEveryStep) {
   OdeIntegrator& in = integrator_;
+  if (needsStart_ || !system_)
+    return failWith(DriverError::Usage, "OdeDriver::advance: start() must follow an event");
+  const bool sampling = outputStep > 0 && std::isfinite(outputStep);
   if (outputStep != outputStep_) {
     outputStep_ = outputStep;
-    if (outputStep > 0 && std::isfinite(outputStep)) {
-      double k = std::floor(in.t() / outputStep) + 1;
-      while ((k - 1) * outputStep > in.t()) k -= 1;
-      while (k * outputStep <= in.t()) k += 1;
+    if (sampling) {
+      const double from = stepPending_ ? in.tPrev() : in.t();
+      double k = std::floor(from / outputStep) + 1;
+      while ((k - 1) * outputStep > from) k -= 1;
+      while (k * outputStep <= from) k += 1;
       nextOutput_ = static_cast<long>(k);
     }
   }
   long steps = 0;
-  while (in.t() < tEnd) {
+  for (;;) {
+    if (stepPending_) {
+      // Samples inside the last step come first: up to its end, or strictly before its event
+      // (the event makes its own row), never tEnd itself (the caller's final row).
+      const double limit = eventPending_ ? eventTime_ : in.t();
+      const bool inclusive = !eventPending_ && in.t() < tEnd;
+      if (sampling) {
+        const double ts = static_cast<double>(nextOutput_) * outputStep;
+        const double eps = 1e-12 * std::max(1.0, std::abs(limit));
+        if (inclusive ? ts <= limit : ts < limit - eps) {
+          ++nextOutput_;
+          in.interpolate(ts, yStop_.data());
+          tStop_ = ts;
+          return Advance::Sample;
+        }
+      }
+      stepPending_ = false;
+      if (eventPending_) {
+        eventPending_ = false;
+        needsStart_ = true;
+        tStop_ = eventTime_;
+        in.interpolate(tStop_, yStop_.data());
+        ++events_;
+        return zenoCheck(tStop_) ? Advance::Event : Advance::Error;
+      }
+      if (in.t() >= tEnd) return stopAt(in.t(), Advance::Reached);
+      if (stopEveryStep) return stopAt(in.t(), Advance::Stepped);
+    }
+    if (in.t() >= tEnd) return stopAt(in.t(), Advance::Reached);
     if (++steps > in.options().maxSteps) {
       std::ostringstream msg;
       msg.precision(17);
       msg << "more than " << in.options().maxSteps << " steps of " << in.id()
-          << " without reaching t = " << tEnd << " (now at t = " << in.t() << ")";
-      return failWith(msg.str());
+          << " without reaching t = " << tEnd << " (stuck at t = " << in.t() << ")";
+      return failWith(DriverError::TooManySteps, msg.str());
     }
     if (!in.step(tEnd)) return failIntegrator();
-    bool found = false;
-    if (locateEvents && m_ > 0 && !detectAndLocate(found)) return Advance::Error;
-    if (found) {
-      if (!sampleUpTo(tStop_, false, out, outputStep)) return Advance::Error;
-      in.interpolate(tStop_, yStop_.data());
-      ++events_;
-      return zenoCheck(tStop_) ? Advance::Event : Advance::Error;
-    }
-    if (!sampleUpTo(in.t(), in.t() < tEnd, out, outputStep)) return Advance::Error;
-    if (stopEveryStep && in.t() < tEnd) {
-      tStop_ = in.t();
-      std::copy(in.y(), in.y() + in.size(), yStop_.begin());
-      return Advance::Stepped;
+    stepPending_ = true;
+    if (locateEvents && m_ > 0) {
+      bool found = false;
+      if (!detectAndLocate(found)) {
+        errorKind_ = DriverError::System;
+        return Advance::Error;
+      }
+      eventPending_ = found;
+      eventTime_ = tStop_;
     }
   }
-  tStop_ = in.t();
-  std::copy(in.y(), in.y() + in.size(), yStop_.begin());
-  return Advance::Reached;
+}
+
+Advance OdeDriver::stopAt(double t, Advance result) {
+  tStop_ = t;
+  std::copy(integrator_.y(), integrator_.y() + integrator_.size(), yStop_.begin());
+  return result;
 }
 
 // After a step [tPrev, t]: which functions crossed, and the earliest crossing among them.
@@ -173,21 +205,6 @@ bool OdeDriver::locate(std::size_t j, double tl, double gl, double& tr) {
   return true;
 }
 
-bool OdeDriver::sampleUpTo(double limit, bool inclusive, OdeOutput* out, double outputStep) {
-  if (!out || !(outputStep > 0) || !std::isfinite(outputStep)) return true;
-  const double eps = 1e-12 * std::max(1.0, std::abs(limit));
-  for (;;) {
-    const double ts = static_cast<double>(nextOutput_) * outputStep;
-    if (inclusive ? ts > limit : ts >= limit - eps) return true;
-    integrator_.interpolate(ts, yMid_.data());
-    if (!out->sample(ts, yMid_.data())) {
-      systemFailed_ = true;
-      return false;
-    }
-    ++nextOutput_;
-  }
-}
-
 bool OdeDriver::zenoCheck(double tEvent) {
   const std::size_t cap = eventTimes_.size();
   eventTimes_[eventCount_ % cap] = tEvent;
@@ -203,19 +220,19 @@ bool OdeDriver::zenoCheck(double tEvent) {
       << " (policy: a run stops after more than " << policy_.zenoMaxEvents << " events within "
       << policy_.zenoWindow << " * max(1, |t|) s)";
   error_ = msg.str();
-  systemFailed_ = false;
+  errorKind_ = DriverError::Zeno;
   return false;
 }
 
 Advance OdeDriver::failIntegrator() {
   error_ = integrator_.error();
-  systemFailed_ = integrator_.systemFailed();
+  errorKind_ = integrator_.systemFailed() ? DriverError::System : DriverError::Integrator;
   return Advance::Error;
 }
 
-Advance OdeDriver::failWith(std::string message) {
+Advance OdeDriver::failWith(DriverError kind, std::string message) {
   error_ = std::move(message);
-  systemFailed_ = false;
+  errorKind_ = kind;
   return Advance::Error;
 }
 

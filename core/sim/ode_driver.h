@@ -20,19 +20,15 @@ struct EventPolicy {
   double zenoWindow = 1e-6;
 };
 
-// Receives output samples on the grid (multiples of the output step) inside a step.
-class OdeOutput {
- public:
-  virtual ~OdeOutput() = default;
-  virtual bool sample(double t, const double* y) = 0;  // false stops the run (an error)
-};
-
 enum class Advance {
+  Sample,   // t() is the next multiple of the output step, y() the dense output there
   Reached,  // t() == tEnd
   Stepped,  // one step taken (only with stopEveryStep)
   Event,    // stopped at a located crossing; t() is its time, eventIndex() the function
-  Error,    // error() says why, or systemFailed() / outputFailed()
+  Error,    // error() says why, or systemFailed()
 };
+
+enum class DriverError { None, Integrator, System, Zeno, TooManySteps, Usage };
 
 class OdeDriver {
  public:
@@ -42,18 +38,20 @@ class OdeDriver {
   // reference signs of the event functions there (their count may have changed).
   bool start(OdeSystem& system, double t0, const double* y0);
 
-  // Integrates towards tEnd. Calls out->sample(t, y) for every multiple t of outputStep
-  // strictly after the start and before the stop (neither the event time nor tEnd is sampled:
-  // the caller makes those rows). locateEvents false: crossings are not looked for (the
-  // caller runs its discrete phase after every step, Traditional style, with stopEveryStep).
-  Advance advance(double tEnd, double outputStep, OdeOutput* out, bool locateEvents,
-                  bool stopEveryStep);
+  // Integrates towards tEnd and returns at the next point of interest: a multiple of
+  // outputStep (> 0; 0 for none) strictly between the start and the stop, taken from the dense
+  // output without disturbing the integrator's step; a located event (start() must then be
+  // called again, after the discrete phase); tEnd; or, with stopEveryStep, the end of each
+  // step. locateEvents false: crossings are not looked for (the caller runs its discrete
+  // phase after every step, Traditional style).
+  Advance advance(double tEnd, double outputStep, bool locateEvents, bool stopEveryStep);
 
   double t() const { return tStop_; }
   const double* y() const { return yStop_.data(); }
   std::size_t eventIndex() const { return eventIndex_; }
   const std::string& error() const { return error_; }
-  bool systemFailed() const { return systemFailed_; }
+  DriverError errorKind() const { return errorKind_; }
+  bool systemFailed() const { return errorKind_ == DriverError::System; }
   OdeStats stats() const;
   OdeIntegrator& integrator() { return integrator_; }
 
@@ -62,10 +60,10 @@ class OdeDriver {
   bool crossed(std::size_t j, double g) const;
   bool detectAndLocate(bool& found);
   bool locate(std::size_t j, double tl, double gl, double& tr);
-  bool sampleUpTo(double limit, bool inclusive, OdeOutput* out, double outputStep);
   bool zenoCheck(double tEvent);
   Advance failIntegrator();
-  Advance failWith(std::string message);
+  Advance failWith(DriverError kind, std::string message);
+  Advance stopAt(double t, Advance result);
 
   OdeIntegrator& integrator_;
   EventPolicy policy_;
@@ -80,8 +78,12 @@ class OdeDriver {
   std::vector<double> eventTimes_;  // ring of the last zenoMaxEvents + 1 event times
   std::size_t eventCount_ = 0;
   long eventEvals_ = 0, events_ = 0;
+  bool stepPending_ = false;   // the last step's samples and event are not all handed out
+  bool eventPending_ = false;  // that step holds a located crossing at eventTime_
+  bool needsStart_ = false;    // an event was handed out: start() comes next
+  double eventTime_ = 0;
   std::string error_;
-  bool systemFailed_ = false;
+  DriverError errorKind_ = DriverError::None;
 };
 
 }  // namespace acumen::sim

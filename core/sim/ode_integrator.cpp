@@ -18,6 +18,7 @@ bool OdeIntegrator::start(OdeSystem& system, double t0, const double* y0) {
   system_ = &system;
   error_.clear();
   systemFailed_ = false;
+  errorVariable_ = kNoVariable;
   if (system.size() != n_ || y_.size() != system.size()) {
     n_ = system.size();
     y_.assign(n_, 0.0);

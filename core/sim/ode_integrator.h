@@ -41,6 +41,9 @@ class OdeIntegrator {
   // diagnostic), otherwise the integrator's message (tolerances, step-size underflow, ...).
   const std::string& error() const { return error_; }
   bool systemFailed() const { return systemFailed_; }
+  // The state variable an error concerns (step-size underflow), or kNoVariable.
+  static constexpr std::size_t kNoVariable = static_cast<std::size_t>(-1);
+  std::size_t errorVariable() const { return errorVariable_; }
 
  protected:
   virtual bool restart(double t0) = 0;  // y_ holds y0, t_ = tPrev_ = t0
@@ -60,6 +63,7 @@ class OdeIntegrator {
   OdeStats stats_;
   std::string error_;
   bool systemFailed_ = false;
+  std::size_t errorVariable_ = kNoVariable;
 };
 
 // "euler" (explicit, order 1, reference only), "rk4", "dopri45", "bdf". Returns null for an

@@ -183,16 +183,6 @@ struct Sample {
   std::vector<double> y;
 };
 
-class Recorder final : public OdeOutput {
- public:
-  bool sample(double t, const double* y) override {
-    samples.push_back({t, std::vector<double>(y, y + n)});
-    return true;
-  }
-  std::size_t n = 0;
-  std::vector<Sample> samples;
-};
-
 // A discrete phase: returns true when it changed y.
 using Discrete = std::function<bool(double t, std::vector<double>& y)>;
 
@@ -223,8 +213,6 @@ RunResult run(OdeSystem& sys, std::vector<double> y0, double tEnd, const OdeOpti
   EXPECT_TRUE(integrator);
   OdeDriver driver(*integrator, policy);
   RunResult r;
-  Recorder rec;
-  rec.n = sys.size();
   std::vector<double> y = y0;
   double t = 0;
   if (!driver.start(sys, t, y.data())) {
@@ -233,9 +221,13 @@ RunResult run(OdeSystem& sys, std::vector<double> y0, double tEnd, const OdeOpti
     return r;
   }
   for (;;) {
-    r.last = driver.advance(tEnd, outputStep, &rec, true, false);
+    r.last = driver.advance(tEnd, outputStep, true, false);
     t = driver.t();
     y.assign(driver.y(), driver.y() + sys.size());
+    if (r.last == Advance::Sample) {
+      r.samples.push_back({t, y});
+      continue;
+    }
     if (r.last != Advance::Event) break;
     r.eventStates.push_back({t, y});
     if (discrete) discrete(t, y);
@@ -248,7 +240,6 @@ RunResult run(OdeSystem& sys, std::vector<double> y0, double tEnd, const OdeOpti
   r.y = y;
   r.error = driver.error();
   r.stats = driver.stats();
-  r.samples = std::move(rec.samples);
   return r;
 }
 

@@ -1,0 +1,274 @@
+#include "core/sim/ode_semantics.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/sim/engine.h"
+#include "core/sim/ode_driver.h"
+
+namespace acumen::sim {
+namespace {
+
+constexpr double kDefaultRelTol = 1e-6, kDefaultAbsTol = 1e-9;
+
+// A model's continuous state as an OdeSystem. Every evaluation writes (t, y) into the store
+// and runs the continuous traversal there, so after advancing, the store is set once more from
+// the driver's stop state (which also computes the algebraic variables of the row).
+class ModelSystem final : public OdeSystem {
+ public:
+  ModelSystem(const CompiledModel& m, State& s) : m_(m), s_(s) {
+    atomRanges_.assign(m.guardAtomCount, SourceRange{});
+    for (const Node& n : m.nodes)
+      if (n.guardAtom >= 0 && static_cast<uint32_t>(n.guardAtom) < m.guardAtomCount)
+        atomRanges_[static_cast<std::size_t>(n.guardAtom)] = n.range;
+  }
+
+  // Takes the continuous state from the store and the set of guard atoms evaluated there.
+  StepStatus bind(double t) {
+    continuousState(m_, s_, vars_);
+    y0_.resize(vars_.size());
+    readContinuous(s_, vars_, y0_.data());
+    status_ = evalGuards(m_, s_, vars_, t, y0_.data(), samples_);
+    keys_.clear();
+    for (const GuardSample& g : samples_) {
+      bool seen = false;
+      for (const Key& k : keys_) seen = seen || (k.object == g.object && k.atom == g.atom);
+      if (!seen) keys_.push_back({g.object, g.atom});
+    }
+    last_.assign(keys_.size(), 0.0);
+    return status_;
+  }
+
+  std::size_t size() const override { return vars_.size(); }
+  bool derivative(double t, const double* y, double* dydt) override {
+    status_ = evalDerivatives(m_, s_, vars_, t, y, dydt);
+    return status_ == StepStatus::Ok;
+  }
+  std::size_t eventCount() const override { return keys_.size(); }
+  // An atom not evaluated at this state (its branch or the rest of a short-circuit condition
+  // is not taken) keeps its last value: it cannot cross before its parent condition does.
+  bool events(double t, const double* y, double* g) override {
+    status_ = evalGuards(m_, s_, vars_, t, y, samples_);
+    if (status_ != StepStatus::Ok) return false;
+    for (std::size_t j = 0; j < keys_.size(); ++j) {
+      const Key& k = keys_[j];
+      if (j < samples_.size() && samples_[j].object == k.object && samples_[j].atom == k.atom) {
+        last_[j] = samples_[j].value;
+      } else {
+        for (const GuardSample& sm : samples_)
+          if (sm.object == k.object && sm.atom == k.atom) last_[j] = sm.value;
+      }
+      g[j] = last_[j];
+    }
+    return true;
+  }
+
+  std::string variableName(std::size_t i) const override {
+    if (i >= vars_.size()) return "?";
+    const ContinuousVar& v = vars_[i];
+    std::string name =
+        s_.machine.describeObject(v.object) + ", field " + s_.machine.fieldName(v.object, v.slot);
+    if (v.element >= 0) name += "[" + std::to_string(v.element) + "]";
+    return name;
+  }
+  std::string eventName(std::size_t j) const override {
+    if (j >= keys_.size()) return "?";
+    const SourceRange r = atomRange(j);
+    std::string text = "`" + std::string(m_.source ? m_.source->slice(r) : "") + "`";
+    if (m_.source)
+      text += " in the guard at " + m_.source->name() + ":" +
+              std::to_string(m_.source->lineCol(r.begin).line);
+    return text + " (object " + s_.machine.describeObject(keys_[j].object) + ")";
+  }
+
+  SourceRange atomRange(std::size_t j) const {
+    const auto a = static_cast<std::size_t>(keys_[j].atom);
+    return a < atomRanges_.size() ? atomRanges_[a] : SourceRange{};
+  }
+  uint32_t eventObject(std::size_t j) const { return keys_[j].object; }
+  const ContinuousVar& var(std::size_t i) const { return vars_[i]; }
+  const std::vector<ContinuousVar>& vars() const { return vars_; }
+  const double* y0() const { return y0_.data(); }
+  StepStatus status() const { return status_; }
+
+ private:
+  struct Key {
+    uint32_t object;
+    int32_t atom;
+  };
+  const CompiledModel& m_;
+  State& s_;
+  std::vector<ContinuousVar> vars_;
+  std::vector<double> y0_;
+  std::vector<GuardSample> samples_;
+  std::vector<Key> keys_;
+  std::vector<double> last_;
+  std::vector<SourceRange> atomRanges_;
+  StepStatus status_ = StepStatus::Ok;
+};
+
+struct OdeRun final : SemanticsData {
+  OdeRun(const CompiledModel& m, State& s) : system(m, s) {}
+  ModelSystem system;
+  std::unique_ptr<OdeIntegrator> integrator;
+  std::unique_ptr<OdeDriver> driver;
+  std::vector<double> dydt;
+  bool dirty = true;   // the discrete phase changed the store: restart the integrator
+  bool ended = false;  // the final row at endTime is out: end the run
+  double timeStep = 0;
+};
+
+// Lets the run end at endTime exactly when the engine offers State::runEnded.
+template <typename S>
+bool markRunEnded(S& s) {
+  if constexpr (requires { s.runEnded = true; }) {
+    s.runEnded = true;
+    return true;
+  } else {
+    return false;
+  }
+}
+
+double simulatorParameter(const CompiledModel& m, const State& s, const char* name,
+                          double fallback) {
+  if (m.simulatorClass < 0) return fallback;
+  const ClassInfo& c = m.classes[static_cast<std::size_t>(m.simulatorClass)];
+  for (std::size_t k = 0; k < c.fields.size(); ++k) {
+    if (c.fields[k].id != name || c.fields[k].primes != 0) continue;
+    const Value& v = s.store().slot(Store::kSimulator, static_cast<int32_t>(k));
+    return v.isNumber() ? v.asDouble() : std::nan("");
+  }
+  return fallback;
+}
+
+class OdeSemantics final : public Semantics {
+ public:
+  explicit OdeSemantics(OdeSemanticsSpec spec) : spec_(std::move(spec)) {}
+  const SemanticsInfo& info() const override { return spec_.info; }
+
+  StepStatus start(const CompiledModel& m, State& s) const override {
+    s.data = std::make_unique<OdeRun>(m, s);
+    return StepStatus::Ok;
+  }
+
+  StepStatus step(const CompiledModel& m, State& s) const override {
+    auto* run = dynamic_cast<OdeRun*>(s.data.get());
+    if (!run) {
+      if (start(m, s) != StepStatus::Ok) return StepStatus::Error;
+      run = static_cast<OdeRun*>(s.data.get());
+    }
+    if (run->ended) {
+      // Without State::runEnded: step one ulp past endTime, with no row and no discrete phase.
+      s.setTime(std::nextafter(s.endTime(), std::numeric_limits<double>::infinity()));
+      s.setResultType(ResultType::FixedPoint);
+      return StepStatus::Ok;
+    }
+    if (s.resultType != ResultType::FixedPoint) {
+      const StepStatus st = discreteStep(m, s);
+      if (s.resultType == ResultType::Discrete) run->dirty = true;
+      return st;
+    }
+    return continuous(m, s, *run);
+  }
+
+ private:
+  StepStatus continuous(const CompiledModel& m, State& s, OdeRun& run) const {
+    const double t = s.time(), tEnd = s.endTime(), h = s.timeStep();
+    if (!(std::isfinite(h) && h > 0))
+      return fail(s, "simulator.timeStep must be a positive finite number, not " + formatDouble(h));
+    if (!(t < tEnd)) return endRun(s, run);
+    if (h != run.timeStep && !spec_.locateEvents) run.dirty = true;  // rk4's step changed
+    run.timeStep = h;
+    if (run.dirty || !run.driver) {
+      const StepStatus st = restart(m, s, run, t, h);
+      if (st != StepStatus::Ok) return st;
+    }
+    const Advance a = spec_.locateEvents ? run.driver->advance(tEnd, h, true, false)
+                                         : run.driver->advance(tEnd, 0, false, true);
+    if (a == Advance::Error) return driverError(s, run);
+    // The row's state: the stop point with its algebraic variables, time set exactly.
+    const StepStatus st =
+        evalDerivatives(m, s, run.system.vars(), run.driver->t(), run.driver->y(), run.dydt.data());
+    if (st != StepStatus::Ok) return st;
+    finishContinuousStep(s, run.driver->t());
+    if (a == Advance::Event) run.dirty = true;
+    if (a == Advance::Reached) run.ended = markRunEnded(s) ? false : true;
+    return StepStatus::Ok;
+  }
+
+  StepStatus restart(const CompiledModel& m, State& s, OdeRun& run, double t, double h) const {
+    OdeOptions o;
+    o.fixedStep = h;
+    o.relTol = simulatorParameter(m, s, "relTol", kDefaultRelTol);
+    o.absTol = simulatorParameter(m, s, "absTol", kDefaultAbsTol);
+    if (spec_.integrator != "rk4") {
+      const std::string bad = checkTolerances(o.relTol, o.absTol);
+      if (!bad.empty()) return fail(s, bad);
+    }
+    if (!run.integrator || run.integrator->options().fixedStep != h ||
+        run.integrator->options().relTol != o.relTol ||
+        run.integrator->options().absTol != o.absTol) {
+      run.integrator = makeOdeIntegrator(spec_.integrator, o);
+      run.driver = std::make_unique<OdeDriver>(*run.integrator);
+    }
+    StepStatus st = run.system.bind(t);
+    if (st != StepStatus::Ok) return st;
+    run.dydt.resize(run.system.size());
+    if (!run.driver->start(run.system, t, run.system.y0())) return driverError(s, run);
+    run.dirty = false;
+    return StepStatus::Ok;
+  }
+
+  StepStatus endRun(State& s, OdeRun& run) const {
+    // Reached with time == endTime at a continuous step (endTime = 0, or set by the model).
+    finishContinuousStep(s, s.time());
+    s.setResultType(ResultType::FixedPoint);
+    if (!markRunEnded(s)) run.ended = true;
+    return StepStatus::Ok;
+  }
+
+  StepStatus driverError(State& s, OdeRun& run) const {
+    if (run.driver->errorKind() == DriverError::System || !run.driver->error().size()) {
+      if (run.system.status() != StepStatus::Ok) return run.system.status();
+    }
+    RuntimeError e;
+    e.message = spec_.info.id + ": " + run.driver->error();
+    OdeIntegrator& in = *run.integrator;
+    double t = run.driver->t();
+    if (run.driver->errorKind() == DriverError::Zeno) {
+      const std::size_t j = run.driver->eventIndex();
+      e.range = run.system.atomRange(j);
+      e.object = run.system.eventObject(j);
+    } else if (in.errorVariable() != OdeIntegrator::kNoVariable &&
+               in.errorVariable() < run.system.size()) {
+      const ContinuousVar& v = run.system.var(in.errorVariable());
+      e.object = v.object;
+      e.field = s.machine.fieldName(v.object, v.slot);
+      t = in.t();
+    } else {
+      t = in.t();
+    }
+    s.setTime(t);
+    setError(s, e);
+    return StepStatus::Error;
+  }
+
+  static StepStatus fail(State& s, std::string message) {
+    RuntimeError e;
+    e.message = std::move(message);
+    e.object = Store::kSimulator;
+    setError(s, e);
+    return StepStatus::Error;
+  }
+
+  OdeSemanticsSpec spec_;
+};
+
+}  // namespace
+
+std::unique_ptr<Semantics> makeOdeSemantics(OdeSemanticsSpec spec) {
+  return std::make_unique<OdeSemantics>(std::move(spec));
+}
+
+}  // namespace acumen::sim

@@ -1,0 +1,10 @@
+// Registers the "rk4" semantics (core/sim/README.md, "Non-2013 semantics").
+#pragma once
+
+#include "core/sim/semantics.h"
+
+namespace acumen::sim {
+
+void registerRk4Semantics(SemanticsRegistry& registry);
+
+}  // namespace acumen::sim

@@ -1,0 +1,269 @@
+// End to end: the solver semantics (rk4, dopri45, bdf) run real models through the engine's
+// Simulation API. The ODE layer itself is tested by ode_conformance_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "tests/core/sim_helpers.h"
+
+using namespace acumen;
+using namespace acumen::testing;
+
+namespace {
+
+struct Series {
+  std::vector<double> t;
+  std::vector<ResultType> type;
+  std::vector<double> v;
+};
+
+// Rows of one numeric field of object `id`.
+Series series(const Run& r, const std::string& id, const std::string& field) {
+  Series s;
+  const sim::Trace& tr = r.trace;
+  int col = -1;
+  for (size_t c = 0; c < tr.columnCount(); ++c)
+    if (tr.objects()[tr.column(c).object].id == id && tr.column(c).field == field)
+      col = static_cast<int>(c);
+  EXPECT_GE(col, 0) << "no column " << id << "." << field;
+  if (col < 0) return s;
+  for (size_t row = 0; row < tr.rowCount(); ++row) {
+    const Value* v = tr.value(row, static_cast<size_t>(col));
+    if (!v || !v->isNumber()) continue;
+    s.t.push_back(tr.time(row));
+    s.type.push_back(tr.resultType(row));
+    s.v.push_back(v->asDouble());
+  }
+  return s;
+}
+
+// The last @Continuous row: the state at the end of the run.
+double lastContinuousTime(const Run& r) {
+  for (size_t row = r.trace.rowCount(); row-- > 0;)
+    if (r.trace.resultType(row) == ResultType::Continuous) return r.trace.time(row);
+  return std::nan("");
+}
+
+const char* kBall = R"(class Main(simulator)
+  private h := 5; h' := 0; h'' := 0 end
+  simulator.endTime := 5; simulator.timeStep := 0.01;
+  h'' = -9.81;
+  if h < 0 && h' < 0  h' := -0.8 * h'  end
+end
+)";
+
+constexpr double g = 9.81;
+double impact(int k, double e, double h0) {
+  const double t1 = std::sqrt(2 * h0 / g), v1 = g * t1;
+  double t = t1;
+  for (int i = 1; i <= k; ++i) t += 2 * std::pow(e, i) * v1 / g;
+  return t;
+}
+
+TEST(OdeSemantics, RegistryListsTheSolverSemantics) {
+  for (const char* id :
+       {"traditional", "forward-euler", "sequential-2012", "rk4", "dopri45", "bdf"})
+    EXPECT_NE(sim::registry().find(id), nullptr) << id;
+  EXPECT_EQ(sim::registry().find("rk45"), sim::registry().find("dopri45"));
+  EXPECT_EQ(sim::registry().find("cvode"), sim::registry().find("bdf"));
+}
+
+// dopri45 on the bouncing ball: rows at every multiple of timeStep, one at each impact at the
+// analytic time, the ball never below the floor beyond the event tolerance, end exactly at
+// endTime. Traditional, for contrast, sinks by about v h = 0.1.
+TEST(OdeSemantics, Dopri45BouncingBall) {
+  auto r = run(kBall, "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  Series h = series(*r, "#0", "h");
+  ASSERT_FALSE(h.t.empty());
+  EXPECT_EQ(lastContinuousTime(*r), 5.0);
+  std::vector<double> impacts;
+  double lowest = 0;
+  size_t gridRows = 0;
+  for (size_t i = 0; i < h.t.size(); ++i) {
+    lowest = std::min(lowest, h.v[i]);
+    if (h.type[i] == ResultType::Discrete) impacts.push_back(h.t[i]);
+    const double k = std::round(h.t[i] / 0.01);
+    if (h.type[i] == ResultType::Continuous && h.t[i] == k * 0.01) ++gridRows;
+  }
+  EXPECT_GE(gridRows, 500u);      // 0.01, 0.02, ... 4.99 (k * 0.01, no accumulated drift), 5
+  ASSERT_EQ(impacts.size(), 4u);  // at 1.01, 2.63, 3.92, 4.95
+  for (size_t k = 0; k < impacts.size(); ++k)
+    EXPECT_NEAR(impacts[k], impact(static_cast<int>(k), 0.8, 5.0), 1e-9) << "impact " << k;
+  EXPECT_GE(lowest, -std::sqrt(2 * g * 5.0) * 1e-10 * 5.0 - 1e-9);
+
+  auto trad = run(kBall, "traditional");
+  ASSERT_EQ(trad->status, sim::RunStatus::Finished);
+  Series th = series(*trad, "#0", "h");
+  double tradLowest = 0;
+  for (double v : th.v) tradLowest = std::min(tradLowest, v);
+  EXPECT_LT(tradLowest, -0.01);
+}
+
+TEST(OdeSemantics, BdfBouncingBall) {
+  auto r = run(kBall, "bdf");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  Series h = series(*r, "#0", "h");
+  std::vector<double> impacts;
+  for (size_t i = 0; i < h.t.size(); ++i)
+    if (h.type[i] == ResultType::Discrete) impacts.push_back(h.t[i]);
+  ASSERT_EQ(impacts.size(), 4u);
+  for (size_t k = 0; k < impacts.size(); ++k)
+    EXPECT_NEAR(impacts[k], impact(static_cast<int>(k), 0.8, 5.0), 1e-4) << "impact " << k;
+  EXPECT_EQ(lastContinuousTime(*r), 5.0);
+}
+
+// rk4 on x'' = -x: fourth-order accurate where Traditional's semi-implicit Euler is first
+// order, and the run ends at 10 exactly, not 10.01.
+TEST(OdeSemantics, Rk4HarmonicOscillator) {
+  const char* model = R"(class Main(simulator)
+  private x := 1; x' := 0; x'' := 0 end
+  x'' = -x
+end
+)";
+  auto r = run(model, "rk4");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  EXPECT_EQ(lastContinuousTime(*r), 10.0);
+  Series x = series(*r, "#0", "x");
+  ASSERT_EQ(x.t.back(), 10.0);
+  EXPECT_NEAR(x.v.back(), std::cos(10.0), 1e-8);
+  for (size_t i = 0; i < x.t.size(); ++i) EXPECT_NEAR(x.v[i], std::cos(x.t[i]), 1e-8);
+  auto trad = run(model, "traditional");
+  EXPECT_GT(std::abs(trad->num("#0", "x") - std::cos(trad->time())), 1e-4);
+}
+
+// A pendulum with dopri45 keeps its energy within the tolerance's reach over 10 s.
+TEST(OdeSemantics, Dopri45PendulumEnergy) {
+  const char* model = R"(class Main(simulator)
+  private th := 1; th' := 0; th'' := 0; E := 0 end
+  th'' = -9.81 * sin(th);
+  E = 0.5 * th' * th' - 9.81 * cos(th)
+end
+)";
+  auto r = run(model, "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  Series e = series(*r, "#0", "E");
+  const double e0 = -9.81 * std::cos(1.0);
+  ASSERT_GT(e.v.size(), 900u);
+  for (size_t i = 1; i < e.v.size(); ++i) EXPECT_NEAR(e.v[i], e0, 1e-4) << "t = " << e.t[i];
+}
+
+// A clock guard is hit at its time (to the 1e-10 location tolerance), and a guard on a string
+// is discrete only.
+TEST(OdeSemantics, ClockGuardAndStringGuard) {
+  const char* model = R"(class Main(simulator)
+  private c := 0; c' := 1; mode := "wait"; at := -1 end
+  simulator.endTime := 2;
+  if c > 1.2345 && mode == "wait"  mode := "done"; at := c  end
+end
+)";
+  for (const char* sem : {"dopri45", "bdf"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << ": " << r->errorText();
+    EXPECT_EQ(r->field("#0", "mode").str(), "done") << sem;
+    EXPECT_NEAR(r->num("#0", "at"), 1.2345, 1.2345e-10 * 2) << sem;
+    EXPECT_NEAR(r->num("#0", "c"), 2.0, 1e-9) << sem;
+  }
+}
+
+// Restitution 0.5: the impacts accumulate at 3 t1 = 3.03 s; the run ends there with the
+// chattering diagnostic pointing at the guard's line, instead of hanging or tunnelling.
+TEST(OdeSemantics, ZenoBallEndsWithDiagnostic) {
+  const char* model = R"(class Main(simulator)
+  private h := 5; h' := 0; h'' := 0 end
+  simulator.endTime := 10;
+  h'' = -9.81;
+  if h < 0 && h' < 0  h' := -0.5 * h'  end
+end
+)";
+  for (const char* sem : {"dopri45", "bdf"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Error) << sem;
+    const std::string msg = r->errorText();
+    EXPECT_NE(msg.find("chattering"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("test.acm:5"), std::string::npos) << msg;
+    ASSERT_TRUE(r->sim->error());
+    EXPECT_EQ(r->file->lineCol(r->sim->error()->range.begin).line, 5u);
+    EXPECT_NEAR(r->sim->state().errorTime, 3 * std::sqrt(2 * 5.0 / g), 1e-3) << sem;
+  }
+}
+
+TEST(OdeSemantics, BadTimeStepIsAnError) {
+  const char* model = R"(class Main(simulator)
+  private x := 1; x' := 0 end
+  simulator.timeStep := -0.1;
+  x' = -x
+end
+)";
+  for (const char* sem : {"rk4", "dopri45", "bdf"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Error) << sem;
+    EXPECT_NE(r->errorText().find("timeStep"), std::string::npos) << r->errorText();
+  }
+}
+
+// y' = y^2 from 1 blows up at t = 1: dopri45 names the time and the variable.
+TEST(OdeSemantics, StepSizeUnderflowNamesVariable) {
+  const char* model = R"(class Main(simulator)
+  private y := 1; y' := 0 end
+  simulator.endTime := 2;
+  y' = y * y
+end
+)";
+  auto r = run(model, "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Error);
+  const std::string msg = r->errorText();
+  EXPECT_NE(msg.find("step size underflow"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("field y"), std::string::npos) << msg;
+  EXPECT_NEAR(r->sim->state().errorTime, 1.0, 1e-3) << msg;
+}
+
+// Van der Pol with mu = 1000 is stiff: bdf crosses the first half period (x changes sign near
+// t = 807) quickly; the run's rows stay on the timeStep grid.
+TEST(OdeSemantics, BdfStiffVanDerPol) {
+  const char* model = R"(class Main(simulator)
+  private x := 2; x' := 0; x'' := 0 end
+  simulator.endTime := 1000; simulator.timeStep := 1;
+  x'' = 1000 * (1 - x * x) * x' - x
+end
+)";
+  auto r = run(model, "bdf");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  Series x = series(*r, "#0", "x");
+  double firstNegative = -1;
+  for (size_t i = 0; i < x.t.size() && firstNegative < 0; ++i)
+    if (x.v[i] < 0) firstNegative = x.t[i];
+  const double period = 1000 * (3 - 2 * std::log(2.0)) + 3 * 2.338 / 10;
+  EXPECT_NEAR(firstNegative, period / 2, 0.002 * period);
+  EXPECT_EQ(lastContinuousTime(*r), 1000.0);
+}
+
+std::string readExample(const std::string& name) {
+  std::ifstream in(std::string(ACUMEN_SOURCE_DIR) + "/examples/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The front end's example models run under every solver semantics to their end time.
+TEST(OdeSemantics, ExamplesRun) {
+  for (const char* file : {"bouncing_ball.acm", "pendulum.acm"}) {
+    const std::string text = readExample(file);
+    if (text.empty()) {
+      ADD_FAILURE() << "examples/" << file << " is missing";
+      continue;
+    }
+    for (const char* sem : {"rk4", "dopri45", "bdf"}) {
+      auto r = run(text, sem);
+      EXPECT_TRUE(r->status == sim::RunStatus::Finished ||
+                  r->errorText().find("chattering") != std::string::npos)
+          << file << " " << sem << ": " << r->errorText();
+      EXPECT_GT(r->trace.rowCount(), 10u) << file << " " << sem;
+    }
+  }
+}
+
+}  // namespace
