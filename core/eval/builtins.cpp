@@ -278,6 +278,11 @@ const ValueVec& numVec(const char* f, const Value& v) {
 
 }  // namespace
 
+double mathDouble(Builtin f, double x) {
+  UnaryFn fn = mathFn(f);
+  return fn ? fn(x) : std::nan("");
+}
+
 std::optional<Builtin> findBuiltin(const std::string& name) {
   for (const auto& b : kBuiltins)
     if (name == b.name) return b.f;

@@ -65,6 +65,8 @@ Value binaryOp(BinOp op, const Value& a, const Value& b);
 // Unary minus: int to int (wrapping), dbl to dbl, vectors element-wise (FIX-9).
 Value negate(const Value& a);
 Value callBuiltin(Builtin f, const Value* args, size_t n);
+// The one-argument math functions of 6.5 that return a double (not abs, round), on a double.
+double mathDouble(Builtin f, double x);
 
 // a:b and a:s:b (6.7, FIX-10).
 Value rangeValue(const Value& a, const Value* step, const Value& b);

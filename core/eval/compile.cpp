@@ -416,6 +416,63 @@ class Compiler {
   }
 };
 
+// Operands are compiled before their node, so one forward pass sees every child's flags.
+void markFastPaths(CompiledModel& m) {
+  auto flag = [&](int32_t i, uint8_t f) {
+    return i >= 0 && (m.nodes[static_cast<size_t>(i)].flags & f);
+  };
+  for (Node& n : m.nodes) {
+    switch (n.op) {
+      case NodeOp::Const: {
+        const Value& v = m.constants[static_cast<size_t>(n.a)];
+        if (v.isNumber()) n.flags = kNodeNumeric;
+        if (v.isBool()) n.flags = kNodeCond;
+        break;
+      }
+      case NodeOp::SelfSlot:
+      case NodeOp::Local:
+      case NodeOp::FieldDyn:
+        n.flags = kNodeNumeric | kNodeCond;
+        break;
+      case NodeOp::Neg:
+        if (flag(n.a, kNodeNumeric)) n.flags = kNodeNumeric;
+        break;
+      case NodeOp::Binary: {
+        auto op = static_cast<BinOp>(n.aux);
+        bool num = flag(n.a, kNodeNumeric) && flag(n.b, kNodeNumeric);
+        if (!num) break;
+        if (op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul || op == BinOp::Div ||
+            op == BinOp::Pow)
+          n.flags = kNodeNumeric;
+        if (op == BinOp::Lt || op == BinOp::Gt || op == BinOp::Le || op == BinOp::Ge ||
+            op == BinOp::Eq || op == BinOp::Neq)
+          n.flags = kNodeCond;
+        break;
+      }
+      case NodeOp::And:
+      case NodeOp::Or:
+        if (flag(n.a, kNodeCond) && flag(n.b, kNodeCond)) n.flags = kNodeCond;
+        break;
+      case NodeOp::Call: {
+        auto f = static_cast<Builtin>(n.aux);
+        bool args = true;
+        for (uint32_t i = 0; i < n.argCount; ++i)
+          args =
+              args && flag(m.argPool[n.argBegin + i], f == Builtin::Not ? kNodeCond : kNodeNumeric);
+        if (!args || static_cast<int>(n.argCount) != builtinArity(f)) break;
+        if (f == Builtin::Not)
+          n.flags = kNodeCond;
+        else if (f != Builtin::Dot && f != Builtin::Cross && f != Builtin::Norm &&
+                 f != Builtin::Length && f != Builtin::Xor && f != Builtin::Round)
+          n.flags = kNodeNumeric;
+        break;
+      }
+      default:
+        break;
+    }
+  }
+}
+
 }  // namespace
 
 CompiledModel compileProgram(const ResolvedProgram& program,
@@ -426,6 +483,7 @@ CompiledModel compileProgram(const ResolvedProgram& program,
   // Names interned while compiling later classes: widen every table.
   for (ClassInfo& c : m.classes)
     if (c.slotByName.size() < m.names.size()) c.slotByName.resize(m.names.size(), kNoSlot);
+  markFastPaths(m);
   return m;
 }
 

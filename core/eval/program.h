@@ -37,12 +37,17 @@ enum class NodeOp : uint8_t {
   Create,    // create class d (or the class nodes[c] evaluates to, when d < 0) with args
 };
 
+// A node whose value is a number whenever its leaves are (arithmetic over numbers), or a
+// boolean built from such comparisons: the interpreter evaluates these without boxing.
+enum : uint8_t { kNodeNumeric = 1, kNodeCond = 2 };
+
 struct Node {
   NodeOp op = NodeOp::Const;
   uint8_t aux = 0;  // BinOp or Builtin
   int32_t a = -1, b = -1, c = -1, d = -1;
   uint32_t argBegin = 0, argCount = 0;
   int32_t guardAtom = -1;  // comparisons in if/switch conditions: index of the guard atom
+  uint8_t flags = 0;       // kNodeNumeric / kNodeCond: eligible for the unboxed fast paths
   SourceRange range;
 };
 

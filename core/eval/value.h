@@ -70,6 +70,13 @@ class Value {
     return x;
   }
 
+  // Overwrites the value with a double in place (cheap when it holds no heap data).
+  void setReal(double v) {
+    if (heap_) heap_.reset();
+    kind_ = ValueKind::Double;
+    u_.d = v;
+  }
+
   ValueKind kind() const { return kind_; }
   bool isInt() const { return kind_ == ValueKind::Int; }
   bool isDouble() const { return kind_ == ValueKind::Double; }

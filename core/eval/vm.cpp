@@ -121,7 +121,7 @@ void Machine::traverse(Phase ph) {
       }
       uint32_t c = kids[top.second++];
       runBody(c, ph);
-      stack.push_back({c, 0});
+      if (!store.objects[c].children.empty()) stack.push_back({c, 0});
     }
   } catch (Located& l) {
     throw l.e;
@@ -137,13 +137,13 @@ void Machine::runBody(uint32_t obj, Phase ph) {
   selfBase_ = r.base;
   selfClass_ = r.cls;
   frame_ = 0;
-  setFrameFor(r.cls);
+  if (c.localCount) setFrameFor(r.cls);
   exec(config.body2012 ? c.body2012 : c.body, ph);
   if (ph == Phase::Continuous && !config.body2012 && !config.skipIntegration) {
     for (const Integration& in : c.integrations) {
       curField_ = in.target;
-      Value e = store.slots[selfBase_ + static_cast<uint32_t>(in.source)];
-      integrate(obj, in.target, e, in.range);
+      integrate(obj, in.target, store.slots[selfBase_ + static_cast<uint32_t>(in.source)],
+                in.range);
     }
     curField_ = -1;
   }
@@ -160,6 +160,11 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       execAssign(s, ph);
       return;
     case StmtOp::If: {
+      bool b;
+      if (evalCond(s.expr, b)) {
+        exec(b ? s.body : s.elseBody, ph);
+        return;
+      }
       Value c = eval(s.expr);
       if (!c.isBool())
         fail("condition is not a boolean: " + shortText(c, store),
@@ -268,6 +273,23 @@ void Machine::execAssign(const CStmt& s, Phase ph) {
   }
   int32_t savedField = curField_;
   curField_ = obj == self_ ? slot : -1;
+  if (s.assign == AssignKind::EqT && !config.deferContinuous) {
+    Num r;
+    const Node& en = m_->nodes[static_cast<size_t>(s.expr)];
+    if ((en.flags & kNodeNumeric) && evalNum(s.expr, r) && !r.isInt) {
+      uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
+      Value& cur = store.slots[abs];
+      if (eStamp_[abs] != eEpoch_) {
+        eStamp_[abs] = eEpoch_;
+        cur.setReal(r.d);
+        curField_ = savedField;
+        return;
+      }
+      continuousWrite(obj, slot, Value::real(r.d), s.range);
+      curField_ = savedField;
+      return;
+    }
+  }
   Value v = eval(s.expr);
   curField_ = obj == self_ ? slot : -1;
   if (discrete)
@@ -364,8 +386,18 @@ void Machine::continuousWrite(uint32_t obj, int32_t slot, Value v, SourceRange r
 // a run-time error (our NaN policy, documented in core/eval/README.md).
 void Machine::integrate(uint32_t obj, int32_t slot, const Value& e, SourceRange r) {
   uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
-  const Value& c = store.slots[abs];
-  const Value& hv = store.slot(Store::kSimulator, kSimTimeStep);
+  Value& cur = store.slots[abs];
+  const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
+  if (cur.isDouble() && e.isDouble() && hv.isDouble() && !config.deferContinuous) {
+    double p = e.asDouble() * hv.asDouble();
+    double y = cur.asDouble() + p;
+    if (std::isfinite(y)) {
+      if (eStamp_[abs] == eEpoch_) eSaved_.push_back({abs, cur});
+      cur.setReal(y);
+      return;
+    }
+  }
+  const Value& c = cur;
   if (!hv.isNumber()) fail("the time step is not a number: " + shortText(hv, store), r);
   double h = hv.asDouble();
   Value out;
@@ -659,7 +691,236 @@ Value Machine::evalBinary(const Node& n) {
   }
 }
 
+namespace {
+inline bool toNum(const Value& v, Machine::Num& out) {
+  if (v.isDouble()) {
+    out.d = v.asDouble();
+    out.isInt = false;
+    return true;
+  }
+  if (v.isInt()) {
+    out.i = v.asInt();
+    out.d = static_cast<double>(out.i);
+    out.isInt = true;
+    return true;
+  }
+  return false;
+}
+inline int32_t wrap(int64_t x) {
+  return static_cast<int32_t>(static_cast<uint32_t>(static_cast<uint64_t>(x)));
+}
+}  // namespace
+
+// Leaves inline, anything else through evalNum: saves a call per operand in the hot loops.
+#define ACUMEN_NUM_OPERAND(idx, dst)                                                       \
+  do {                                                                                     \
+    const Node& ln = m_->nodes[static_cast<size_t>(idx)];                                  \
+    if (ln.op == NodeOp::SelfSlot) {                                                       \
+      if (!toNum(store.slots[selfBase_ + static_cast<uint32_t>(ln.a)], dst)) return false; \
+    } else if (ln.op == NodeOp::Const) {                                                   \
+      if (!toNum(m_->constants[static_cast<size_t>(ln.a)], dst)) return false;             \
+    } else if (!evalNum(idx, dst)) {                                                       \
+      return false;                                                                        \
+    }                                                                                      \
+  } while (0)
+
+bool Machine::evalCond(int32_t ni, bool& out) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  switch (n.op) {
+    case NodeOp::Const: {
+      const Value& v = m_->constants[static_cast<size_t>(n.a)];
+      if (!v.isBool()) return false;
+      out = v.asBool();
+      return true;
+    }
+    case NodeOp::SelfSlot: {
+      const Value& v = store.slots[selfBase_ + static_cast<uint32_t>(n.a)];
+      if (!v.isBool()) return false;
+      out = v.asBool();
+      return true;
+    }
+    case NodeOp::Local: {
+      const Value& v = locals_[frame_ + static_cast<uint32_t>(n.a)];
+      if (!v.isBool()) return false;
+      out = v.asBool();
+      return true;
+    }
+    case NodeOp::And:
+    case NodeOp::Or: {
+      if (!(n.flags & kNodeCond)) return false;
+      size_t mark = guards ? guards->size() : 0;
+      bool a;
+      if (!evalCond(n.a, a)) return false;
+      if (a == (n.op == NodeOp::Or)) {
+        out = a;
+        return true;
+      }
+      if (!evalCond(n.b, out)) {
+        if (guards) guards->resize(mark);
+        return false;
+      }
+      return true;
+    }
+    case NodeOp::Call:
+      if (!(n.flags & kNodeCond)) return false;
+      if (!evalCond(m_->argPool[n.argBegin], out)) return false;
+      out = !out;
+      return true;
+    case NodeOp::Binary: {
+      if (!(n.flags & kNodeCond)) return false;
+      size_t mark = guards ? guards->size() : 0;
+      Num a, b;
+      bool okA = false, okB = false;
+      [&] {
+        ACUMEN_NUM_OPERAND(n.a, a);
+        okA = true;
+        ACUMEN_NUM_OPERAND(n.b, b);
+        okB = true;
+        return true;
+      }();
+      if (!okA || !okB) {
+        if (guards) guards->resize(mark);
+        return false;
+      }
+      auto op = static_cast<BinOp>(n.aux);
+      if (guards && n.guardAtom >= 0) guards->push_back({self_, n.guardAtom, a.d - b.d});
+      switch (op) {  // int32 values are exact in double, so order comparisons need no int case
+        case BinOp::Lt:
+          out = a.d < b.d;
+          return true;
+        case BinOp::Gt:
+          out = a.d > b.d;
+          return true;
+        case BinOp::Le:
+          out = a.d <= b.d;
+          return true;
+        case BinOp::Ge:
+          out = a.d >= b.d;
+          return true;
+        case BinOp::Eq:
+          out = a.isInt == b.isInt && (a.isInt ? a.i == b.i : a.d == b.d);
+          return true;
+        case BinOp::Neq:
+          out = !(a.isInt == b.isInt && (a.isInt ? a.i == b.i : a.d == b.d));
+          return true;
+        default:
+          return false;
+      }
+    }
+    default:
+      return false;
+  }
+}
+
 Value Machine::eval(int32_t ni) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  switch (n.op) {
+    case NodeOp::Const:
+      return m_->constants[static_cast<size_t>(n.a)];
+    case NodeOp::SelfSlot:
+      return store.slots[selfBase_ + static_cast<uint32_t>(n.a)];
+    default:
+      break;
+  }
+  if (n.flags & kNodeNumeric && n.op != NodeOp::FieldDyn && n.op != NodeOp::Local) {
+    Num r;
+    if (evalNum(ni, r)) return r.isInt ? Value::integer(r.i) : Value::real(r.d);
+  } else if (n.flags & kNodeCond && n.op != NodeOp::FieldDyn && n.op != NodeOp::Local) {
+    bool b;
+    if (evalCond(ni, b)) return Value::boolean(b);
+  }
+  return evalGeneric(ni);
+}
+
+bool Machine::evalNum(int32_t ni, Num& out) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  switch (n.op) {
+    case NodeOp::Const:
+      return toNum(m_->constants[static_cast<size_t>(n.a)], out);
+    case NodeOp::SelfSlot:
+      return toNum(store.slots[selfBase_ + static_cast<uint32_t>(n.a)], out);
+    case NodeOp::Local:
+      return toNum(locals_[frame_ + static_cast<uint32_t>(n.a)], out);
+    case NodeOp::FieldDyn: {
+      Value o = eval(n.b);
+      return toNum(readField(o, n.a, n), out);
+    }
+    case NodeOp::Neg:
+      if (!(n.flags & kNodeNumeric) || !evalNum(n.a, out)) return false;
+      if (out.isInt) {
+        out.i = wrap(-static_cast<int64_t>(out.i));
+        out.d = out.i;
+      } else {
+        out.d = -out.d;
+      }
+      return true;
+    case NodeOp::Binary: {
+      if (!(n.flags & kNodeNumeric)) return false;
+      Num a, b;
+      ACUMEN_NUM_OPERAND(n.a, a);
+      ACUMEN_NUM_OPERAND(n.b, b);
+      auto op = static_cast<BinOp>(n.aux);
+      if (a.isInt && b.isInt && (op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul)) {
+        int64_t x = a.i, y = b.i;
+        out.i = wrap(op == BinOp::Add ? x + y : op == BinOp::Sub ? x - y : x * y);
+        out.d = out.i;
+        out.isInt = true;
+        return true;
+      }
+      out.isInt = false;
+      switch (op) {
+        case BinOp::Add:
+          out.d = a.d + b.d;
+          return true;
+        case BinOp::Sub:
+          out.d = a.d - b.d;
+          return true;
+        case BinOp::Mul:
+          out.d = a.d * b.d;
+          return true;
+        case BinOp::Div:
+          out.d = a.d / b.d;
+          return true;
+        case BinOp::Pow:
+          out.d = std::pow(a.d, b.d);
+          return true;
+        default:
+          return false;
+      }
+    }
+    case NodeOp::Call: {
+      if (!(n.flags & kNodeNumeric)) return false;
+      auto f = static_cast<Builtin>(n.aux);
+      Num a;
+      if (!evalNum(m_->argPool[n.argBegin], a)) return false;
+      if (f == Builtin::Atan2) {
+        Num b;
+        if (!evalNum(m_->argPool[n.argBegin + 1], b)) return false;
+        out.d = std::atan2(a.d, b.d);
+        out.isInt = false;
+        return true;
+      }
+      if (f == Builtin::Abs) {
+        if (a.isInt) {
+          out.i = a.i < 0 ? wrap(-static_cast<int64_t>(a.i)) : a.i;
+          out.d = out.i;
+          out.isInt = true;
+          return true;
+        }
+        out.d = std::fabs(a.d);
+        out.isInt = false;
+        return true;
+      }
+      out.d = mathDouble(f, a.d);
+      out.isInt = false;
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+Value Machine::evalGeneric(int32_t ni) {
   const Node& n = m_->nodes[static_cast<size_t>(ni)];
   switch (n.op) {
     case NodeOp::Const:

@@ -91,6 +91,12 @@ class Machine {
 
   void ensureScratch();  // size the per-slot tables to the store
 
+  struct Num {
+    double d;
+    int32_t i;
+    bool isInt;
+  };
+
  private:
   const CompiledModel* m_;
   uint32_t self_ = 0;
@@ -112,6 +118,12 @@ class Machine {
   void execAssign(const CStmt& s, Phase ph);
   void execSolve(const CStmt& s);
   Value eval(int32_t node);
+  // Unboxed fast paths for nodes flagged kNodeNumeric / kNodeCond. They return false (having
+  // had no side effect) when a leaf is not of the expected kind; the caller then evaluates
+  // the node generically, which also produces the right error message.
+  bool evalNum(int32_t node, Num& out);
+  bool evalCond(int32_t node, bool& out);
+  Value evalGeneric(int32_t node);
   Value evalBinary(const Node& n);
   Value readField(const Value& o, int32_t name, const Node& n);
   Value createObject(const Node& n);

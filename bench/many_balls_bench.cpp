@@ -1,0 +1,138 @@
+// Benchmark "many balls": 10 000 Ball objects created at time 0 by a for loop, x'' = -9.81,
+// bounce x' := -0.9*x' when x < 0 && x' < 0, Traditional semantics, h = 0.001, 10 s.
+// Prints the engine's time as a ratio against a hand-written C++ loop of the same model (same
+// scheme, same order of operations), run in the same process, and checks that both final
+// states are bit-identical.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <vector>
+
+#include "core/sim/model.h"
+#include "core/sim/simulation.h"
+
+using namespace acumen;
+
+static const char* kModel = R"(
+class Ball(x)
+  private x' := 0; x'' := 0 end
+  x'' = -9.81;
+  if x < 0 && x' < 0  x' := -0.9*x'  end
+end
+class Main(simulator)
+  private made := false end
+  simulator.timeStep := 0.001;
+  simulator.endTime := 10;
+  if not(made)
+    for i = 0:9999  create Ball(1 + i/10000)  end;
+    made := true
+  end
+end
+)";
+
+constexpr int kBalls = 10000;
+
+struct Hand {
+  std::vector<double> x, xd, xdd;
+  double time = 0;
+};
+
+// The same model by hand, following spec 8: discrete phases to a fixed point (the reset uses
+// the values at the start of the step), then one continuous step per object in pre-order:
+// x'' := -9.81; x' := x' + x''*h; x := x + x'*h; and time := time + h.
+static Hand handLoop() {
+  Hand s;
+  s.x.resize(kBalls);
+  s.xd.assign(kBalls, 0.0);
+  s.xdd.assign(kBalls, 0.0);
+  for (int i = 0; i < kBalls; ++i) s.x[i] = 1.0 + static_cast<double>(i) / 10000.0;
+  const double h = 0.001, end = 10.0;
+  std::vector<int> hits;
+  hits.reserve(kBalls);
+  while (!(s.time > end)) {
+    for (;;) {  // discrete phase
+      hits.clear();
+      for (int i = 0; i < kBalls; ++i)
+        if (s.x[i] < 0 && s.xd[i] < 0) hits.push_back(i);
+      if (hits.empty()) break;
+      for (int i : hits) s.xd[i] = -0.9 * s.xd[i];
+    }
+    for (int i = 0; i < kBalls; ++i) {  // continuous step
+      s.xdd[i] = -9.81;
+      double p = s.xdd[i] * h;
+      s.xd[i] = s.xd[i] + p;
+      double q = s.xd[i] * h;
+      s.x[i] = s.x[i] + q;
+    }
+    s.time = s.time + h;
+  }
+  return s;
+}
+
+// CPU time of this thread: the machine may be shared, so wall time alone is noisy.
+static double cpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+static bool same(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+int main() {
+  SourceFile file("many_balls.acm", kModel);
+  Diagnostics diags;
+  auto model = compile(file, diags);
+  if (!model) {
+    std::fprintf(stderr, "%s", renderDiagnostics(file, diags.all()).c_str());
+    return 1;
+  }
+  using Clock = std::chrono::steady_clock;
+  auto t0 = Clock::now();
+  double c0 = cpuSeconds();
+  Hand hand = handLoop();
+  auto t1 = Clock::now();
+  double c1 = cpuSeconds();
+  sim::Simulation simulation(*model, sim::registry().defaultSemantics());
+  sim::RunStatus st = simulation.run();
+  auto t2 = Clock::now();
+  double c2 = cpuSeconds();
+  if (st != sim::RunStatus::Finished) {
+    std::fprintf(stderr, "engine run failed: %s\n",
+                 simulation.error() ? simulation.error()->message.c_str() : "?");
+    return 1;
+  }
+  double handS = std::chrono::duration<double>(t1 - t0).count();
+  double engS = std::chrono::duration<double>(t2 - t1).count();
+  // Compare final states bit for bit.
+  const Store& store = simulation.state().store();
+  const ClassInfo& ball = model->classes[static_cast<size_t>(model->classIndex("Ball"))];
+  int sx = -1, sxd = -1, sxdd = -1;
+  for (size_t k = 0; k < ball.fields.size(); ++k) {
+    std::string n = ball.fields[k].str();
+    if (n == "x") sx = static_cast<int>(k);
+    if (n == "x'") sxd = static_cast<int>(k);
+    if (n == "x''") sxdd = static_cast<int>(k);
+  }
+  int mismatches = 0, found = 0;
+  for (uint32_t o = 0; o < store.objects.size(); ++o) {
+    if (store.objects[o].cls != model->classIndex("Ball")) continue;
+    int i = store.objects[o].id.back() - 1;  // #0.(i+1)
+    ++found;
+    if (!same(store.slot(o, sx).asDouble(), hand.x[i]) ||
+        !same(store.slot(o, sxd).asDouble(), hand.xd[i]) ||
+        !same(store.slot(o, sxdd).asDouble(), hand.xdd[i]))
+      ++mismatches;
+  }
+  bool timeSame = same(simulation.time(), hand.time);
+  std::printf("many balls: %d balls, h = 0.001, 10 s, final time %s\n", found,
+              formatDouble(simulation.time()).c_str());
+  std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
+  std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);
+  std::printf("  ratio: %.2f (CPU time), %.2f (wall time)\n", (c2 - c1) / (c1 - c0), engS / handS);
+  std::printf("  final states bit-identical: %s\n",
+              mismatches == 0 && timeSame && found == kBalls ? "yes" : "NO");
+  return mismatches == 0 && timeSame && found == kBalls ? 0 : 1;
+}
