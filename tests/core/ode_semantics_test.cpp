@@ -2,7 +2,9 @@
 // Simulation API. The ODE layer itself is tested by ode_conformance_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -264,6 +266,47 @@ TEST(OdeSemantics, ExamplesRun) {
       EXPECT_GT(r->trace.rowCount(), 10u) << file << " " << sem;
     }
   }
+}
+
+// examples/pendulum.acm: theta'' = g cos(theta) (l = 1) from rest at 0 keeps
+// E = theta'^2 / 2 - g sin(theta) = 0; dopri45 and rk4 hold it, Traditional drifts.
+TEST(OdeSemantics, PendulumExampleEnergy) {
+  const std::string text = readExample("pendulum.acm");
+  if (text.empty()) GTEST_SKIP() << "examples/pendulum.acm not written yet";
+  double worst[3] = {0, 0, 0};
+  const char* sems[3] = {"dopri45", "rk4", "traditional"};
+  for (int k = 0; k < 3; ++k) {
+    auto r = run(text, sems[k]);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sems[k] << ": " << r->errorText();
+    Series th = series(*r, "#0.1", "theta"), w = series(*r, "#0.1", "theta'");
+    ASSERT_EQ(th.v.size(), w.v.size());
+    ASSERT_GT(th.v.size(), 900u);
+    for (size_t i = 0; i < th.v.size(); ++i)
+      worst[k] = std::max(worst[k], std::abs(0.5 * w.v[i] * w.v[i] - 9.81 * std::sin(th.v[i])));
+  }
+  // relTol 1e-6 over 118 steps: a global error of ~1e-4 (1.3e-4 measured on the pure ODE)
+  EXPECT_LT(worst[0], 5e-4) << "dopri45";
+  EXPECT_LT(worst[0] * 100, worst[2]) << "dopri45 vs traditional";
+  EXPECT_LT(worst[1], 1e-5) << "rk4";
+  EXPECT_GT(worst[2], 1e-2) << "traditional";
+  std::printf("pendulum max energy error: dopri45 %g, rk4 %g, traditional %g\n", worst[0], worst[1],
+              worst[2]);
+}
+
+// examples/bouncing_ball.acm (restitution 0.9, dropped from 3 m): with dopri45 the mass
+// never goes below the floor beyond the event tolerance; Traditional sinks by ~v h.
+TEST(OdeSemantics, BouncingBallExampleStaysAboveFloor) {
+  const std::string text = readExample("bouncing_ball.acm");
+  if (text.empty()) GTEST_SKIP() << "examples/bouncing_ball.acm not written yet";
+  auto r = run(text, "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  Series p = series(*r, "#0.1.0", "p");
+  ASSERT_GT(p.v.size(), 1000u);
+  EXPECT_GE(*std::min_element(p.v.begin(), p.v.end()), -std::sqrt(2 * g * 3) * 1e-10 * 10 - 1e-9);
+  EXPECT_EQ(lastContinuousTime(*r), 10.0);
+  auto trad = run(text, "traditional");
+  Series tp = series(*trad, "#0.1.0", "p");
+  EXPECT_LT(*std::min_element(tp.v.begin(), tp.v.end()), -0.01);
 }
 
 }  // namespace
