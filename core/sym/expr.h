@@ -187,6 +187,7 @@ class Graph {
   };
   NodeId intern(const Node& n);
   NodeId simplifyUnary(Op op, NodeId a);
+  NodeId factorOut(Op op, NodeId a, NodeId b);
 
   std::vector<Node> nodes_;
   std::unordered_map<Key, NodeId, KeyHash> index_;

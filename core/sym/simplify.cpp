@@ -14,6 +14,30 @@ bool bothInt(const Graph& g, NodeId a, NodeId b) {
 
 }  // namespace
 
+// p*t + q*t -> (p+q)*t (likewise -, and t + q*t): collects like terms such as
+// a'*s - b'*s and 2*x + 3*x. Returns kNoNode when the two terms share no factor.
+NodeId Graph::factorOut(Op op, NodeId a, NodeId b) {
+  auto isMul = [&](NodeId n) { return node(n).op == Op::Mul; };
+  auto one = [&] { return constant(1, true); };
+  if (isMul(a) && isMul(b)) {
+    NodeId fa[2] = {node(a).a, node(a).b}, fb[2] = {node(b).a, node(b).b};
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        if (fa[i] == fb[j]) return mul(apply(op, fa[1 - i], fb[1 - j]), fa[i]);
+      }
+    }
+  }
+  if (isMul(a) && (node(a).a == b || node(a).b == b)) {
+    NodeId other = node(a).a == b ? node(a).b : node(a).a;
+    return mul(apply(op, other, one()), b);
+  }
+  if (isMul(b) && (node(b).a == a || node(b).b == a)) {
+    NodeId other = node(b).a == a ? node(b).b : node(b).a;
+    return mul(apply(op, one(), other), a);
+  }
+  return kNoNode;
+}
+
 NodeId Graph::add(NodeId a, NodeId b) {
   if (isConst(a) && isConst(b))
     return constant(node(a).value + node(b).value, bothInt(*this, a, b));
@@ -22,6 +46,7 @@ NodeId Graph::add(NodeId a, NodeId b) {
   if (node(b).op == Op::Neg) return sub(a, node(b).a);
   if (node(a).op == Op::Neg) return sub(b, node(a).a);
   if (a == b) return mul(constant(2, true), a);
+  if (NodeId f = factorOut(Op::Add, a, b); f != kNoNode) return f;
   if (a > b) std::swap(a, b);  // canonical order of a commutative operator: more sharing
   return make(Op::Add, a, b);
 }
@@ -33,6 +58,7 @@ NodeId Graph::sub(NodeId a, NodeId b) {
   if (isConst(a, 0.0)) return neg(b);
   if (a == b) return constant(0, bothInt(*this, a, b));
   if (node(b).op == Op::Neg) return add(a, node(b).a);
+  if (NodeId f = factorOut(Op::Sub, a, b); f != kNoNode) return f;
   // Canonical sign: of x-y and y-x only the one with the smaller first id is built, the other
   // is its negation, so cos(a-b) and cos(b-a) share a node.
   if (!isConst(a) && !isConst(b) && a > b) return make(Op::Neg, make(Op::Sub, b, a));
@@ -51,6 +77,13 @@ NodeId Graph::mul(NodeId a, NodeId b) {
   if (isConst(a) && node(b).op == Op::Mul && isConst(node(b).a)) {
     return mul(constant(node(a).value * node(node(b).a).value, bothInt(*this, a, node(b).a)),
                node(b).b);
+  }
+  // Constant factors move to the front of a product, where they fold: x*(2*y) -> 2*(x*y).
+  if (!isConst(a) && node(a).op == Op::Mul && isConst(node(a).a)) {
+    return mul(node(a).a, mul(node(a).b, b));
+  }
+  if (!isConst(a) && node(b).op == Op::Mul && isConst(node(b).a)) {
+    return mul(node(b).a, mul(a, node(b).b));
   }
   if (!isConst(a) && a > b) std::swap(a, b);
   return make(Op::Mul, a, b);

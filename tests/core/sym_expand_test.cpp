@@ -149,7 +149,7 @@ end)");
   ASSERT_TRUE(r->ok) << r->messages();
   const Expr* y = r->rhs("C", "y");
   ASSERT_NE(y, nullptr);
-  EXPECT_EQ(sym::printExpr(*y), "sum i * (2 * x) for i in c");
+  EXPECT_EQ(sym::printExpr(*y), "sum 2 * (i * x) for i in c");
 }
 
 TEST(SymExpand, ImplicitBlockBecomesSolveLinear) {
