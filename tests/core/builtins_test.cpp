@@ -9,8 +9,12 @@
 using namespace acumen;
 
 namespace {
-Value I(int v) { return Value::integer(v); }
-Value D(double v) { return Value::real(v); }
+Value I(int v) {
+  return Value::integer(v);
+}
+Value D(double v) {
+  return Value::real(v);
+}
 Value V(std::initializer_list<double> xs) {
   ValueVec v;
   for (double x : xs) v.push_back(D(x));
@@ -21,15 +25,17 @@ Value VI(std::initializer_list<int> xs) {
   for (int x : xs) v.push_back(I(x));
   return Value::vector(v);
 }
-Value call(const char* f, std::vector<Value> args) { return callBuiltin(*findBuiltin(f), args.data(), args.size()); }
-#define EXPECT_EVAL_ERROR(expr, text)                                                    \
-  do {                                                                                   \
-    try {                                                                                \
-      (void)(expr);                                                                      \
-      ADD_FAILURE() << "no error from " #expr;                                           \
-    } catch (const EvalError& e) {                                                       \
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();        \
-    }                                                                                    \
+Value call(const char* f, std::vector<Value> args) {
+  return callBuiltin(*findBuiltin(f), args.data(), args.size());
+}
+#define EXPECT_EVAL_ERROR(expr, text)                                             \
+  do {                                                                            \
+    try {                                                                         \
+      (void)(expr);                                                               \
+      ADD_FAILURE() << "no error from " #expr;                                    \
+    } catch (const EvalError& e) {                                                \
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
+    }                                                                             \
   } while (0)
 }  // namespace
 
@@ -70,7 +76,7 @@ TEST(Builtins, IntegerOnlyOperators) {
   EXPECT_EQ(binaryOp(BinOp::BitAnd, I(12), I(10)).asInt(), 8);
   EXPECT_EQ(binaryOp(BinOp::BitOr, I(12), I(10)).asInt(), 14);
   EXPECT_EQ(call("xor", {I(12), I(10)}).asInt(), 6);
-  EXPECT_EQ(binaryOp(BinOp::Shl, I(1), I(33)).asInt(), 2);  // low 5 bits
+  EXPECT_EQ(binaryOp(BinOp::Shl, I(1), I(33)).asInt(), 2);   // low 5 bits
   EXPECT_EQ(binaryOp(BinOp::Shr, I(-8), I(1)).asInt(), -4);  // arithmetic
   EXPECT_EQ(binaryOp(BinOp::Shl, I(1), I(31)).asInt(), -2147483647 - 1);
   EXPECT_EVAL_ERROR(binaryOp(BinOp::BitAnd, D(1), I(1)), "not defined");
@@ -134,25 +140,28 @@ TEST(Builtins, RoundQuirk10) {
 }
 
 TEST(Builtins, VectorArithmetic) {
-  EXPECT_TRUE(binaryOp(BinOp::Add, VI({1, 2}), VI({3, 4})) == V({4, 6}));  // doubles
+  EXPECT_TRUE(binaryOp(BinOp::Add, VI({1, 2}), VI({3, 4})) == V({4, 6}));         // doubles
   EXPECT_TRUE(binaryOp(BinOp::Add, VI({1, 2, 3}), VI({10, 20})) == V({11, 22}));  // QUIRK-8
   EXPECT_TRUE(binaryOp(BinOp::Sub, VI({5, 5}), VI({1, 2})) == V({4, 3}));
   EXPECT_TRUE(binaryOp(BinOp::EMul, VI({2, 3}), VI({4, 5})) == V({8, 15}));
   EXPECT_TRUE(binaryOp(BinOp::EDiv, VI({1, 3}), VI({2, 4})) == V({0.5, 0.75}));
-  EXPECT_TRUE(binaryOp(BinOp::EAdd, VI({1}), VI({2})) == V({3}));   // FIX-9
-  EXPECT_TRUE(binaryOp(BinOp::ESub, VI({1}), VI({2})) == V({-1}));  // FIX-9
+  EXPECT_TRUE(binaryOp(BinOp::EAdd, VI({1}), VI({2})) == V({3}));     // FIX-9
+  EXPECT_TRUE(binaryOp(BinOp::ESub, VI({1}), VI({2})) == V({-1}));    // FIX-9
   EXPECT_TRUE(binaryOp(BinOp::EPow, VI({2, 3}), I(2)) == V({4, 9}));  // FIX-9
   EXPECT_TRUE(binaryOp(BinOp::EPow, VI({2, 3}), VI({3, 2})) == V({8, 9}));
   EXPECT_TRUE(binaryOp(BinOp::Add, I(1), VI({1, 2})) == V({2, 3}));
   EXPECT_TRUE(binaryOp(BinOp::Mul, I(2), VI({1, 2})) == V({2, 4}));
   EXPECT_TRUE(binaryOp(BinOp::Mul, VI({1, 2}), D(0.5)) == V({0.5, 1}));
   EXPECT_TRUE(binaryOp(BinOp::Div, VI({1, 2}), I(2)) == V({0.5, 1}));
-  EXPECT_TRUE(binaryOp(BinOp::Sub, VI({1, 2}), I(1)) == V({0, 1}));  // FIX-9
-  EXPECT_TRUE(binaryOp(BinOp::Sub, I(1), VI({1, 2})) == V({0, -1}));  // FIX-9
+  EXPECT_TRUE(binaryOp(BinOp::Sub, VI({1, 2}), I(1)) == V({0, 1}));       // FIX-9
+  EXPECT_TRUE(binaryOp(BinOp::Sub, I(1), VI({1, 2})) == V({0, -1}));      // FIX-9
   EXPECT_TRUE(binaryOp(BinOp::Div, I(1), VI({2, 4})) == V({0.5, 0.25}));  // FIX-9
-  EXPECT_EVAL_ERROR(binaryOp(BinOp::Mul, VI({1}), VI({2})), "not a valid operation on vectors (vector-vector)");
-  EXPECT_EVAL_ERROR(binaryOp(BinOp::Pow, VI({1}), I(2)), "not a valid operation on vectors (vector-scalar)");
-  EXPECT_EVAL_ERROR(binaryOp(BinOp::Add, Value::vector({VI({1})}), VI({1})), "not defined");  // no matrices
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Mul, VI({1}), VI({2})),
+                    "not a valid operation on vectors (vector-vector)");
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Pow, VI({1}), I(2)),
+                    "not a valid operation on vectors (vector-scalar)");
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Add, Value::vector({VI({1})}), VI({1})),
+                    "not defined");  // no matrices
   EXPECT_EVAL_ERROR(binaryOp(BinOp::Add, VI({1}), Value::string("a")), "not defined");
 }
 
@@ -160,7 +169,8 @@ TEST(Builtins, VectorFunctions) {
   EXPECT_EQ(call("dot", {VI({1, 2, 3}), VI({4, 5, 6})}).asDouble(), 32.0);
   EXPECT_EQ(call("dot", {VI({1, 2, 3}), VI({4})}).asDouble(), 4.0);  // QUIRK-8
   EXPECT_TRUE(call("cross", {VI({1, 0, 0}), VI({0, 1, 0})}) == V({0, 0, 1}));
-  EXPECT_EVAL_ERROR(call("cross", {VI({1, 0}), VI({0, 1})}), "cross product needs two vectors of length 3");
+  EXPECT_EVAL_ERROR(call("cross", {VI({1, 0}), VI({0, 1})}),
+                    "cross product needs two vectors of length 3");
   EXPECT_EQ(call("norm", {VI({3, 4})}).asDouble(), 5.0);
   EXPECT_EQ(call("length", {Value::vector({I(1), Value::string("a"), VI({1})})}).asInt(), 3);
   EXPECT_EQ(call("length", {Value::list({Value::object(1)})}).asInt(), 1);
@@ -203,9 +213,11 @@ TEST(Builtins, Constants) {
 }
 
 TEST(Builtins, ResolverKnowsExactlyTheseFunctions) {
-  for (const char* f : {"not", "xor", "atan2", "dot", "cross", "norm", "length", "sin", "cos", "tan", "asin", "acos",
-                        "atan", "sinh", "cosh", "tanh", "exp", "log", "log10", "sqrt", "cbrt", "floor", "ceil",
-                        "rint", "round", "signum", "abs", "toRadians", "toDegrees"}) {
+  for (const char* f :
+       {"not",   "xor",    "atan2", "dot",       "cross",    "norm",  "length", "sin",
+        "cos",   "tan",    "asin",  "acos",      "atan",     "sinh",  "cosh",   "tanh",
+        "exp",   "log",    "log10", "sqrt",      "cbrt",     "floor", "ceil",   "rint",
+        "round", "signum", "abs",   "toRadians", "toDegrees"}) {
     EXPECT_TRUE(findBuiltin(f).has_value()) << f;
     EXPECT_TRUE(isKnownFunction(f)) << f;
   }

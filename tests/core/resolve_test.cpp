@@ -11,7 +11,8 @@ using namespace acumen::testing;
 namespace {
 
 // Compiles `text` and expects exactly one error of `kind` at line:col.
-void expectError(const std::string& text, DiagKind kind, uint32_t line, uint32_t col, const std::string& words) {
+void expectError(const std::string& text, DiagKind kind, uint32_t line, uint32_t col,
+                 const std::string& words) {
   auto r = compileOnly(text);
   EXPECT_FALSE(r->model.has_value());
   bool found = false;
@@ -34,60 +35,61 @@ TEST(Resolve, DuplicateClass) {
 }
 
 TEST(Resolve, UndeclaredVariable) {
-  expectError("class Main(s)\n  private x := 0 end\n  x = y + 1\nend\n", DiagKind::UndeclaredVariable, 3, 7,
-              "variable y not declared");
+  expectError("class Main(s)\n  private x := 0 end\n  x = y + 1\nend\n",
+              DiagKind::UndeclaredVariable, 3, 7, "variable y not declared");
 }
 
 TEST(Resolve, PrivateInitialisersSeeOnlyParameters) {
-  expectError("class Main(s)\n  private a := 1; b := a end\nend\n", DiagKind::UndeclaredVariable, 2, 24,
-              "variable a not declared");
+  expectError("class Main(s)\n  private a := 1; b := a end\nend\n", DiagKind::UndeclaredVariable, 2,
+              24, "variable a not declared");
 }
 
 TEST(Resolve, UndefinedClassInTypeAndCreate) {
-  expectError("class Main(s)\n  private c := type(Nope) end\nend\n", DiagKind::UndefinedClass, 2, 16,
-              "class Nope not defined");
-  expectError("class Main(s)\n  private c := create Nope() end\nend\n", DiagKind::UndefinedClass, 2, 16,
-              "class Nope not defined");
+  expectError("class Main(s)\n  private c := type(Nope) end\nend\n", DiagKind::UndefinedClass, 2,
+              16, "class Nope not defined");
+  expectError("class Main(s)\n  private c := create Nope() end\nend\n", DiagKind::UndefinedClass, 2,
+              16, "class Nope not defined");
 }
 
 TEST(Resolve, ContinuousTargetNotField) {
-  expectError("class Main(s)\n  for i = 1:3  i = 2  end\nend\n", DiagKind::ContinuousTargetNotField, 2, 16,
-              "not a field");
+  expectError("class Main(s)\n  for i = 1:3  i = 2  end\nend\n", DiagKind::ContinuousTargetNotField,
+              2, 16, "not a field");
 }
 
 TEST(Resolve, DiscreteTargetNotFieldFix4) {
-  expectError("class Main(s)\n  private v := [1, 2] end\n  v(1) := 0\nend\n", DiagKind::DiscreteTargetNotField, 3, 3,
-              "not a field");
+  expectError("class Main(s)\n  private v := [1, 2] end\n  v(1) := 0\nend\n",
+              DiagKind::DiscreteTargetNotField, 3, 3, "not a field");
 }
 
 TEST(Resolve, UnknownFunctionFix3) {
-  expectError("class Main(s)\n  private x := 0 end\n  x = max(1, 2)\nend\n", DiagKind::UnknownFunction, 3, 7,
-              "unknown function max");
+  expectError("class Main(s)\n  private x := 0 end\n  x = max(1, 2)\nend\n",
+              DiagKind::UnknownFunction, 3, 7, "unknown function max");
 }
 
 TEST(Resolve, DuplicateDeclarationFix11) {
-  expectError("class Main(s)\n  private s := 0 end\nend\n", DiagKind::DuplicateDeclaration, 2, 11, "s declared twice");
-  expectError("class Main(s)\n  private x := 0; x := 1 end\nend\n", DiagKind::DuplicateDeclaration, 2, 19,
-              "x declared twice");
+  expectError("class Main(s)\n  private s := 0 end\nend\n", DiagKind::DuplicateDeclaration, 2, 11,
+              "s declared twice");
+  expectError("class Main(s)\n  private x := 0; x := 1 end\nend\n", DiagKind::DuplicateDeclaration,
+              2, 19, "x declared twice");
 }
 
 TEST(Resolve, MissingLowerDerivativeFix5) {
-  expectError("class Main(s)\n  private x'' := 0; x := 0 end\nend\n", DiagKind::MissingLowerDerivative, 2, 11,
-              "x'' declared without x'");
+  expectError("class Main(s)\n  private x'' := 0; x := 0 end\nend\n",
+              DiagKind::MissingLowerDerivative, 2, 11, "x'' declared without x'");
 }
 
 TEST(Resolve, PrimesAfterClassNameFix16) {
-  expectError("class Main(s)\n  private c := 0 end\n  c := Main'\nend\n", DiagKind::PrimesAfterClassName, 3, 8,
-              "primes after the class name Main");
+  expectError("class Main(s)\n  private c := 0 end\n  c := Main'\nend\n",
+              DiagKind::PrimesAfterClassName, 3, 8, "primes after the class name Main");
 }
 
 TEST(Resolve, MissingMainAndArityFix6) {
   expectError("class A() end\n", DiagKind::NoMain, 1, 1, "no class Main");
   expectError("class Main(a, b) end\n", DiagKind::MainArity, 1, 7, "exactly one parameter");
-  expectError("class Main(s)\n  private b := create B(1, 2) end\nend\nclass B(x) end\n", DiagKind::CreateArity, 2, 16,
-              "too many arguments to create B");
-  expectError("class Main(s)\n  private b := create B() end\nend\nclass B(x) end\n", DiagKind::CreateArity, 2, 16,
-              "not enough arguments to create B");
+  expectError("class Main(s)\n  private b := create B(1, 2) end\nend\nclass B(x) end\n",
+              DiagKind::CreateArity, 2, 16, "too many arguments to create B");
+  expectError("class Main(s)\n  private b := create B() end\nend\nclass B(x) end\n",
+              DiagKind::CreateArity, 2, 16, "not enough arguments to create B");
 }
 
 TEST(Resolve, AllErrorsOfOneProgramAreReported) {
@@ -99,7 +101,8 @@ TEST(Resolve, AllErrorsOfOneProgramAreReported) {
 
 TEST(Resolve, AppendedIntegrationFollowsDeclarations) {
   Diagnostics diags;
-  SourceFile f("t.acm", "class Main(s)\n  private x := 0; y' := 0; y := 1; x'' := 0; x' := 0 end\nend\n");
+  SourceFile f("t.acm",
+               "class Main(s)\n  private x := 0; y' := 0; y := 1; x'' := 0; x' := 0 end\nend\n");
   ParseResult p = parseProgram(f, diags);
   ResolvedProgram rp;
   ASSERT_TRUE(resolve(p.program, diags, rp)) << renderDiagnostics(f, diags.all());
@@ -116,8 +119,9 @@ TEST(Resolve, AppendedIntegrationFollowsDeclarations) {
 }
 
 TEST(Resolve, SimulatorParametersOfOtherSemanticsAreDeleted) {
-  auto r = run("class Main(simulator)\n  simulator.startTime := 3;\n  simulator.minTimeStep := 0.1;\n"
-               "  simulator.endTime := 0.05\nend\n");
+  auto r =
+      run("class Main(simulator)\n  simulator.startTime := 3;\n  simulator.minTimeStep := 0.1;\n"
+          "  simulator.endTime := 0.05\nend\n");
   EXPECT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
   auto bad = run("class Main(simulator)\n  simulator.foo := 1\nend\n");
   EXPECT_EQ(bad->status, sim::RunStatus::Error);
@@ -126,8 +130,9 @@ TEST(Resolve, SimulatorParametersOfOtherSemanticsAreDeleted) {
 }
 
 TEST(Resolve, AssigningSimulatorItselfWarnsAndKeepsParameters) {
-  auto r = compileOnly("class Main(simulator)\n  private t := 0 end\n  if t > 1  simulator := 0  end;\n"
-                       "  simulator.startTime := 3\nend\n");
+  auto r = compileOnly(
+      "class Main(simulator)\n  private t := 0 end\n  if t > 1  simulator := 0  end;\n"
+      "  simulator.startTime := 3\nend\n");
   ASSERT_TRUE(r->model.has_value()) << r->diagText();
   bool warned = false;
   for (const Diagnostic& d : r->diags.all()) warned |= d.kind == DiagKind::SimulatorAssigned;
@@ -137,8 +142,10 @@ TEST(Resolve, AssigningSimulatorItselfWarnsAndKeepsParameters) {
 }
 
 TEST(Resolve, IntervalsAndClaimsForTraditional) {
-  auto r = run("class Main(simulator)\n  private a := 0; b := 0; m := \"x\" end\n  a = [1 .. 2];\n"
-               "  b = 5 +/- 0.1;\n  switch m case \"x\" claim a > 100 end;\n  simulator.endTime := 0\nend\n");
+  auto r =
+      run("class Main(simulator)\n  private a := 0; b := 0; m := \"x\" end\n  a = [1 .. 2];\n"
+          "  b = 5 +/- 0.1;\n  switch m case \"x\" claim a > 100 end;\n  simulator.endTime := "
+          "0\nend\n");
   ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
   EXPECT_EQ(r->num("#0", "a"), 1.5);
   EXPECT_TRUE(r->field("#0", "b").isInt());
@@ -146,12 +153,14 @@ TEST(Resolve, IntervalsAndClaimsForTraditional) {
 }
 
 TEST(Resolve, ClassNameWinsOverFieldAndParameterHidesConstant) {
-  auto r = run("class Main(simulator)\n  private Dot := 1; r := 0; c := 0 end\n  c := Dot;\n"
-               "  simulator.endTime := 0\nend\nclass Dot() end\nclass C(pi) private r := 2*pi end end\n");
+  auto r = run(
+      "class Main(simulator)\n  private Dot := 1; r := 0; c := 0 end\n  c := Dot;\n"
+      "  simulator.endTime := 0\nend\nclass Dot() end\nclass C(pi) private r := 2*pi end end\n");
   ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
   EXPECT_EQ(r->field("#0", "c").kind(), ValueKind::ClassName);  // QUIRK-6
-  auto p = run("class Main(simulator)\n  private c := create C(2) end\n  simulator.endTime := 0\nend\n"
-               "class C(pi) private r := 2*pi end end\n");
+  auto p =
+      run("class Main(simulator)\n  private c := create C(2) end\n  simulator.endTime := 0\nend\n"
+          "class C(pi) private r := 2*pi end end\n");
   ASSERT_EQ(p->status, sim::RunStatus::Finished) << p->errorText();
   EXPECT_EQ(p->field("#0.1", "r").asInt(), 4);
 }

@@ -16,7 +16,8 @@ TEST(Value, EqualityIsKindSensitive) {
   EXPECT_TRUE(Value::vector({Value::integer(1), Value::string("a")}) ==
               Value::vector({Value::integer(1), Value::string("a")}));
   EXPECT_FALSE(Value::vector({Value::integer(1)}) == Value::vector({Value::real(1)}));
-  EXPECT_FALSE(Value::vector({Value::integer(1)}) == Value::vector({Value::integer(1), Value::integer(2)}));
+  EXPECT_FALSE(Value::vector({Value::integer(1)}) ==
+               Value::vector({Value::integer(1), Value::integer(2)}));
   EXPECT_TRUE(Value::object(3) == Value::object(3));
   EXPECT_FALSE(Value::object(3) == Value::object(4));
   EXPECT_FALSE(Value::boolean(true) == Value::integer(1));
@@ -25,7 +26,8 @@ TEST(Value, EqualityIsKindSensitive) {
 TEST(Value, SameBitsComparesDoublesByPattern) {
   EXPECT_TRUE(Value::sameBits(Value::real(NAN), Value::real(NAN)));  // FIX-14
   EXPECT_FALSE(Value::sameBits(Value::real(0.0), Value::real(-0.0)));
-  EXPECT_TRUE(Value::sameBits(Value::vector({Value::real(NAN)}), Value::vector({Value::real(NAN)})));
+  EXPECT_TRUE(
+      Value::sameBits(Value::vector({Value::real(NAN)}), Value::vector({Value::real(NAN)})));
 }
 
 TEST(Value, JavaDoubleFormatting) {
@@ -43,12 +45,14 @@ TEST(Value, JavaDoubleFormatting) {
 }
 
 TEST(Value, SourceForm) {
-  EXPECT_EQ(formatValue(Value::vector({Value::integer(1), Value::real(2.5), Value::string("a")})), "[1, 2.5, \"a\"]");
+  EXPECT_EQ(formatValue(Value::vector({Value::integer(1), Value::real(2.5), Value::string("a")})),
+            "[1, 2.5, \"a\"]");
   EXPECT_EQ(formatValue(Value::resultType(ResultType::Continuous)), "@Continuous");
   EXPECT_EQ(formatValue(Value::none()), "#none");
   EXPECT_EQ(formatValue(Value::boolean(false)), "false");
   std::string cls = "Ball";
   EXPECT_EQ(formatValue(Value::className(&cls)), "Ball");
-  EXPECT_EQ(formatValue(Value::list({Value::object(1)}), [](uint32_t) { return std::string("#0.1"); }),
-            "#0.1::nil");
+  EXPECT_EQ(
+      formatValue(Value::list({Value::object(1)}), [](uint32_t) { return std::string("#0.1"); }),
+      "#0.1::nil");
 }
