@@ -1,0 +1,18 @@
+# acumen: the Qt6 IDE. Reusable widgets live in acumen_ide_lib so the GUI tests link them;
+# main.cpp only parses the command line and shows the MainWindow.
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+file(GLOB ACUMEN_IDE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+list(REMOVE_ITEM ACUMEN_IDE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+
+add_library(acumen_ide_lib STATIC ${ACUMEN_IDE_SOURCES} ${PROJECT_SOURCE_DIR}/resources/acumen.qrc)
+acumen_set_warnings(acumen_ide_lib)
+target_include_directories(acumen_ide_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(acumen_ide_lib PUBLIC ACUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(acumen_ide_lib PUBLIC Qt6::Widgets Qt6::Charts Qt6::OpenGLWidgets Qt6::OpenGL
+                      Qt6::Concurrent acumen::render acumen::core)
+
+add_executable(acumen main.cpp)
+acumen_set_warnings(acumen)
+target_link_libraries(acumen PRIVATE acumen_ide_lib)

@@ -1,0 +1,255 @@
+// The core headers come before any Qt header: Qt's `slots` macro would otherwise rewrite
+// Store::slots (core/eval/store.h).
+#include "core/eval/store.h"
+#include "core/scene/scene.h"
+#include "core/sim/model.h"
+#include "core/sim/semantics.h"
+#include "core/sim/simulation.h"
+#include "core/sim/trace.h"
+#include "core/support/source.h"
+
+#include <QFileInfo>
+#include <cmath>
+#include <unordered_map>
+
+#include "app/ide/engine_session.h"
+
+namespace acumen::ide {
+namespace {
+
+RunDiagnostic toRunDiagnostic(const SourceFile& file, const Diagnostic& d) {
+  RunDiagnostic r;
+  r.error = d.severity == Severity::Error;
+  r.hasRange = d.range.end > 0 || d.range.begin > 0;
+  r.begin = d.range.begin;
+  r.end = d.range.end;
+  r.message = QString::fromStdString(d.message);
+  r.rendered = QString::fromStdString(renderDiagnostic(file, d));
+  return r;
+}
+
+// The core trace seen as table columns: vector fields of numbers split into one column per
+// element, by the length of their first value (as the CLI's CSV does).
+class TraceColumns final : public TraceAccess, public sim::RowListener {
+ public:
+  explicit TraceColumns(QString objDirectory) : m_objDirectory(objDirectory.toStdString()) {}
+
+  // Called by the simulation on the worker thread; the views' lock is held around it.
+  void onRow(const sim::RowView& row) override {
+    std::lock_guard<std::mutex> g(*m_lock);
+    m_trace.onRow(row);
+    sync();
+  }
+  void setLock(std::mutex* m) { m_lock = m; }
+
+  int rowCount() const override { return static_cast<int>(m_trace.rowCount()); }
+  int columnCount() const override { return static_cast<int>(m_columns.size()); }
+  const ColumnInfo& column(int c) const override { return m_columns[c].info; }
+  double time(int row) const override { return m_trace.time(static_cast<size_t>(row)); }
+
+  double number(int row, int c) const override {
+    const Value* v = cell(row, c);
+    if (!v) return std::nan("");
+    if (v->isNumber()) return v->asDouble();
+    return std::nan("");
+  }
+
+  QString text(int row, int c) const override {
+    const Value* v = cell(row, c);
+    if (!v) {
+      // 11.9: a numeric column whose later value is not a number shows NaN; empty means the
+      // object does not exist in that row.
+      const Mapped& m = m_columns[c];
+      const Value* whole = m_trace.value(static_cast<size_t>(row), m.traceColumn);
+      return whole && m.info.numeric ? QStringLiteral("NaN") : QString();
+    }
+    if (m_columns[c].info.numeric)
+      return v->isNumber() ? QString::fromStdString(formatDouble(v->asDouble()))
+                           : QStringLiteral("NaN");
+    return QString::fromStdString(formatValue(*v, [this](uint32_t store) {
+      auto it = m_idOfStore.find(store);
+      return it == m_idOfStore.end() ? "#?" : it->second;
+    }));
+  }
+
+  void lifetime(int c, int& first, int& last) const override {
+    const sim::Trace::Column& col = m_trace.column(m_columns[c].traceColumn);
+    const sim::Trace::ObjectInfo& o = m_trace.objects()[col.object];
+    first = static_cast<int>(col.firstRow);
+    last = static_cast<int>(std::min(o.endRow, col.firstRow + col.values.size()));
+  }
+
+  bool hasScene() const override { return m_hasScene; }
+
+  bool sceneAt(int row, scene::Scene& out, std::string* error) const override {
+    out.clear();
+    out.time = m_trace.time(static_cast<size_t>(row));
+    m_items.clear();
+    m_trace.sceneValues(static_cast<size_t>(row), m_items);
+    scene::SceneContext ctx;
+    ctx.time = out.time;
+    ctx.objDirectory = m_objDirectory;
+    Diagnostic diag;
+    for (const sim::Trace::SceneItem& item : m_items) {
+      const sim::Trace::ObjectInfo& o = m_trace.objects()[item.object];
+      ctx.objectName = o.id + " (" + o.className + ")";
+      if (!scene::appendShapes(*item.value, o.storeIndex, ctx, out.shapes, diag)) {
+        if (error) *error = diag.message;
+        return false;
+      }
+    }
+    if (const Value* view = m_trace.view3D(static_cast<size_t>(row))) {
+      ctx.objectName = "#0 (Main)";
+      if (!scene::parseView(*view, ctx, out.camera, diag)) {
+        if (error) *error = diag.message;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  const sim::Trace& trace() const { return m_trace; }
+
+ private:
+  struct Mapped {
+    ColumnInfo info;
+    size_t traceColumn = 0;
+    int element = -1;
+  };
+
+  const Value* cell(int row, int c) const {
+    const Mapped& m = m_columns[c];
+    const Value* v = m_trace.value(static_cast<size_t>(row), m.traceColumn);
+    if (!v || m.element < 0) return v;
+    if (!v->isVector() || m.element >= static_cast<int>(v->size())) return nullptr;
+    return &v->elems()[m.element];
+  }
+
+  void sync() {
+    for (const sim::Trace::ObjectInfo& o : m_trace.objects()) {
+      if (o.column3D >= 0) m_hasScene = true;
+      m_idOfStore.emplace(o.storeIndex, o.id);
+    }
+    for (; m_seen < m_trace.columnCount(); ++m_seen) {
+      const sim::Trace::Column& col = m_trace.column(m_seen);
+      const sim::Trace::ObjectInfo& o = m_trace.objects()[col.object];
+      Mapped m;
+      m.traceColumn = m_seen;
+      m.info.objectName =
+          QStringLiteral("(%1 : %2)")
+              .arg(QString::fromStdString(o.id), QString::fromStdString(o.className));
+      m.info.fieldName = QString::fromStdString(col.field);
+      m.info.simulator = o.storeIndex == Store::kSimulator;
+      m.info.internal = col.field == "_3D" || col.field == "_3DView";
+      const Value* first = col.values.empty() ? nullptr : &col.values.front();
+      bool numberVector = first && first->isVector() && first->size() > 0;
+      if (numberVector)
+        for (const Value& e : first->elems()) numberVector = numberVector && e.isNumber();
+      if (numberVector && !m.info.internal) {
+        for (size_t k = 0; k < first->size(); ++k) {
+          Mapped e = m;
+          e.element = static_cast<int>(k);
+          e.info.element = e.element;
+          e.info.numeric = true;
+          e.info.name =
+              QString::fromStdString(sim::columnHeader(o.id, o.className, col.field, e.element));
+          m_columns.push_back(std::move(e));
+        }
+      } else {
+        m.info.numeric = first && first->isNumber();
+        m.info.name = QString::fromStdString(col.header);
+        m_columns.push_back(std::move(m));
+      }
+    }
+  }
+
+  sim::Trace m_trace;
+  std::mutex* m_lock = nullptr;
+  std::vector<Mapped> m_columns;
+  size_t m_seen = 0;
+  bool m_hasScene = false;
+  std::unordered_map<uint32_t, std::string> m_idOfStore;
+  std::string m_objDirectory;
+  mutable std::vector<sim::Trace::SceneItem> m_items;
+};
+
+class CoreSession final : public EngineSession {
+ public:
+  CoreSession(SourceFile file, CompiledModel model, const sim::Semantics& semantics,
+              QString objDirectory)
+      : m_file(std::move(file)),
+        m_model(std::move(model)),
+        m_columns(std::move(objDirectory)),
+        m_sim(m_model, semantics) {
+    m_sim.addListener(&m_columns);
+  }
+
+  bool advance(std::mutex& tracing, const std::atomic<bool>& cancel) override {
+    m_columns.setLock(&tracing);
+    m_sim.setCancelFlag(&cancel);
+    sim::RunStatus st = sim::RunStatus::Running;
+    if (!m_started) {
+      m_started = true;
+      st = m_sim.init();
+    }
+    if (st == sim::RunStatus::Running) st = m_sim.stepToNextRow();
+    m_status = st;
+    return st == sim::RunStatus::Running;
+  }
+  double time() const override { return m_sim.time(); }
+  double endTime() const override { return m_sim.endTime(); }
+  bool completed() const override { return m_status == sim::RunStatus::Finished; }
+  bool failed() const override { return m_status == sim::RunStatus::Error; }
+  QVector<RunDiagnostic> diagnostics() const override {
+    QVector<RunDiagnostic> out;
+    if (const Diagnostic* d = m_sim.error()) out.push_back(toRunDiagnostic(m_file, *d));
+    return out;
+  }
+  const TraceAccess& access() const override { return m_columns; }
+
+ private:
+  SourceFile m_file;
+  CompiledModel m_model;
+  TraceColumns m_columns;
+  sim::Simulation m_sim;
+  bool m_started = false;
+  sim::RunStatus m_status = sim::RunStatus::Running;
+};
+
+}  // namespace
+
+std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const QString& fileName,
+                                                     const QString& semanticsId,
+                                                     QVector<RunDiagnostic>& diagnostics) {
+  const sim::Semantics* semantics = sim::registry().find(semanticsId.toStdString());
+  if (!semantics) semantics = &sim::registry().defaultSemantics();
+  QByteArray utf8 = text.toUtf8();
+  SourceFile file(fileName.toStdString(),
+                  std::string(utf8.constData(), static_cast<size_t>(utf8.size())));
+  Diagnostics diags;
+  std::optional<CompiledModel> model = compile(file, diags);
+  for (const Diagnostic& d : diags.all())
+    if (d.severity != Severity::Note) diagnostics.push_back(toRunDiagnostic(file, d));
+  if (!model) return nullptr;
+  // OBJ files live in the folder _3D beside the model (10.4).
+  QFileInfo where(fileName);
+  QString objDir =
+      where.exists() ? where.absolutePath() + QStringLiteral("/_3D") : QStringLiteral("_3D");
+  return std::make_unique<CoreSession>(std::move(file), std::move(*model), *semantics, objDir);
+}
+
+QVector<SemanticsEntry> RunController::semanticsList() {
+  QVector<SemanticsEntry> out;
+  for (const auto& s : sim::registry().all()) {
+    const sim::SemanticsInfo& i = s->info();
+    out.push_back({QString::fromStdString(i.id), QString::fromStdString(i.displayName),
+                   QString::fromStdString(i.description)});
+  }
+  return out;
+}
+
+QString RunController::defaultSemantics() {
+  return QString::fromStdString(sim::registry().defaultSemantics().info().id);
+}
+
+}  // namespace acumen::ide

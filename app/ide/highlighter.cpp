@@ -1,0 +1,108 @@
+#include "app/ide/highlighter.h"
+
+#include <vector>
+
+#include "app/ide/text_positions.h"
+#include "core/lang/lexer.h"
+
+namespace acumen::ide {
+
+Highlighter::Highlighter(QTextDocument* document) : QSyntaxHighlighter(document) {
+  auto make = [](QColor c, bool bold = false) {
+    QTextCharFormat f;
+    f.setForeground(c);
+    if (bold) f.setFontWeight(QFont::Bold);
+    return f;
+  };
+  m_formats[Keyword] = make(QColor(0x00, 0x00, 0xa0), true);
+  m_formats[Function] = make(QColor(0x00, 0x70, 0x80));
+  m_formats[Constant] = make(QColor(0x80, 0x00, 0x80));
+  m_formats[Special] = make(QColor(0x80, 0x40, 0x00), true);
+  m_formats[Number] = make(QColor(0xb0, 0x50, 0x00));
+  m_formats[String] = make(QColor(0x10, 0x80, 0x10));
+  m_formats[Comment] = make(QColor(0x80, 0x80, 0x80));  // not italic (11.3)
+  m_formats[Operator] = make(QColor(0x60, 0x20, 0x20));
+  m_formats[Error] = make(QColor(0xd0, 0x00, 0x00));
+  m_formats[Error].setUnderlineStyle(QTextCharFormat::WaveUnderline);
+  m_formats[Error].setUnderlineColor(QColor(0xd0, 0x00, 0x00));
+}
+
+void Highlighter::setEnabled(bool on) {
+  if (on == m_enabled) return;
+  m_enabled = on;
+  rehighlight();
+}
+
+void Highlighter::highlightBlock(const QString& text) {
+  if (!m_enabled) {
+    setCurrentBlockState(0);
+    return;
+  }
+  LexState in;
+  in.inBlockComment = previousBlockState() == 1;
+  QByteArray utf8 = text.toUtf8();
+  std::vector<Token> tokens;
+  tokens.reserve(16);
+  LexState out =
+      lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in, tokens);
+  setCurrentBlockState(out.inBlockComment ? 1 : 0);
+
+  Utf8Index index(text, utf8);
+  for (const Token& t : tokens) {
+    Role role = Count;
+    switch (t.kind) {
+      case Tok::Comment:
+        role = Comment;
+        break;
+      case Tok::Error:
+        role = Error;
+        break;
+      case Tok::IntLit:
+      case Tok::FloatLit:
+        role = Number;
+        break;
+      case Tok::StringLit:
+        role = String;
+        break;
+      case Tok::KwTrue:
+      case Tok::KwFalse:
+      case Tok::KwNone:
+        role = Constant;
+        break;
+      case Tok::Ident: {
+        std::string_view word(utf8.constData() + t.range.begin, t.range.end - t.range.begin);
+        switch (classifyName(word)) {
+          case NameClass::BuiltinFunction:
+            role = Function;
+            break;
+          case NameClass::BuiltinConstant:
+            role = Constant;
+            break;
+          case NameClass::SpecialName:
+            role = Special;
+            break;
+          case NameClass::Plain:
+            break;
+        }
+        break;
+      }
+      default:
+        if (isKeyword(t.kind))
+          role = Keyword;
+        else if (isOperator(t.kind) && t.kind != Tok::Semi && t.kind != Tok::Comma)
+          role = Operator;
+        break;
+    }
+    if (role == Count) continue;
+    int b = index.toChar(t.range.begin);
+    int e = index.toChar(t.range.end);
+    QTextCharFormat f = m_formats[role];
+    if ((t.flags & TokLexError) && role != Error) {
+      f.setUnderlineStyle(QTextCharFormat::WaveUnderline);
+      f.setUnderlineColor(QColor(0xd0, 0x00, 0x00));
+    }
+    setFormat(b, e - b, f);
+  }
+}
+
+}  // namespace acumen::ide

@@ -1,0 +1,42 @@
+// Syntax highlighting driven by the core lexer (core/lang/lexer.h), one line at a time:
+// QSyntaxHighlighter's block state carries the lexer's "inside a block comment" flag, so a
+// change re-lexes only until the state at a line end stops changing (spec 11.3).
+#pragma once
+
+#include <QSyntaxHighlighter>
+#include <QTextCharFormat>
+
+namespace acumen::ide {
+
+class Highlighter : public QSyntaxHighlighter {
+  Q_OBJECT
+ public:
+  enum Role {
+    Keyword,
+    Function,
+    Constant,
+    Special,
+    Number,
+    String,
+    Comment,
+    Operator,
+    Error,
+    Count
+  };
+
+  explicit Highlighter(QTextDocument* document);
+
+  // README and other non-model files are shown as plain text.
+  void setEnabled(bool on);
+  bool isEnabled() const { return m_enabled; }
+  const QTextCharFormat& format(Role role) const { return m_formats[role]; }
+
+ protected:
+  void highlightBlock(const QString& text) override;
+
+ private:
+  QTextCharFormat m_formats[Count];
+  bool m_enabled = true;
+};
+
+}  // namespace acumen::ide

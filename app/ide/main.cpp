@@ -1,0 +1,90 @@
+// acumen: the IDE. `acumen [FILE] [--run] [--semantics ID] [--screenshot OUT.png --at T]`.
+// With --screenshot it opens FILE, runs it, seeks the 3D view to T, grabs the whole window to
+// OUT.png and quits (exit 0 on success, 1 when the model failed, 2 on a usage error).
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QTimer>
+#include <cstdio>
+
+#include "app/ide/main_window.h"
+#include "app/ide/plot_view.h"
+#include "app/ide/scene_view.h"
+
+using acumen::ide::MainWindow;
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("acumen"));
+  QApplication::setOrganizationName(QStringLiteral("Acumen"));
+  QApplication::setApplicationVersion(QStringLiteral(ACUMEN_VERSION));
+
+  QCommandLineParser cli;
+  cli.setApplicationDescription(QStringLiteral("Acumen: modelling and simulation IDE"));
+  cli.addHelpOption();
+  cli.addVersionOption();
+  cli.addPositionalArgument(QStringLiteral("file"), QStringLiteral("The model to open (.acm)."));
+  QCommandLineOption run(QStringLiteral("run"), QStringLiteral("Run the model after opening it."));
+  QCommandLineOption semantics(QStringLiteral("semantics"),
+                               QStringLiteral("Semantics to select (see the Semantics menu)."),
+                               QStringLiteral("id"));
+  QCommandLineOption shot(QStringLiteral("screenshot"),
+                          QStringLiteral("Save a picture of the window to this PNG and quit."),
+                          QStringLiteral("out.png"));
+  QCommandLineOption at(QStringLiteral("at"),
+                        QStringLiteral("Simulated time shown in the 3D view for --screenshot."),
+                        QStringLiteral("T"));
+  cli.addOptions({run, semantics, shot, at});
+  cli.process(app);
+
+  const QStringList files = cli.positionalArguments();
+  const bool scripted = cli.isSet(shot);
+  if ((cli.isSet(run) || scripted) && files.isEmpty()) {
+    std::fprintf(stderr, "acumen: --run and --screenshot need a FILE\n");
+    return 2;
+  }
+  bool atOk = true;
+  double atTime = cli.isSet(at) ? cli.value(at).toDouble(&atOk) : -1;
+  if (!atOk) {
+    std::fprintf(stderr, "acumen: --at needs a number, not '%s'\n", qPrintable(cli.value(at)));
+    return 2;
+  }
+  if (scripted) qputenv("ACUMEN_NO_DIALOGS", "1");
+
+  MainWindow window;
+  if (cli.isSet(semantics) && !window.selectSemantics(cli.value(semantics))) {
+    std::fprintf(stderr, "acumen: unknown semantics '%s'\n", qPrintable(cli.value(semantics)));
+    return 2;
+  }
+  window.show();
+  if (!files.isEmpty() && !window.loadFile(files.first())) {
+    if (scripted) {
+      std::fprintf(stderr, "acumen: cannot open %s\n", qPrintable(files.first()));
+      return 1;
+    }
+  }
+  if (!cli.isSet(run) && !scripted) return app.exec();
+
+  int exitCode = 0;
+  QTimer::singleShot(0, &window, [&] {
+    window.runToEnd([&](bool ok) {
+      if (!scripted) return;
+      if (!ok) exitCode = 1;
+      if (atTime >= 0) window.sceneView()->seekTime(atTime);
+      window.plotView()->setTimeCursor(atTime >= 0 ? atTime : window.sceneView()->currentTime());
+      // Let the layout settle and the views repaint before grabbing.
+      QTimer::singleShot(300, &window, [&] {
+        QString out = cli.value(shot);
+        QDir().mkpath(QFileInfo(out).absolutePath());
+        if (!window.grab().save(out, "PNG")) {
+          std::fprintf(stderr, "acumen: cannot write %s\n", qPrintable(out));
+          exitCode = 1;
+        }
+        window.setSaveChoiceForTests(MainWindow::SaveChoice::Discard);
+        app.exit(exitCode);
+      });
+    });
+  });
+  return app.exec();
+}

@@ -1,0 +1,160 @@
+// The IDE's main window (spec 11.1-11.2), in the shape of Qt's application example:
+// createActions/createMenus/createToolBars/createWidgets, QSettings, maybeSave, QSaveFile and
+// recent files. It wires widgets to core and render; no physics or parsing happens here.
+#pragma once
+
+#include <QMainWindow>
+#include <QPointer>
+#include <memory>
+
+#include "app/ide/autosave.h"
+
+class QAction;
+class QActionGroup;
+class QLabel;
+class QMenu;
+class QProgressBar;
+class QSplitter;
+class QTabWidget;
+class QTimer;
+class QToolButton;
+
+namespace acumen::ide {
+
+class CodeEditor;
+class ConsoleWidget;
+class FileBrowser;
+class FindBar;
+class Highlighter;
+class ModelChecker;
+class PlotView;
+class RunController;
+class SceneView;
+class TableView;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  bool loadFile(const QString& path);  // with a message box on failure; no maybeSave
+  bool saveFile(const QString& path);
+  bool openFile(const QString& path);  // asks about unsaved changes first
+  QString currentFile() const { return m_currentFile; }
+  bool isModified() const;
+
+  // Scripted use: run to the end (or error), then call `done`.
+  void runToEnd(std::function<void(bool ok)> done);
+  bool selectSemantics(const QString& id);
+  QString semanticsId() const;
+
+  CodeEditor* editor() const { return m_editor; }
+  Highlighter* highlighter() const { return m_highlighter; }
+  ConsoleWidget* console() const { return m_console; }
+  FileBrowser* fileBrowser() const { return m_files; }
+  FindBar* findBar() const { return m_findBar; }
+  PlotView* plotView() const { return m_plot; }
+  TableView* tableView() const { return m_table; }
+  SceneView* sceneView() const { return m_scene; }
+  QTabWidget* resultTabs() const { return m_results; }
+  RunController* runner() const { return m_runner; }
+  QMenu* semanticsMenu() const { return m_semanticsMenu; }
+  QAction* runAction() const { return m_runAct; }
+  QAction* stepAction() const { return m_stepAct; }
+  QAction* stopAction() const { return m_stopAct; }
+  QAction* resetAction() const { return m_resetAct; }
+  void checkNow();  // re-check the editor text at once (tests)
+
+  // For the unsaved-changes dialog in tests: answer it without showing it.
+  enum class SaveChoice { Ask, Save, Discard, Cancel };
+  void setSaveChoiceForTests(SaveChoice c) { m_testChoice = c; }
+
+ public slots:
+  void newFile();
+  void open();
+  bool save();
+  bool saveAs();
+  void recover();
+  void exportTable();
+  void runOrPause();
+  void step();
+  void stop();
+  void reset();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+
+ private:
+  void createActions();
+  void createMenus();
+  void createToolBars();
+  void createWidgets();
+  void createStatusBar();
+  void readSettings();
+  void writeSettings();
+  bool maybeSave();
+  void setCurrentFile(const QString& path);
+  void updateTitle();
+  void updateRecentActions();
+  void updateRunState();
+  void startRun(bool stepOnly);
+  void scheduleCheck();
+  void applyDiagnosticsToConsole(bool onlyErrors);
+  void onRunFinished();
+  void flashConsoleTab();
+  void offerRecovery();
+  void showHelp(const QString& page);
+  void mirrorBuffer();
+  static QString locateExamples();
+
+  CodeEditor* m_editor = nullptr;
+  Highlighter* m_highlighter = nullptr;
+  FindBar* m_findBar = nullptr;
+  ConsoleWidget* m_console = nullptr;
+  FileBrowser* m_files = nullptr;
+  PlotView* m_plot = nullptr;
+  TableView* m_table = nullptr;
+  SceneView* m_scene = nullptr;
+  QTabWidget* m_leftTabs = nullptr;
+  QTabWidget* m_results = nullptr;
+  QSplitter* m_mainSplitter = nullptr;
+  QSplitter* m_leftSplitter = nullptr;
+  QLabel* m_fileLabel = nullptr;
+  QLabel* m_semanticsLabel = nullptr;
+  QProgressBar* m_progress = nullptr;
+  QTimer* m_checkTimer = nullptr;
+  QTimer* m_mirrorTimer = nullptr;
+  RunController* m_runner = nullptr;
+  std::unique_ptr<ModelChecker> m_checker;
+  Autosave m_autosave;
+
+  QAction* m_newAct = nullptr;
+  QAction* m_openAct = nullptr;
+  QAction* m_saveAct = nullptr;
+  QAction* m_saveAsAct = nullptr;
+  QAction* m_exportAct = nullptr;
+  QAction* m_recoverAct = nullptr;
+  QAction* m_exitAct = nullptr;
+  QAction* m_findAct = nullptr;
+  QAction* m_lineNumbersAct = nullptr;
+  QAction* m_runAct = nullptr;
+  QAction* m_stepAct = nullptr;
+  QAction* m_stopAct = nullptr;
+  QAction* m_resetAct = nullptr;
+  QList<QAction*> m_recentActs;
+  QMenu* m_recentMenu = nullptr;
+  QMenu* m_semanticsMenu = nullptr;
+  QActionGroup* m_semanticsGroup = nullptr;
+
+  QString m_currentFile;
+  QString m_lastRunText;
+  bool m_stopRequested = false;
+  bool m_closeAfterStop = false;
+  SaveChoice m_testChoice = SaveChoice::Ask;
+  std::function<void(bool)> m_runDone;
+};
+
+}  // namespace acumen::ide

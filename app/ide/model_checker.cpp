@@ -1,0 +1,75 @@
+#include "app/ide/model_checker.h"
+
+#include "app/ide/text_positions.h"
+#include "core/lang/lexer.h"
+#include "core/lang/parser.h"
+#include "core/lang/resolve.h"
+#include "core/lang/token.h"
+#include "core/support/source.h"
+
+namespace acumen::ide {
+
+QStringList completionWords() {
+  QStringList words;
+  for (int k = static_cast<int>(Tok::KwClass); k <= static_cast<int>(Tok::KwForces); ++k)
+    if (const char* s = tokenSpelling(static_cast<Tok>(k))) words << QString::fromUtf8(s);
+  // The built-in names the core lexer classifies (spec 6, 10); the candidates come from the
+  // spec's tables and the lexer decides which of them are built in.
+  static const char* const kCandidates[] = {
+      "sin",       "cos",       "tan",     "asin",    "acos",     "atan",      "atan2",
+      "exp",       "log",       "log10",   "sqrt",    "abs",      "floor",     "ceil",
+      "round",     "signum",    "min",     "max",     "norm",     "dot",       "cross",
+      "length",    "not",       "xor",     "format",  "pi",       "red",       "green",
+      "blue",      "white",     "black",   "yellow",  "cyan",     "magenta",   "rint",
+      "toRadians", "toDegrees", "self",    "parent",  "children", "className", "Main",
+      "simulator", "_3D",       "_3DView", "partial", "ddt",      "dif",       "transpose",
+      "inv",       "trans",     "det",     "cbrt",    "sum",      "rand",      "seed",
+      "tanh",      "sinh",      "cosh"};
+  for (const char* c : kCandidates)
+    if (classifyName(c) != NameClass::Plain) words << QString::fromUtf8(c);
+  words << QStringLiteral("Main") << QStringLiteral("simulator");
+  for (const char* p : {"time", "timeStep", "endTime", "startTime", "resultType", "className"})
+    words << QStringLiteral("simulator.") + QString::fromUtf8(p);
+  words.removeDuplicates();
+  return words;
+}
+
+CheckResult checkModel(const QString& text, const QString& fileName) {
+  CheckResult out;
+  QByteArray utf8 = text.toUtf8();
+  SourceFile file(fileName.isEmpty() ? std::string("[Untitled]") : fileName.toStdString(),
+                  std::string(utf8.constData(), static_cast<size_t>(utf8.size())));
+  Diagnostics diags;
+  ParseResult parsed = parseProgram(file, diags);
+  if (parsed.ok()) {
+    ResolvedProgram resolved;
+    resolve(parsed.program, diags, resolved);
+  }
+  Utf8Index index(text, utf8);
+  for (const Diagnostic& d : diags.all()) {
+    if (d.severity == Severity::Note) continue;
+    bool error = d.severity == Severity::Error;
+    out.diagnostics.push_back({index.toChar(d.range.begin), index.toChar(d.range.end), error,
+                               QString::fromStdString(d.message)});
+    out.rendered << QString::fromStdString(renderDiagnostic(file, d));
+    (error ? out.errors : out.warnings)++;
+  }
+  for (const ClassDecl& c : parsed.program.classes) {
+    ClassInfo info;
+    info.name = QString::fromStdString(c.name);
+    info.begin = index.toChar(c.range.begin);
+    info.end = index.toChar(c.range.end);
+    for (const Param& p : c.params) info.fields << QString::fromStdString(p.name.str());
+    for (const PrivateInit& p : c.privates) info.fields << QString::fromStdString(p.name.str());
+    out.classes.push_back(std::move(info));
+  }
+  return out;
+}
+
+QStringList fieldsAt(const QVector<ClassInfo>& classes, int position) {
+  for (const ClassInfo& c : classes)
+    if (position >= c.begin && position <= c.end) return c.fields;
+  return {};
+}
+
+}  // namespace acumen::ide

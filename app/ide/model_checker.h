@@ -1,0 +1,36 @@
+// Re-checking the editor text with the core front end (lexer, parser, resolver) for the
+// underlines, gutter marks and completion. Runs off the GUI thread; the result is plain data.
+#pragma once
+
+#include <QString>
+#include <QStringList>
+#include <QVector>
+
+#include "app/ide/code_editor.h"
+
+namespace acumen::ide {
+
+struct ClassInfo {
+  QString name;
+  int begin = 0;  // editor positions of the whole class
+  int end = 0;
+  QStringList fields;  // with primes: x, x', x''
+};
+
+struct CheckResult {
+  QVector<EditorDiagnostic> diagnostics;  // editor positions
+  QStringList rendered;                   // clang-style text per diagnostic, same order
+  QVector<ClassInfo> classes;
+  int errors = 0;
+  int warnings = 0;
+};
+
+// Thread-safe: no state.
+CheckResult checkModel(const QString& text, const QString& fileName);
+
+// Keywords and built-in names, for completion (spec 11.3).
+QStringList completionWords();
+// The fields of the class around `position`, from the last check.
+QStringList fieldsAt(const QVector<ClassInfo>& classes, int position);
+
+}  // namespace acumen::ide
