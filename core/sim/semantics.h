@@ -62,6 +62,7 @@ struct State {
   RuntimeError errorInfo;           // the structured form of `error`
   double errorTime = 0;
   std::unique_ptr<SemanticsData> data;  // owned by the semantics that runs this state
+  bool runEnded = false;  // set by a semantics that ends exactly at endTime (rk4, dopri45, bdf)
 
   Store& store() { return machine.store; }
   const Store& store() const { return machine.store; }

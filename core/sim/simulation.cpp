@@ -144,7 +144,7 @@ bool Simulation::stepOnce(bool& producedRow) {
     end(RunStatus::Error);
     return false;
   }
-  if (t.asDouble() > e.asDouble()) {  // the end rule of 8.7, before every step
+  if (t.asDouble() > e.asDouble() || s.runEnded) {  // the end rule of 8.7, before every step
     size_t before = rows_;
     finish();
     producedRow = rows_ > before;
