@@ -10,7 +10,7 @@ void registerBdfSemantics(SemanticsRegistry& registry) {
   registry.add(makeOdeSemantics(
       {{"bdf",
         {"cvode", "stiff"},
-        "BDF (stiff, SUNDIALS CVODE)",
+        "BDF (stiff, CVODE)",
         "Variable-order BDF with Newton iteration and a dense Jacobian (CVODE); relTol/absTol; "
         "guard crossings located to 1e-10"},
        "bdf",

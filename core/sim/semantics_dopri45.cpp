@@ -10,7 +10,7 @@ void registerDopri45Semantics(SemanticsRegistry& registry) {
   registry.add(makeOdeSemantics(
       {{"dopri45",
         {"dormand-prince", "rk45"},
-        "Dormand-Prince 4(5) (adaptive, events)",
+        "Dormand-Prince 4(5)",
         "Adaptive Dormand-Prince with relTol/absTol, dense output rows every timeStep, "
         "guard crossings located to 1e-10"},
        "dopri45",

@@ -304,6 +304,20 @@ TEST(OdeSemantics, BouncingBallExampleStaysAboveFloor) {
   ASSERT_GT(p.v.size(), 1000u);
   EXPECT_GE(*std::min_element(p.v.begin(), p.v.end()), -std::sqrt(2 * g * 3) * 1e-10 * 10 - 1e-9);
   EXPECT_EQ(lastContinuousTime(*r), 10.0);
+  EXPECT_EQ(r->time(), 10.0);  // the run ends at endTime exactly (State::runEnded)
+  // The analytic flight after the last impact before 10 s (every impact time from the
+  // previous one: interval 2 e^k v1 / g).
+  double t = std::sqrt(2 * 3 / g), v = g * t;
+  for (;;) {
+    const double flight = 2 * (v * 0.9) / g;
+    if (t + flight > 10) break;
+    v *= 0.9;
+    t += flight;
+  }
+  v *= 0.9;
+  const double dt = 10 - t;
+  EXPECT_NEAR(r->num("#0.1.0", "p"), v * dt - 0.5 * g * dt * dt, 1e-7);
+  EXPECT_NEAR(r->num("#0.1.0", "p'"), v - g * dt, 1e-7);
   auto trad = run(text, "traditional");
   Series tp = series(*trad, "#0.1.0", "p");
   EXPECT_LT(*std::min_element(tp.v.begin(), tp.v.end()), -0.01);
