@@ -10,6 +10,7 @@
 #include "core/lang/resolve.h"
 #include "core/support/diagnostics.h"
 #include "core/support/source.h"
+#include "core/sym/expand.h"
 
 namespace acumen::cli {
 namespace {
@@ -17,9 +18,10 @@ namespace {
 constexpr const char* kCheckHelp =
     "Usage: acumen-cli check [OPTIONS] FILE...\n"
     "\n"
-    "Checks Acumen models without running them: lexical and syntax errors (spec 2, 3) and the\n"
-    "static checks done when a model is loaded (spec 4). Diagnostics are printed on standard\n"
-    "error as file:line:col: error: message, followed by the source line and a caret.\n"
+    "Checks Acumen models without running them: lexical and syntax errors (spec 2, 3), the\n"
+    "symbolic expansion of the EXT constructs (spec 14.3) and the static checks done when a\n"
+    "model is loaded (spec 4). Diagnostics are printed on standard error as\n"
+    "file:line:col: error: message, followed by the source line and a caret.\n"
     "\n"
     "Options:\n"
     "  --strict-2013  reject what Acumen 2013 rejected: a missing ';' after 'end' (FIX-1)\n"
@@ -67,7 +69,9 @@ int runCheck(const std::vector<std::string>& args) {
     Diagnostics diags;
     ParseResult parsed = parseProgram(src, diags, opts);
     // Static checks only on a complete tree: a partial one would give follow-on errors.
-    if (parsed.ok()) {
+    // The symbolic pass (EXT, spec 14.3) rewrites partial/ddt/implicit/lagrange first; it
+    // changes nothing in a model that does not use them.
+    if (parsed.ok() && expandSymbolic(parsed.program, diags)) {
       ResolvedProgram resolved;
       resolve(parsed.program, diags, resolved);
     }

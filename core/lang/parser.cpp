@@ -10,6 +10,7 @@
 #include "core/lang/parser.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -218,6 +219,10 @@ class Parser {
       diags_.add(std::move(d));
       return;
     }
+    // Two errors at one spot (e.g. at the end of the file, where several constructs miss
+    // their 'end') say nothing new: keep the first.
+    if (d.kind == DiagKind::Expected && d.range.begin == lastErrorAt_) return;
+    if (d.kind == DiagKind::Expected) lastErrorAt_ = d.range.begin;
     if (errors_ >= opts_.maxErrors) {
       diags_.error(DiagKind::Other, d.range, "too many errors; stopping here");
       ++errors_;
@@ -980,6 +985,7 @@ class Parser {
   size_t openEnds_ = 0;
   size_t errors_ = 0;
   size_t warnings_ = 0;
+  uint32_t lastErrorAt_ = UINT32_MAX;
 };
 
 }  // namespace

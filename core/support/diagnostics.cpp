@@ -24,6 +24,76 @@ size_t Diagnostics::errorCount() const {
   }));
 }
 
+const char* diagKindName(DiagKind kind) {
+  switch (kind) {
+    case DiagKind::IllegalCharacter:
+      return "IllegalCharacter";
+    case DiagKind::UnclosedString:
+      return "UnclosedString";
+    case DiagKind::UnclosedComment:
+      return "UnclosedComment";
+    case DiagKind::IntegerTooLarge:
+      return "IntegerTooLarge";
+    case DiagKind::InvalidUtf8:
+      return "InvalidUtf8";
+    case DiagKind::Expected:
+      return "Expected";
+    case DiagKind::NestingTooDeep:
+      return "NestingTooDeep";
+    case DiagKind::MissingSemicolonAccepted:
+      return "MissingSemicolonAccepted";
+    case DiagKind::SumWithEqualsAccepted:
+      return "SumWithEqualsAccepted";
+    case DiagKind::DuplicateClass:
+      return "DuplicateClass";
+    case DiagKind::UndeclaredVariable:
+      return "UndeclaredVariable";
+    case DiagKind::UndefinedClass:
+      return "UndefinedClass";
+    case DiagKind::ContinuousTargetNotField:
+      return "ContinuousTargetNotField";
+    case DiagKind::DiscreteTargetNotField:
+      return "DiscreteTargetNotField";
+    case DiagKind::UnknownFunction:
+      return "UnknownFunction";
+    case DiagKind::DuplicateDeclaration:
+      return "DuplicateDeclaration";
+    case DiagKind::MissingLowerDerivative:
+      return "MissingLowerDerivative";
+    case DiagKind::PrimesAfterClassName:
+      return "PrimesAfterClassName";
+    case DiagKind::NoMain:
+      return "NoMain";
+    case DiagKind::MainArity:
+      return "MainArity";
+    case DiagKind::CreateArity:
+      return "CreateArity";
+    case DiagKind::SimulatorAssigned:
+      return "SimulatorAssigned";
+    case DiagKind::CannotDifferentiate:
+      return "CannotDifferentiate";
+    case DiagKind::DefinitionCycle:
+      return "DefinitionCycle";
+    case DiagKind::TimeDerivativeUnknown:
+      return "TimeDerivativeUnknown";
+    case DiagKind::NotLinear:
+      return "NotLinear";
+    case DiagKind::UnknownsEquationsMismatch:
+      return "UnknownsEquationsMismatch";
+    case DiagKind::ExpansionTooLarge:
+      return "ExpansionTooLarge";
+    case DiagKind::BadCoordinate:
+      return "BadCoordinate";
+    case DiagKind::Runtime:
+      return "Runtime";
+    case DiagKind::Scene:
+      return "Scene";
+    case DiagKind::Other:
+      return "Other";
+  }
+  return "Other";
+}
+
 static const char* severityWord(Severity s) {
   switch (s) {
     case Severity::Note:

@@ -85,6 +85,9 @@ class Diagnostics {
   std::vector<Diagnostic> list_;
 };
 
+// The enumerator's name ("IllegalCharacter"), for golden files and tests.
+const char* diagKindName(DiagKind kind);
+
 // file:line:col: error: message, then the source line and a caret/tilde under the range.
 std::string renderDiagnostic(const SourceFile& file, const Diagnostic& d);
 std::string renderDiagnostics(const SourceFile& file, const std::vector<Diagnostic>& ds);
