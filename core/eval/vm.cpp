@@ -622,6 +622,11 @@ Value Machine::createObject(const Node& n) {
     fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) +
              "); is an object created in every discrete step?",
          n.range);
+  if (createDepth_ >= kMaxCreateDepth)
+    fail("objects created inside private sections are nested more than " +
+             std::to_string(kMaxCreateDepth) + " deep (does class " + ci.name +
+             " create itself in its private section?)",
+         n.range);
   uint32_t parent = self_;
   std::vector<int32_t> id = store.objects[parent].id;
   id.push_back(store.objects[parent].nextChild++);
@@ -638,6 +643,11 @@ Value Machine::createObject(const Node& n) {
   selfBase_ = store.objects[obj].base;
   selfClass_ = cls;
   setFrameFor(cls);
+  ++createDepth_;
+  struct DepthGuard {
+    int& d;
+    ~DepthGuard() { --d; }
+  } guard{createDepth_};
   for (const auto& [slot, node] : ci.inits) {
     curField_ = slot;
     Value v = eval(node);

@@ -111,6 +111,8 @@ class Machine {
   std::vector<std::pair<uint32_t, Value>> eSaved_;
   uint32_t visits_ = 0;
   int32_t curField_ = -1;  // slot of the field being assigned, for messages
+  int createDepth_ = 0;    // nesting of create inside private initialisers
+  static constexpr int kMaxCreateDepth = 1000;
 
   void runBody(uint32_t obj, Phase ph);
   void exec(const std::vector<CStmt>& ss, Phase ph);
