@@ -31,7 +31,16 @@ class Emitter {
   ExprPtr run(const SymVal& v) {
     std::vector<NodeId> roots;
     flatten(v, roots);
-    if (o_.share) chooseShared(roots);
+    if (o_.share) {
+      chooseShared(roots);
+    } else {
+      checkTreeSize(roots);
+    }
+    if (o_.tooLarge && (levels_.size() > kMaxLetNesting || treeTooLarge_)) {
+      *o_.tooLarge = true;
+      auto zero = mk(ExprKind::IntLit, o_.range);
+      return zero;
+    }
     ExprPtr body = value(v);
     // Wrap from the deepest level outwards: level-1 bindings are the outermost let.
     for (auto it = levels_.rbegin(); it != levels_.rend(); ++it) {
@@ -76,21 +85,27 @@ class Emitter {
       for (NodeId k : kids) uses[k]++;
     }
     for (NodeId r : roots) uses[r]++;
-    std::unordered_map<NodeId, int> below;  // deepest temporary level at or below a node
+    std::unordered_map<NodeId, int> below;   // deepest temporary level at or below a node
+    std::unordered_map<NodeId, int> height;  // nesting of the node's inline expression
     // A node that reads a local (a sum index) cannot move out of the sum that binds it.
     std::unordered_set<NodeId> readsLocal;
     int counter = 0;
     for (NodeId n : order) {
       kids.clear();
       children(n, kids);
-      int h = 0;
+      int h = 0, depth = 1;
       bool local = g_.node(n).op == Op::Local;
       for (NodeId k : kids) {
         h = std::max(h, below[k]);
+        depth = std::max(depth, 1 + (tempName_.count(k) ? 1 : height[k]));
         local = local || readsLocal.count(k) > 0;
       }
+      height[n] = depth;
       if (local) readsLocal.insert(n);
-      if (uses[n] >= 2 && !isLeafLike(n) && !local) {
+      // Long chains are cut into temporaries too, so that no emitted expression nests deeper
+      // than kMaxInline: the passes after this one recurse over the tree.
+      bool deep = depth > kMaxInline && !isLeafLike(n);
+      if ((uses[n] >= 2 || deep) && !isLeafLike(n) && !local) {
         int level = h + 1;
         levels_[level].push_back(n);
         tempName_[n] = o_.tempPrefix + std::to_string(++counter);
@@ -99,6 +114,22 @@ class Emitter {
         below[n] = h;
       }
     }
+  }
+
+  // Without sharing the output is a tree: its size can be exponential in the DAG's.
+  void checkTreeSize(const std::vector<NodeId>& roots) {
+    std::unordered_map<NodeId, double> size;
+    std::vector<NodeId> kids;
+    double total = 0;
+    for (NodeId n : topoOrder(g_, roots)) {
+      kids.clear();
+      children(n, kids);
+      double s = 1;
+      for (NodeId k : kids) s += size[k];
+      size[n] = s;
+    }
+    for (NodeId r : roots) total += size[r];
+    treeTooLarge_ = total > kMaxTreeNodes;
   }
 
   ExprPtr value(const SymVal& v) {
@@ -214,8 +245,13 @@ class Emitter {
     }
   }
 
+  static constexpr int kMaxInline = 64;
+  static constexpr size_t kMaxLetNesting = 400;
+  static constexpr double kMaxTreeNodes = 2e6;
+
   const Graph& g_;
   const EmitOptions& o_;
+  bool treeTooLarge_ = false;
   std::map<int, std::vector<NodeId>> levels_;
   std::unordered_map<NodeId, std::string> tempName_;
 };

@@ -17,6 +17,9 @@ struct EmitOptions {
   std::function<bool(const Name&)> shadowed;
   std::string tempPrefix = "_t";  // let-bound temporaries are _t1, _t2, ...
   bool share = true;              // bind nodes used more than once by `let`
+  // Set when the output would nest more than 400 lets deep, or (without sharing) exceed two
+  // million nodes; the result is then a placeholder 0. Null: no limit.
+  bool* tooLarge = nullptr;
 };
 
 ExprPtr emitExpr(const Graph& g, const SymVal& v, const EmitOptions& opts);

@@ -741,7 +741,17 @@ ExprPtr ClassExpander::emit(const SymVal& v, SourceRange range) {
     }
     return false;
   };
-  return emitExpr(g_, v, eo);
+  bool tooLarge = false;
+  eo.tooLarge = &tooLarge;
+  ExprPtr out = emitExpr(g_, v, eo);
+  if (tooLarge && !budgetReported_) {
+    budgetReported_ = true;
+    diags_.error(DiagKind::ExpansionTooLarge, range,
+                 std::string("symbolic expansion too large: the derived expression ") +
+                     (opts_.share ? "nests too deeply" : "has more than 2000000 nodes") +
+                     " in class " + cls_.name);
+  }
+  return out;
 }
 
 bool ClassExpander::replaceCall(ExprPtr& e) {

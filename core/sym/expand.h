@@ -33,7 +33,7 @@ struct DerivedSystem {
 };
 
 struct ExpandOptions {
-  size_t maxNodes = 500000;  // DAG budget per class: beyond it, ExpansionTooLarge
+  size_t maxNodes = 100000;  // DAG budget per class: beyond it, ExpansionTooLarge
   bool share = true;         // bind shared subexpressions by let
   std::vector<DerivedSystem>* derived = nullptr;  // filled when not null
 };

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iostream>
 #include <random>
+#include <sstream>
 
 #include "core/sym/emit.h"
 #include "tests/core/sym_test_util.h"
@@ -291,4 +294,43 @@ TEST(SymExpand, FieldNamedPartialMakesItIndexing) {
   ASSERT_NE(y, nullptr);
   EXPECT_EQ(y->kind, ExprKind::Call);
   EXPECT_EQ(y->name.id, "partial");
+}
+
+TEST(SymExpand, RiceWristExpansionStaysCompact) {
+  std::ifstream in(std::string(ACUMEN_SOURCE_DIR) + "/examples/lagrange_ricewrist.acm");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto shared = expand(ss.str());
+  ASSERT_TRUE(shared->ok) << shared->messages();
+  sym::ExpandOptions plain;
+  plain.share = false;
+  auto unshared = expand(ss.str(), plain);
+  ASSERT_TRUE(unshared->ok) << unshared->messages();
+  auto size = [](const Stmt* s) {
+    size_t n = 0;
+    for (const ExprPtr& e : s->exprs) n += countNodes(*e);
+    return n;
+  };
+  const Stmt* a = shared->solve("RiceWrist");
+  const Stmt* b = unshared->solve("RiceWrist");
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(b, nullptr);
+  ASSERT_EQ(a->exprs.size(), 12u);  // 3x3 A and 3 b
+  std::cout << "RiceWrist-S: " << size(a) << " AST nodes with let, " << size(b) << " without\n";
+  EXPECT_LT(size(a), 1500u);
+  EXPECT_LT(size(a), size(b));
+  // Both forms denote the same numbers.
+  Env env{{"m1", 0.5},  {"m2", 0.3}, {"m3", 0.2},  {"I1", 0.02},  {"I2", 0.015},
+          {"I3", 0.01}, {"l2", 0.3}, {"l3", 0.25}, {"g", 9.81},   {"t1", 0.7},
+          {"t2", -0.4}, {"t3", 1.1}, {"t1'", 0.3}, {"t2'", -1.2}, {"t3'", 0.8}};
+  for (size_t k = 0; k < 12; ++k) {
+    expectClose(evalExpr(*a->exprs[k], env), evalExpr(*b->exprs[k], env), "entry");
+  }
+  // The mass matrix is symmetric, as for any Lagrangian with T quadratic in the velocities.
+  for (size_t i = 0; i < 3; ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      expectClose(evalExpr(*a->exprs[i * 3 + j], env), evalExpr(*a->exprs[j * 3 + i], env),
+                  "symmetry");
+    }
+  }
 }
