@@ -114,21 +114,9 @@ struct OdeRun final : SemanticsData {
   std::unique_ptr<OdeIntegrator> integrator;
   std::unique_ptr<OdeDriver> driver;
   std::vector<double> dydt;
-  bool dirty = true;   // the discrete phase changed the store: restart the integrator
-  bool ended = false;  // the final row at endTime is out: end the run
+  bool dirty = true;  // the discrete phase changed the store: restart the integrator
   double timeStep = 0;
 };
-
-// Lets the run end at endTime exactly when the engine offers State::runEnded.
-template <typename S>
-bool markRunEnded(S& s) {
-  if constexpr (requires { s.runEnded = true; }) {
-    s.runEnded = true;
-    return true;
-  } else {
-    return false;
-  }
-}
 
 double simulatorParameter(const CompiledModel& m, const State& s, const char* name,
                           double fallback) {
@@ -158,12 +146,6 @@ class OdeSemantics final : public Semantics {
       if (start(m, s) != StepStatus::Ok) return StepStatus::Error;
       run = static_cast<OdeRun*>(s.data.get());
     }
-    if (run->ended) {
-      // Without State::runEnded: step one ulp past endTime, with no row and no discrete phase.
-      s.setTime(std::nextafter(s.endTime(), std::numeric_limits<double>::infinity()));
-      s.setResultType(ResultType::FixedPoint);
-      return StepStatus::Ok;
-    }
     if (s.resultType != ResultType::FixedPoint) {
       const StepStatus st = discreteStep(m, s);
       if (s.resultType == ResultType::Discrete) run->dirty = true;
@@ -177,7 +159,7 @@ class OdeSemantics final : public Semantics {
     const double t = s.time(), tEnd = s.endTime(), h = s.timeStep();
     if (!(std::isfinite(h) && h > 0))
       return fail(s, "simulator.timeStep must be a positive finite number, not " + formatDouble(h));
-    if (!(t < tEnd)) return endRun(s, run);
+    if (!(t < tEnd)) return endRun(s);
     if (h != run.timeStep && !spec_.locateEvents) run.dirty = true;  // rk4's step changed
     run.timeStep = h;
     if (run.dirty || !run.driver) {
@@ -193,7 +175,7 @@ class OdeSemantics final : public Semantics {
     if (st != StepStatus::Ok) return st;
     finishContinuousStep(s, run.driver->t());
     if (a == Advance::Event) run.dirty = true;
-    if (a == Advance::Reached) run.ended = markRunEnded(s) ? false : true;
+    if (a == Advance::Reached) s.runEnded = true;  // no discrete phase at endTime
     return StepStatus::Ok;
   }
 
@@ -220,11 +202,11 @@ class OdeSemantics final : public Semantics {
     return StepStatus::Ok;
   }
 
-  StepStatus endRun(State& s, OdeRun& run) const {
+  StepStatus endRun(State& s) const {
     // Reached with time == endTime at a continuous step (endTime = 0, or set by the model).
     finishContinuousStep(s, s.time());
     s.setResultType(ResultType::FixedPoint);
-    if (!markRunEnded(s)) run.ended = true;
+    s.runEnded = true;
     return StepStatus::Ok;
   }
 
