@@ -189,7 +189,7 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       uint32_t slot = frame_ + static_cast<uint32_t>(s.local);
       size_t n = coll.size();
       for (size_t i = 0; i < n; ++i) {
-        if ((i & 4095) == 4095) checkCancel();
+        if ((++visits_ & 4095) == 0) checkCancel();
         locals_[slot] = coll.elems()[i];
         exec(s.body, ph);
       }
@@ -307,7 +307,6 @@ void Machine::beginDiscrete() {
   terminated.clear();
   reparent.clear();
   created = false;
-  changed2012 = false;
   ensureScratch();
 }
 
@@ -320,13 +319,18 @@ void Machine::beginContinuous() {
 
 void Machine::discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) {
   uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
+  ensureScratch();
   if (config.immediateDiscrete) {
-    if (abs < pinned.size() && pinned[abs]) return;
-    if (!sameBitsScalar(store.slots[abs], v)) changed2012 = true;
+    if (pinned[abs]) return;
+    // Remember the value at the start of the step: 2012's fixed-point test compares the
+    // store before and after the step.
+    if (stamp_[abs] != epoch_) {
+      stamp_[abs] = epoch_;
+      pending.push_back({obj, abs, slot, store.slots[abs], r});
+    }
     store.slots[abs] = std::move(v);
     return;
   }
-  ensureScratch();
   if (stamp_[abs] == epoch_) {
     if (!(pending[pendIndex_[abs]].value == v)) {
       RuntimeError e;

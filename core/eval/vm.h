@@ -77,7 +77,6 @@ class Machine {
   std::vector<uint32_t> terminated;
   std::vector<std::pair<uint32_t, uint32_t>> reparent;  // (object, new parent)
   bool created = false;
-  bool changed2012 = false;  // immediate discrete writes that changed something (2012)
 
   // Continuous step bookkeeping (8.5).
   void beginContinuous();

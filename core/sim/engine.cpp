@@ -41,10 +41,21 @@ StepStatus discreteStep(const CompiledModel& m, State& s) {
     M.traverse(Phase::Discrete);
   });
   if (st != StepStatus::Ok) return st;
-  bool changed = M.created || !M.terminated.empty() || !M.reparent.empty() || M.changed2012;
+  bool changed = M.created || !M.terminated.empty() || !M.reparent.empty();
+  if (M.config.immediateDiscrete) {  // 2012: writes are done; did the step change anything?
+    size_t n = 0;
+    for (PendingWrite& w : M.pending)
+      if (!Value::sameBits(M.store.slots[w.abs], w.value)) M.pending[n++] = std::move(w);
+    M.pending.resize(n);
+    for (PendingWrite& w : M.pending) w.value = M.store.slots[w.abs];  // for the FIX-13 message
+  }
   // A': the pending assignments that change their field (FIX-14: doubles by bit pattern).
   size_t changes = 0;
   for (PendingWrite& w : M.pending) {
+    if (M.config.immediateDiscrete) {
+      M.pending[changes++] = std::move(w);
+      continue;
+    }
     if (w.abs < M.pinned.size() && M.pinned[w.abs]) continue;
     if (Value::sameBits(M.store.slots[w.abs], w.value)) continue;
     M.pending[changes++] = std::move(w);
@@ -81,7 +92,8 @@ StepStatus discreteStep(const CompiledModel& m, State& s) {
     setError(s, e);
     return StepStatus::Error;
   }
-  for (PendingWrite& w : M.pending) M.store.slots[w.abs] = std::move(w.value);
+  if (!M.config.immediateDiscrete)
+    for (PendingWrite& w : M.pending) M.store.slots[w.abs] = std::move(w.value);
   for (auto& [obj, parent] : M.reparent)
     if (M.store.objects[obj].alive) M.store.setParent(obj, parent);
   for (uint32_t o : M.terminated) M.store.remove(o);
