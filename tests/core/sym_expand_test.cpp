@@ -334,3 +334,39 @@ TEST(SymExpand, RiceWristExpansionStaysCompact) {
     }
   }
 }
+
+TEST(SymExpand, VectorFieldsAreDifferentiatedElementByElement) {
+  auto r = expand(R"(
+class C()
+  private c := [1, 2, 3]; c' := [0, 0, 0]; x := 0.5; x' := 1; p := [0, 0]; e := 0; d := [0, 0] end
+  p = [x^2, sin(x)];
+  d = partial(p, x);
+  e = ddt(dot(c, c) + x*c(1))
+end)");
+  ASSERT_TRUE(r->ok) << r->messages();
+  const Expr* d = r->rhs("C", "d");
+  ASSERT_NE(d, nullptr);
+  ASSERT_EQ(d->kind, ExprKind::Vector);
+  Env env{{"x", 0.5}, {"x'", 1.0}};
+  expectClose(evalExpr(*d->args[0], env), 1.0, "d0");
+  expectClose(evalExpr(*d->args[1], env), std::cos(0.5), "d1");
+  // ddt(c.c + x c(1)) = 2 c.c' + x' c(1) + x c'(1): element leaves print as c'(1).
+  EXPECT_NE(sym::printExpr(*r->rhs("C", "e")).find("c'(1)"), std::string::npos)
+      << sym::printExpr(*r->rhs("C", "e"));
+}
+
+TEST(SymExpand, VectorEquationCountsOneEquationPerElement) {
+  auto r = expand(R"(
+class C()
+  private x := 0; y := 0 end
+  implicit x, y
+    [x + y, x - y] = [3, 1]
+  end
+end)");
+  ASSERT_TRUE(r->ok) << r->messages();
+  const Stmt* s = r->solve("C");
+  ASSERT_NE(s, nullptr);
+  Linear got = evalSolve(*s, {});
+  EXPECT_EQ(got.A, (std::vector<double>{1, 1, 1, -1}));
+  EXPECT_EQ(got.b, (std::vector<double>{-3, -1}));
+}
