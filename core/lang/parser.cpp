@@ -22,6 +22,8 @@ namespace {
 
 using namespace prec;
 
+constexpr const char* kStopMessage = "too many errors; stopping here";
+
 struct ParseAbort {};  // a syntax error: unwind to the nearest recovery point
 struct ParseStop {};   // too many errors: unwind to the top
 
@@ -86,7 +88,7 @@ class Parser {
     lo.maxErrors = opts.maxErrors;
     size_t before = diags.errorCount();
     toks_ = tokenize(file, diags, lo);
-    errors_ = diags.errorCount() - before;
+    errors_ = lexErrors_ = diags.errorCount() - before;
   }
 
   size_t errors() const { return errors_; }
@@ -223,8 +225,9 @@ class Parser {
     // their 'end') say nothing new: keep the first.
     if (d.kind == DiagKind::Expected && d.range.begin == lastErrorAt_) return;
     if (d.kind == DiagKind::Expected) lastErrorAt_ = d.range.begin;
-    if (errors_ >= opts_.maxErrors) {
-      diags_.error(DiagKind::Other, d.range, "too many errors; stopping here");
+    // The lexer has its own budget; this one counts syntax errors only.
+    if (errors_ - lexErrors_ >= opts_.maxErrors) {
+      diags_.error(DiagKind::Other, d.range, kStopMessage);
       ++errors_;
       throw ParseStop{};
     }
@@ -983,7 +986,8 @@ class Parser {
   uint32_t prevEnd_ = 0;
   unsigned depth_ = 0;
   size_t openEnds_ = 0;
-  size_t errors_ = 0;
+  size_t errors_ = 0;  // lexical + syntax
+  size_t lexErrors_ = 0;
   size_t warnings_ = 0;
   uint32_t lastErrorAt_ = UINT32_MAX;
 };
@@ -997,12 +1001,26 @@ int binaryOpLevel(BinOp op) {
   return prec::kPlusMinus;
 }
 
-// Lexical errors are found before syntax errors; show them all in source order.
+// Lexical errors are found before syntax errors; show them all in source order. When the
+// parser gave up ("too many errors; stopping here"), the lexer's errors beyond that point are
+// dropped, so that the report really stops there.
 static void sortFrom(Diagnostics& diags, size_t first) {
   auto& all = diags.all();
-  std::stable_sort(
-      all.begin() + static_cast<std::ptrdiff_t>(first), all.end(),
-      [](const Diagnostic& a, const Diagnostic& b) { return a.range.begin < b.range.begin; });
+  auto begin = all.begin() + static_cast<std::ptrdiff_t>(first);
+  std::stable_sort(begin, all.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    return a.range.begin < b.range.begin;
+  });
+  auto stop = std::find_if(begin, all.end(), [](const Diagnostic& d) {
+    return d.kind == DiagKind::Other && d.message == kStopMessage;
+  });
+  if (stop == all.end()) return;
+  Diagnostic last = *stop;
+  all.erase(stop);
+  begin = all.begin() + static_cast<std::ptrdiff_t>(first);
+  all.erase(std::remove_if(begin, all.end(),
+                           [&](const Diagnostic& d) { return d.range.begin > last.range.begin; }),
+            all.end());
+  all.push_back(std::move(last));
 }
 
 ParseResult parseProgram(const SourceFile& file, Diagnostics& diags, const ParseOptions& opts) {

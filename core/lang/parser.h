@@ -47,7 +47,8 @@ struct ParseOptions {
   // length of left-deep operator chains all count. Exceeding it is an error
   // ("expression nested too deeply"); the tree depth stays below about twice this value.
   unsigned maxDepth = 1000;
-  // After this many errors (lexical and syntax together) the parser stops with a note.
+  // After this many syntax errors the parser stops ("too many errors; stopping here"), and so
+  // does the lexer after this many lexical errors.
   unsigned maxErrors = 100;
 };
 
