@@ -3,28 +3,39 @@
 // raw OSG + OSMesa loop that draws the same shapes with hand-placed transforms and reads the
 // same pixels. Prints both rates and the ratio (ours / raw; 1.0 means no overhead).
 //
-// The quadcopter's `_3D` is the one of the paper's model (a body box, four rotor cylinders and
-// four thrust arrows, each a cylinder and a cone), animated here by a hover-and-tilt motion so
-// that the bench does not depend on the engine.
+// The frames are the output rows of examples/quadcopter.acm (body, four rotors, four thrust
+// arrows; its `_3DView` camera), simulated first with Traditional; neither side is timed on
+// the simulation. Without the example file, a hand-built hover-and-tilt of the same shapes is
+// used instead.
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <vector>
 
+#include <osg/BlendFunc>
+#include <osg/Depth>
 #include <osg/LightModel>
 #include <osg/LightSource>
 #include <osg/Material>
 #include <osg/MatrixTransform>
+#include <osg/ShadeModel>
 #include <osg/ShapeDrawable>
 #include <osgViewer/Viewer>
 
+#include "core/scene/frames.h"
 #include "core/scene/scene.h"
+#include "core/sim/model.h"
+#include "core/sim/simulation.h"
+#include "core/sim/trace.h"
 #include "render/offscreen.h"
 #include "render/scene_graph.h"
+#include "render/shapes.h"
 
 using namespace acumen;
 
@@ -72,6 +83,45 @@ Value quadcopter3D(double t) {
   return Value::vector(std::move(es));
 }
 
+scene::Camera gCamera;  // the model's `_3DView` (constant in quadcopter.acm)
+
+// The quadcopter example's rows: per row, every object's `_3D` entries in one list.
+std::vector<Value> modelFrames(size_t maxFrames) {
+  std::vector<Value> frames;
+  SourceFile src;
+  std::string err;
+  if (!SourceFile::load(std::string(ACUMEN_SOURCE_DIR) + "/examples/quadcopter.acm", src, &err))
+    return frames;
+  Diagnostics d;
+  std::optional<CompiledModel> model = compile(src, d);
+  const sim::Semantics* sem = sim::registry().find("traditional");
+  if (!model || !sem) return frames;
+  sim::Trace trace;
+  sim::Simulation simulation(*model, *sem);
+  simulation.addListener(&trace);
+  if (simulation.run() != sim::RunStatus::Finished) return frames;
+  std::vector<sim::Trace::SceneItem> items;
+  Diagnostic diag;
+  size_t entries = 0;
+  for (size_t row = 0; row < trace.rowCount() && frames.size() < maxFrames; ++row) {
+    trace.sceneValues(row, items);
+    ValueVec all;
+    for (const auto& it : items) {
+      const ValueVec& es = it.value->elems();
+      if (es.empty()) continue;
+      if (es[0].isVector())
+        all.insert(all.end(), es.begin(), es.end());
+      else
+        all.push_back(*it.value);
+    }
+    if (all.empty() || (entries && all.size() != entries)) continue;
+    entries = all.size();
+    if (const Value* v = trace.view3D(row)) scene::parseView(*v, {}, gCamera, diag);
+    frames.push_back(Value::vector(std::move(all)));
+  }
+  return frames;
+}
+
 double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
@@ -90,6 +140,7 @@ double oursFps(const std::vector<Value>& frames, uint64_t* checksum) {
   Diagnostic d;
   auto one = [&](const Value& v) {
     s.clear();
+    s.camera = gCamera;
     if (!scene::appendShapes(v, 1, ctx, s.shapes, d)) {
       std::fprintf(stderr, "render_bench: %s\n", d.message.c_str());
       std::exit(1);
@@ -108,7 +159,7 @@ double oursFps(const std::vector<Value>& frames, uint64_t* checksum) {
 
 // Raw: the same geometry built once by hand, transforms set per frame from the same numbers,
 // one OSMesa context, viewer.frame(), read the buffer.
-double rawFps(const std::vector<Value>& frames, uint64_t* checksum) {
+double rawFps(const std::vector<Value>& frames, uint64_t* checksum, bool sameGeometry) {
   OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   std::vector<uint8_t> buf(kW * kH * 4), out(kW * kH * 4);
   OSMesaMakeCurrent(ctx, buf.data(), GL_UNSIGNED_BYTE, kW, kH);
@@ -150,16 +201,45 @@ double rawFps(const std::vector<Value>& frames, uint64_t* checksum) {
   coneShape->setRotation(osg::Quat(-kPi / 2, osg::X_AXIS));
   osg::ref_ptr<osg::ShapeDrawable> cone = new osg::ShapeDrawable(coneShape, hints.get());
 
+  osg::ref_ptr<osg::ShapeDrawable> ball =
+      new osg::ShapeDrawable(new osg::Sphere(osg::Vec3(), 1), hints.get());
+
+  // sameGeometry: the unit shapes of render/shapes.h (with their screen-size LOD) instead of
+  // fixed tessellations, so that only the pipeline's overhead is compared.
+  render::ShapeFactory factory;
+  auto unit = [&](const std::string& kind) -> osg::Node* {
+    if (sameGeometry)
+      return factory.unitShape(kind == "Box"      ? scene::ShapeKind::Box
+                               : kind == "Cone"   ? scene::ShapeKind::Cone
+                               : kind == "Sphere" ? scene::ShapeKind::Sphere
+                                                  : scene::ShapeKind::Cylinder);
+    return kind == "Box"      ? static_cast<osg::Node*>(box.get())
+           : kind == "Cone"   ? cone.get()
+           : kind == "Sphere" ? ball.get()
+                              : cyl.get();
+  };
+
   const size_t n = frames[0].size();
   std::vector<osg::ref_ptr<osg::MatrixTransform>> xf(n);
   for (size_t k = 0; k < n; ++k) {
     const ValueVec& e = frames[0].elems()[k].elems();
     xf[k] = new osg::MatrixTransform;
     const std::string& kind = e[0].str();
-    xf[k]->addChild(kind == "Box" ? box.get() : kind == "Cone" ? cone.get() : cyl.get());
+    xf[k]->addChild(unit(kind));
     osg::ref_ptr<osg::Material> m = new osg::Material;
     const ValueVec& c = e[3].elems();
-    const osg::Vec4 col(c[0].asDouble(), c[1].asDouble(), c[2].asDouble(), 1);
+    const bool glass = e.size() == 6 && e[5].isString() && e[5].str() == "transparent";
+    auto clamp01 = [](double x) { return static_cast<float>(std::min(1.0, std::max(0.0, x))); };
+    const osg::Vec4 col(clamp01(c[0].asDouble()), clamp01(c[1].asDouble()),
+                        clamp01(c[2].asDouble()), glass ? 0.1f : 1.0f);
+    if (glass) {
+      osg::StateSet* gs = xf[k]->getOrCreateStateSet();
+      gs->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+      gs->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
+      gs->setAttributeAndModes(new osg::ShadeModel(osg::ShadeModel::FLAT));
+      gs->setMode(GL_CULL_FACE, osg::StateAttribute::OFF);
+      gs->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+    }
     m->setDiffuse(osg::Material::FRONT_AND_BACK, col);
     m->setAmbient(osg::Material::FRONT_AND_BACK, col);
     m->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.4f, 0.4f, 0.4f, 1));
@@ -168,14 +248,15 @@ double rawFps(const std::vector<Value>& frames, uint64_t* checksum) {
     root->addChild(xf[k].get());
   }
   viewer->setSceneData(root.get());
-  render::applyCamera(*viewer->getCamera(), scene::Camera{}, kW, kH);
+  render::applyCamera(*viewer->getCamera(), gCamera, kW, kH);
   viewer->realize();
 
   auto one = [&](const Value& v) {
     for (size_t k = 0; k < n; ++k) {
       const ValueVec& e = v.elems()[k].elems();
       const ValueVec& p = e[1].elems();
-      const ValueVec& z = e[2].elems();  // every size here is a vector
+      const ValueVec scalar{e[2]};
+      const ValueVec& z = e[2].isVector() ? e[2].elems() : scalar;
       const ValueVec& a = e[4].elems();
       osg::Vec3d sc = z.size() == 3 ? osg::Vec3d(z[0].asDouble(), z[1].asDouble(), z[2].asDouble())
                       : z.size() == 2
@@ -212,15 +293,29 @@ double rawFps(const std::vector<Value>& frames, uint64_t* checksum) {
 
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 200;
-  std::vector<Value> frames;
-  for (int k = 0; k < n; ++k) frames.push_back(quadcopter3D(k * 0.02));
-  uint64_t a = 0, b = 0;
-  const double raw = rawFps(frames, &a);
-  const double ours = oursFps(frames, &b);
-  std::printf("quadcopter scene, %d frames at %dx%d, OSMesa (llvmpipe)\n", n, kW, kH);
-  std::printf("  raw OSG loop : %8.1f fps\n", raw);
-  std::printf("  acumen render: %8.1f fps\n", ours);
-  std::printf("  ratio ours/raw: %.3f  (checksums %llu %llu)\n", ours / raw,
-              static_cast<unsigned long long>(a), static_cast<unsigned long long>(b));
+  std::vector<Value> frames = modelFrames(static_cast<size_t>(n));
+  const char* source = "examples/quadcopter.acm";
+  if (frames.empty()) {
+    source = "hand-built quadcopter (examples/quadcopter.acm not usable)";
+    for (int k = 0; k < n; ++k) frames.push_back(quadcopter3D(k * 0.02));
+  }
+  // The machine is shared: interleave three rounds and keep each side's best rate.
+  uint64_t a = 0, b = 0, c = 0;
+  double raw = 0, rawSame = 0, ours = 0;
+  for (int round = 0; round < 3; ++round) {
+    a = b = c = 0;
+    raw = std::max(raw, rawFps(frames, &a, false));
+    rawSame = std::max(rawSame, rawFps(frames, &c, true));
+    ours = std::max(ours, oursFps(frames, &b));
+  }
+  std::printf("%s: %zu frames of %zu shapes at %dx%d, OSMesa (llvmpipe), best of 3\n", source,
+              frames.size(), frames[0].size(), kW, kH);
+  std::printf("  raw OSG loop, fixed tessellation : %8.1f fps\n", raw);
+  std::printf("  raw OSG loop, our unit shapes    : %8.1f fps\n", rawSame);
+  std::printf("  acumen render (values -> pixels) : %8.1f fps\n", ours);
+  std::printf("  ratio ours/raw: %.3f (fixed tessellation), %.3f (same geometry)\n", ours / raw,
+              ours / rawSame);
+  std::printf("  checksums %llu %llu %llu\n", static_cast<unsigned long long>(a),
+              static_cast<unsigned long long>(c), static_cast<unsigned long long>(b));
   return 0;
 }

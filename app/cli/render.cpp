@@ -141,6 +141,7 @@ class FrameSink : public sim::RowListener {
   const Diagnostic& diagnostic() const { return diag_; }
   const std::string& ioError() const { return ioError_; }
   size_t framesWritten() const { return frames_; }
+  const std::vector<std::string>& warnings() const { return graph_.warnings(); }
   void setVideo(std::FILE* pipe) { video_ = pipe; }
 
  private:
@@ -330,6 +331,7 @@ int runRender(const std::vector<std::string>& args) {
     return 1;
   }
   sink.finish(simulation.time());
+  for (const std::string& w : sink.warnings()) std::cerr << "acumen-cli: warning: " << w << "\n";
   int rc = 0;
   if (sink.sceneError()) {
     std::cerr << renderDiagnostic(source, sink.diagnostic());
