@@ -29,7 +29,9 @@ class ModelSystem final : public OdeSystem {
     continuousState(m_, s_, vars_);
     y0_.resize(vars_.size());
     readContinuous(s_, vars_, y0_.data());
-    status_ = evalGuards(m_, s_, vars_, t, y0_.data(), samples_);
+    status_ = countSweeps(t);
+    if (status_ != StepStatus::Ok) return status_;
+    status_ = guards(t, y0_.data());
     keys_.clear();
     for (const GuardSample& g : samples_) {
       bool seen = false;
@@ -42,14 +44,17 @@ class ModelSystem final : public OdeSystem {
 
   std::size_t size() const override { return vars_.size(); }
   bool derivative(double t, const double* y, double* dydt) override {
-    status_ = evalDerivatives(m_, s_, vars_, t, y, dydt);
-    return status_ == StepStatus::Ok;
+    for (int k = 0; k < sweeps_; ++k) {
+      status_ = evalDerivatives(m_, s_, vars_, t, y, dydt);
+      if (status_ != StepStatus::Ok) return false;
+    }
+    return true;
   }
   std::size_t eventCount() const override { return keys_.size(); }
   // An atom not evaluated at this state (its branch or the rest of a short-circuit condition
   // is not taken) keeps its last value: it cannot cross before its parent condition does.
   bool events(double t, const double* y, double* g) override {
-    status_ = evalGuards(m_, s_, vars_, t, y, samples_);
+    status_ = guards(t, y);
     if (status_ != StepStatus::Ok) return false;
     for (std::size_t j = 0; j < keys_.size(); ++j) {
       const Key& k = keys_[j];
@@ -82,6 +87,8 @@ class ModelSystem final : public OdeSystem {
     return text + " (object " + s_.machine.describeObject(keys_[j].object) + ")";
   }
 
+  int sweeps() const { return sweeps_; }
+
   SourceRange atomRange(std::size_t j) const {
     const auto a = static_cast<std::size_t>(keys_[j].atom);
     return a < atomRanges_.size() ? atomRanges_[a] : SourceRange{};
@@ -97,6 +104,39 @@ class ModelSystem final : public OdeSystem {
     uint32_t object;
     int32_t atom;
   };
+
+  // An equation that reads a value written later in the traversal (a parent reading its
+  // child's output) sees the previous evaluation's value after one sweep, which would make f
+  // depend on the order of the stage evaluations. So an evaluation repeats the traversal until
+  // the derivatives stop changing; the number of sweeps that takes at the restart state (at
+  // most kMaxSweeps) is used for every evaluation until the next restart.
+  static constexpr int kMaxSweeps = 6;
+  StepStatus countSweeps(double t) {
+    const std::size_t n = vars_.size();
+    d0_.resize(n);
+    d1_.resize(n);
+    sweeps_ = 1;
+    StepStatus st = evalDerivatives(m_, s_, vars_, t, y0_.data(), d0_.data());
+    while (st == StepStatus::Ok && sweeps_ < kMaxSweeps) {
+      st = evalDerivatives(m_, s_, vars_, t, y0_.data(), d1_.data());
+      bool same = true;
+      for (std::size_t i = 0; i < n && same; ++i)
+        same = d0_[i] == d1_[i] || (std::isnan(d0_[i]) && std::isnan(d1_[i]));
+      if (same) break;
+      ++sweeps_;
+      d0_.swap(d1_);
+    }
+    return st;
+  }
+  StepStatus guards(double t, const double* y) {
+    for (int k = 1; k < sweeps_; ++k) {
+      const StepStatus st = evalDerivatives(m_, s_, vars_, t, y, d1_.data());
+      if (st != StepStatus::Ok) return st;
+    }
+    return evalGuards(m_, s_, vars_, t, y, samples_);
+  }
+  int sweeps_ = 1;
+  std::vector<double> d0_, d1_;
   const CompiledModel& m_;
   State& s_;
   std::vector<ContinuousVar> vars_;
@@ -170,9 +210,8 @@ class OdeSemantics final : public Semantics {
                                          : run.driver->advance(tEnd, 0, false, true);
     if (a == Advance::Error) return driverError(s, run);
     // The row's state: the stop point with its algebraic variables, time set exactly.
-    const StepStatus st =
-        evalDerivatives(m, s, run.system.vars(), run.driver->t(), run.driver->y(), run.dydt.data());
-    if (st != StepStatus::Ok) return st;
+    if (!run.system.derivative(run.driver->t(), run.driver->y(), run.dydt.data()))
+      return run.system.status();
     finishContinuousStep(s, run.driver->t());
     if (a == Advance::Event) run.dirty = true;
     if (a == Advance::Reached) s.runEnded = true;  // no discrete phase at endTime

@@ -137,6 +137,28 @@ end
   EXPECT_GT(std::abs(trad->num("#0", "x") - std::cos(trad->time())), 1e-4);
 }
 
+// The parent writes the child's derivative from the child's algebraic output, which the child
+// computes later in the traversal: one sweep would see the previous stage's value (and make
+// rk4 first order); the evaluation repeats the traversal until the derivatives settle.
+TEST(OdeSemantics, ParentReadsChildOutputWithinOneEvaluation) {
+  const char* model = R"(class Cell()
+  private x := 1; x' := 0; v := 0 end
+  v = -x
+end
+class Main(simulator)
+  private c := create Cell() end
+  simulator.endTime := 1;
+  c.x' = c.v
+end
+)";
+  for (const char* sem : {"rk4", "dopri45", "bdf"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << ": " << r->errorText();
+    EXPECT_NEAR(r->num("#0.1", "x"), std::exp(-1.0), std::string(sem) == "rk4" ? 1e-8 : 1e-5)
+        << sem;
+  }
+}
+
 // A pendulum with dopri45 keeps its energy within the tolerance's reach over 10 s.
 TEST(OdeSemantics, Dopri45PendulumEnergy) {
   const char* model = R"(class Main(simulator)
