@@ -129,6 +129,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"fail_number.acm", "3 is not a valid `_3D` value"},
         Bad{"fail_string.acm", "\"Sphere\" is not a valid `_3D` value"},
         Bad{"fail_nested.acm", "entries cannot be nested"},
+        Bad{"fail_deep.acm", "entries cannot be nested"},
         Bad{"fail_length.acm", "an entry must have 5 or 6 elements"},
         Bad{"fail_kind.acm", "\"Ball\" is not a shape kind"},
         Bad{"fail_kind_int.acm", "3 is not a shape kind"},
@@ -154,6 +155,16 @@ TEST(CliRender, ErrorLaterInTheRunNamesItsTime) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("an entry must have 5 or 6 elements"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("at time 0.5"), std::string::npos) << r.err;
+}
+
+TEST(CliRender, BadViewIsReportedAtItsAssignment) {
+  Result r = run(kModels + "fail_view.acm --at 1 --out " + kOut + "bad.png");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(
+      r.err.find("fail_view.acm:6:3: error: `_3DView` must be [] or [[px, py, pz], [a, b, c]]"),
+      std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("object #0 : Main at time 0"), std::string::npos) << r.err;
 }
 
 TEST(CliRender, ObjBesideTheModel) {
