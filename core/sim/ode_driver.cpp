@@ -74,7 +74,7 @@ Advance OdeDriver::advance(double tEnd, double outputStep, bool locateEvents, bo
   if (outputStep != outputStep_) {
     outputStep_ = outputStep;
     if (sampling) {
-      const double from = stepPending_ ? in.tPrev() : in.t();
+      const double from = tStop_;  // the last point handed out (start, sample or event)
       double k = std::floor(from / outputStep) + 1;
       while ((k - 1) * outputStep > from) k -= 1;
       while (k * outputStep <= from) k += 1;
