@@ -1,0 +1,172 @@
+// acumen-cli run and semantics, through the real binary.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out;
+};
+
+Result sh(const std::string& cmd) {
+  Result r{0, {}};
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string tmp(const std::string& name) { return std::string(ACUMEN_BINARY_DIR) + "/cli_run_" + name; }
+
+std::string write(const std::string& name, const std::string& text) {
+  std::string path = tmp(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::string kCli = ACUMEN_CLI;
+
+const char* kBall =
+    "class Ball(x)\n  private x' := 0; x'' := 0; mode := \"Fly\"; p := [0, 0, 1]; s := 0; c := 0 end\n"
+    "  x'' = -9.81;\n  if x < 0 && x' < 0  x' := -0.9*x'  end\nend\n"
+    "class Main(simulator)\n  private b := create Ball(1) end\n  b.s := b;  b.c := type(Ball);\n"
+    "  simulator.endTime := 1\nend\n";
+
+}  // namespace
+
+TEST(CliRun, SemanticsListsTheRegistry) {
+  Result r = sh(kCli + " semantics");
+  EXPECT_EQ(r.status, 0);
+  for (const char* id : {"traditional", "forward-euler", "sequential-2012", "reference", "experimental", "original"})
+    EXPECT_NE(r.out.find(id), std::string::npos) << id << "\n" << r.out;
+}
+
+TEST(CliRun, FinalJsonContract) {
+  std::string f = write("ball.acm", kBall);
+  Result r = sh(kCli + " run " + f + " --final-json 2>/dev/null");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["time"].get<double>(), 1.0000000000000007);
+  ASSERT_EQ(j["objects"].size(), 3u);
+  EXPECT_EQ(j["objects"][1]["id"], "#0.0");
+  EXPECT_TRUE(j["objects"][1]["fields"]["time"].is_number_float());
+  const auto& ball = j["objects"][2];
+  EXPECT_EQ(ball["id"], "#0.1");
+  EXPECT_EQ(ball["class"], "Ball");
+  EXPECT_EQ(ball["fields"]["mode"], "Fly");
+  EXPECT_EQ(ball["fields"]["p"], nlohmann::json::parse("[0, 0, 1]"));
+  EXPECT_TRUE(ball["fields"]["p"][0].is_number_integer());
+  EXPECT_EQ(ball["fields"]["s"]["ref"], "#0.1");
+  EXPECT_EQ(ball["fields"]["c"]["class"], "Ball");
+  EXPECT_TRUE(ball["fields"]["x'"].is_number_float());
+}
+
+TEST(CliRun, CsvTraceAndOverrides) {
+  std::string f = write("ball2.acm", kBall);
+  std::string csv = tmp("ball2.csv");
+  Result r = sh(kCli + " run " + f + " --trace " + csv + " --end-time 0.1 --time-step 0.05");
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::istringstream in(slurp(csv));
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("time,(#0 : Main).b,", 0), 0u) << header;
+  EXPECT_NE(header.find("(#0.1 : Ball).x'"), std::string::npos);
+  EXPECT_NE(header.find("(#0.1 : Ball).p[2]"), std::string::npos);
+  std::vector<std::string> times;
+  while (std::getline(in, line)) times.push_back(line.substr(0, line.find(',')));
+  EXPECT_EQ(times, (std::vector<std::string>{"0.0", "0.05", "0.1", "0.15000000000000002"}));
+}
+
+TEST(CliRun, JsonLinesTrace) {
+  std::string f = write("ball3.acm", kBall);
+  std::string out = tmp("ball3.jsonl");
+  Result r = sh(kCli + " run " + f + " --trace " + out + " --format json --end-time 0.02");
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::istringstream in(slurp(out));
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    EXPECT_TRUE(j["objects"].is_array());
+    ++n;
+  }
+  EXPECT_EQ(n, 4);  // the first fixed point and three continuous rows
+}
+
+TEST(CliRun, RunTimeErrorExitsOneAndKeepsRows) {
+  std::string f = write("bad.acm",
+                        "class Main(simulator)\n  private t := 0; t' := 1; y := 0 end\n"
+                        "  if t > 0.5  y = [1] + \"a\"  end\nend\n");
+  std::string csv = tmp("bad.csv");
+  Result r = sh(kCli + " run " + f + " --trace " + csv);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find(f + ":3:19: error: operator + is not defined"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(at time 0.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("object #0 : Main, field y)"), std::string::npos) << r.out;
+  std::string text = slurp(csv);
+  EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 50);
+}
+
+TEST(CliRun, StaticErrorsAndUsage) {
+  std::string f = write("static.acm", "class Main(simulator)\n  x = 1\nend\n");
+  Result r = sh(kCli + " run " + f);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find(f + ":2:3: error: variable x not declared"), std::string::npos) << r.out;
+  EXPECT_EQ(sh(kCli + " run " + f + " --semantics nope").status, 2);
+  EXPECT_EQ(sh(kCli + " run").status, 2);
+  EXPECT_EQ(sh(kCli + " run " + f + " --format xml").status, 2);
+  EXPECT_EQ(sh(kCli + " run /nonexistent/file.acm").status, 2);
+}
+
+TEST(CliRun, SigintLeavesCompleteRows) {
+  std::string f = write("long.acm",
+                        "class Main(simulator)\n  private x := 0; x' := 1; b := create B() end\n"
+                        "  simulator.endTime := 1000000000000.0\nend\nclass B() private v := [1, 2] end end\n");
+  std::string csv = tmp("long.csv");
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(kCli.c_str(), kCli.c_str(), "run", f.c_str(), "--trace", csv.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  std::string text = slurp(csv);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  std::istringstream in(text);
+  std::string header, line;
+  std::getline(in, header);
+  auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  size_t rows = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(commas(line), commas(header));
+    ++rows;
+  }
+  EXPECT_GT(rows, 10u);
+}
