@@ -683,8 +683,11 @@ bool ClassExpander::ddtValue(const SymVal& v, SourceRange range, SymVal& out) {
   for (NodeId n : topoOrder(g_, roots)) {
     if (g_.node(n).op == Op::Ext && g_.extEntry(n).otherObjectField) {
       const Expr& shape = *g_.extEntry(n).shape;
+      EmitOptions eo;
+      eo.range = shape.range;
+      eo.share = false;
       diags_.error(DiagKind::TimeDerivativeUnknown, shape.range,
-                   "time derivative of ." + shape.name.str() +
+                   "time derivative of " + printExpr(*emitExpr(g_, SymVal::scalar(n), eo)) +
                        " unknown: ddt cannot differentiate a field of another object");
       return false;
     }
@@ -889,9 +892,10 @@ bool ClassExpander::expandLagrange(Stmt& st) {
   }
   size_t forces = st.exprs.size() - 1;
   if (forces != 0 && forces != st.names.size()) {
-    diags_.error(
-        DiagKind::UnknownsEquationsMismatch, st.range,
-        std::to_string(st.names.size()) + " coordinates but " + std::to_string(forces) + " forces");
+    diags_.error(DiagKind::UnknownsEquationsMismatch, st.range,
+                 std::to_string(st.names.size()) +
+                     (st.names.size() == 1 ? " coordinate but " : " coordinates but ") +
+                     std::to_string(forces) + (forces == 1 ? " force" : " forces"));
     ok = false;
   }
   std::vector<Name> unknowns;
