@@ -31,7 +31,9 @@ Result sh(const std::string& cmd) {
   return r;
 }
 
-std::string tmp(const std::string& name) { return std::string(ACUMEN_BINARY_DIR) + "/cli_run_" + name; }
+std::string tmp(const std::string& name) {
+  return std::string(ACUMEN_BINARY_DIR) + "/cli_run_" + name;
+}
 
 std::string write(const std::string& name, const std::string& text) {
   std::string path = tmp(name);
@@ -49,7 +51,8 @@ std::string slurp(const std::string& path) {
 const std::string kCli = ACUMEN_CLI;
 
 const char* kBall =
-    "class Ball(x)\n  private x' := 0; x'' := 0; mode := \"Fly\"; p := [0, 0, 1]; s := 0; c := 0 end\n"
+    "class Ball(x)\n  private x' := 0; x'' := 0; mode := \"Fly\"; p := [0, 0, 1]; s := 0; c := 0 "
+    "end\n"
     "  x'' = -9.81;\n  if x < 0 && x' < 0  x' := -0.9*x'  end\nend\n"
     "class Main(simulator)\n  private b := create Ball(1) end\n  b.s := b;  b.c := type(Ball);\n"
     "  simulator.endTime := 1\nend\n";
@@ -59,7 +62,8 @@ const char* kBall =
 TEST(CliRun, SemanticsListsTheRegistry) {
   Result r = sh(kCli + " semantics");
   EXPECT_EQ(r.status, 0);
-  for (const char* id : {"traditional", "forward-euler", "sequential-2012", "reference", "experimental", "original"})
+  for (const char* id :
+       {"traditional", "forward-euler", "sequential-2012", "reference", "experimental", "original"})
     EXPECT_NE(r.out.find(id), std::string::npos) << id << "\n" << r.out;
 }
 
@@ -141,13 +145,15 @@ TEST(CliRun, StaticErrorsAndUsage) {
 }
 
 TEST(CliRun, SigintLeavesCompleteRows) {
-  std::string f = write("long.acm",
-                        "class Main(simulator)\n  private x := 0; x' := 1; b := create B() end\n"
-                        "  simulator.endTime := 1000000000000.0\nend\nclass B() private v := [1, 2] end end\n");
+  std::string f =
+      write("long.acm",
+            "class Main(simulator)\n  private x := 0; x' := 1; b := create B() end\n"
+            "  simulator.endTime := 1000000000000.0\nend\nclass B() private v := [1, 2] end end\n");
   std::string csv = tmp("long.csv");
   pid_t pid = fork();
   if (pid == 0) {
-    execl(kCli.c_str(), kCli.c_str(), "run", f.c_str(), "--trace", csv.c_str(), static_cast<char*>(nullptr));
+    execl(kCli.c_str(), kCli.c_str(), "run", f.c_str(), "--trace", csv.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
