@@ -2,6 +2,7 @@
 // reported at the `_3D` assignment with the simulated time, never a crash.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -23,7 +24,10 @@ const std::string kOut = std::string(ACUMEN_BINARY_DIR) + "/render-cli-test-outp
 
 Result run(const std::string& args, const std::string& env = "") {
   fs::create_directories(kOut);
-  const std::string errFile = kOut + "stderr.txt";
+  // One stderr file per process and call: CTest runs these tests in parallel.
+  static int calls = 0;
+  const std::string errFile =
+      kOut + "stderr_" + std::to_string(getpid()) + "_" + std::to_string(calls++) + ".txt";
   const std::string cmd = env + " " + ACUMEN_CLI + std::string(" render ") + args + " 2>" + errFile;
   Result r;
   const int raw = std::system(cmd.c_str());
@@ -32,6 +36,7 @@ Result run(const std::string& args, const std::string& env = "") {
   std::stringstream ss;
   ss << f.rdbuf();
   r.err = ss.str();
+  fs::remove(errFile);
   return r;
 }
 
