@@ -703,7 +703,7 @@ LexState lexLine(std::string_view line, LexState in, std::vector<Token>& out,
 
 std::vector<Token> tokenize(std::string_view text, Diagnostics& diags, const LexOptions& opts) {
   std::vector<Token> out;
-  out.reserve(text.size() / 3 + 1);  // about one token per three bytes in models
+  out.reserve(text.size() / 2 + 1);  // an upper bound for models; untouched pages cost nothing
   Scanner s(text, opts, &diags);
   Token t;
   while (s.next(t)) {

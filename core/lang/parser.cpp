@@ -776,6 +776,7 @@ class Parser {
       ExprPtr rhs = parseBinary(info->level + 1);
       auto e = std::make_unique<Expr>(ExprKind::Binary, SourceRange::cover(lhs->range, rhs->range));
       e->op = info->op;
+      e->args.reserve(2);
       e->args.push_back(std::move(lhs));
       e->args.push_back(std::move(rhs));
       lhs = std::move(e);
