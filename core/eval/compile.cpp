@@ -72,8 +72,9 @@ class Compiler {
     c.name = "Simulator";
     m_.classNameStore.push_back(std::make_unique<std::string>("Simulator"));
     c.internedName = m_.classNameStore.back().get();
+    // relTol, absTol (EXT): the error control of the solver semantics (core/sim/README.md).
     for (const char* f : {"time", "timeStep", "endTime", "resultType", "outputRows",
-                          "continuousSkip", "expects", "observes"}) {
+                          "continuousSkip", "expects", "observes", "relTol", "absTol"}) {
       c.fields.push_back({f, 0});
       c.fieldRanges.push_back({});
       intern({f, 0});

@@ -84,6 +84,8 @@ void Machine::initialStore() {
   store.slot(sim, kSimContinuousSkip) = Value::integer(0);
   store.slot(sim, kSimExpects) = Value::integer(0);
   store.slot(sim, kSimObserves) = Value::integer(0);
+  store.slot(sim, kSimObserves + 1) = Value::real(1e-6);  // relTol (EXT, solver semantics)
+  store.slot(sim, kSimObserves + 2) = Value::real(1e-9);  // absTol
   if (!mainCls.fields.empty()) store.slot(mainObj, 0) = Value::object(sim);
   ensureScratch();
   self_ = mainObj;
