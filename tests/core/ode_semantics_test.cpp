@@ -8,6 +8,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "tests/core/sim_helpers.h"
 
@@ -212,6 +213,42 @@ end
     ASSERT_TRUE(r->sim->error());
     EXPECT_EQ(r->file->lineCol(r->sim->error()->range.begin).line, 5u);
     EXPECT_NEAR(r->sim->state().errorTime, 3 * std::sqrt(2 * 5.0 / g), 1e-3) << sem;
+  }
+}
+
+// simulator.relTol / absTol reach the error control: tighter tolerances give a more accurate
+// pendulum; zero, negative or NaN tolerances are errors naming the parameter.
+TEST(OdeSemantics, TolerancesFromTheModel) {
+  const char* tmpl = R"(class Main(simulator)
+  private th := 1; th' := 0; th'' := 0; E := 0 end
+  simulator.relTol := %s; simulator.absTol := %s;
+  th'' = -9.81 * sin(th);
+  E = 0.5 * th' * th' - 9.81 * cos(th)
+end
+)";
+  auto model = [&](const char* rel, const char* abs) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, tmpl, rel, abs);
+    return std::string(buf);
+  };
+  const double e0 = -9.81 * std::cos(1.0);
+  for (const char* sem : {"dopri45", "bdf"}) {
+    auto loose = run(model("1.0e-4", "1.0e-6"), sem);
+    auto tight = run(model("1.0e-10", "1.0e-12"), sem);
+    ASSERT_EQ(loose->status, sim::RunStatus::Finished) << loose->errorText();
+    ASSERT_EQ(tight->status, sim::RunStatus::Finished) << tight->errorText();
+    const double eLoose = std::abs(loose->num("#0", "E") - e0);
+    const double eTight = std::abs(tight->num("#0", "E") - e0);
+    EXPECT_LT(eTight, 1e-6) << sem;
+    EXPECT_GT(eLoose, 100 * eTight) << sem;
+    for (auto [rel, abs, name] :
+         {std::tuple{"0", "1.0e-9", "relTol"}, std::tuple{"1.0e-6", "-1.0", "absTol"},
+          std::tuple{"0.0/0.0", "1.0e-9", "relTol"}}) {
+      auto bad = run(model(rel, abs), sem);
+      ASSERT_EQ(bad->status, sim::RunStatus::Error) << sem << " " << rel << " " << abs;
+      EXPECT_NE(bad->errorText().find(std::string("simulator.") + name), std::string::npos)
+          << bad->errorText();
+    }
   }
 }
 
