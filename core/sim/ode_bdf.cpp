@@ -9,6 +9,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "core/sim/ode_integrator.h"
@@ -150,7 +151,8 @@ class BdfIntegrator final : public OdeIntegrator {
     out.precision(17);
     switch (flag) {
       case CV_TOO_MUCH_ACC:
-        out << "the tolerances relTol " << options_.relTol << ", absTol " << options_.absTol
+        out << std::setprecision(6) << "the tolerances relTol " << options_.relTol << ", absTol "
+            << options_.absTol << std::setprecision(17)
             << " ask for more accuracy than doubles give at t = " << tCur;
         break;
       case CV_ERR_FAILURE:

@@ -5,6 +5,7 @@
 // continuous extension for dense output.
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -222,8 +223,8 @@ class Dopri45Integrator final : public OdeIntegrator {
     out.precision(17);
     out << "step size underflow at t = " << t_ << ": the step " << h
         << " is below the resolution of time; the variable forcing it is "
-        << system_->variableName(worst_) << " (relTol " << options_.relTol << ", absTol "
-        << options_.absTol << ")";
+        << system_->variableName(worst_) << std::setprecision(6) << " (relTol " << options_.relTol
+        << ", absTol " << options_.absTol << ")";
     return fail(out.str());
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -216,7 +217,8 @@ bool OdeDriver::zenoCheck(double tEvent) {
   std::ostringstream msg;
   msg.precision(17);
   msg << "chattering (Zeno behaviour) at t = " << tEvent << ": " << cap << " events within "
-      << (tEvent - oldest) << " s; the last was a crossing of " << system_->eventName(eventIndex_)
+      << std::setprecision(3) << (tEvent - oldest) << " s; the last was a crossing of "
+      << system_->eventName(eventIndex_) << std::setprecision(6)
       << " (policy: a run stops after more than " << policy_.zenoMaxEvents << " events within "
       << policy_.zenoWindow << " * max(1, |t|) s)";
   error_ = msg.str();
