@@ -1,4 +1,5 @@
 #include "core/lang/lexer.h"
+#include "core/lang/resolve.h"
 
 #include <gtest/gtest.h>
 
@@ -375,4 +376,22 @@ TEST(Lexer, ClassifiesBuiltinNames) {
   EXPECT_EQ(classifyName("self"), NameClass::SpecialName);
   EXPECT_EQ(classifyName("x"), NameClass::Plain);
   EXPECT_EQ(classifyName("min"), NameClass::Plain);  // not in 2013 (6.9)
+}
+
+TEST(Lexer, HighlighterFunctionsAgreeWithTheResolver) {
+  // Every function of spec 6 that the resolver accepts is coloured as a function, and the only
+  // extra names are the EXT operators of 14.3 (which the symbolic pass removes before).
+  const char* spec6[] = {"not",    "xor",    "atan2", "dot",       "cross",    "norm",
+                         "length", "sin",    "cos",   "tan",       "asin",     "acos",
+                         "atan",   "sinh",   "cosh",  "tanh",      "exp",      "log",
+                         "log10",  "sqrt",   "cbrt",  "floor",     "ceil",     "rint",
+                         "round",  "signum", "abs",   "toRadians", "toDegrees"};
+  for (const char* f : spec6) {
+    EXPECT_TRUE(isBuiltinFunction(f)) << f;
+    EXPECT_TRUE(isKnownFunction(f)) << f;
+  }
+  for (const char* f : {"partial", "ddt", "dif"}) {
+    EXPECT_TRUE(isBuiltinFunction(f)) << f;
+    EXPECT_FALSE(isKnownFunction(f)) << f;
+  }
 }
