@@ -58,8 +58,8 @@ double scalarDouble(BinOp op, double x, double y) {
     case BinOp::EDiv:
       return x / y;
     case BinOp::Pow:
-    case BinOp::EPow:
-      return std::pow(x, y);
+    case BinOp::EPow:  // x*x is the correctly rounded square
+      return y == 2.0 ? x * x : std::pow(x, y);
     default:
       return 0;
   }

@@ -110,8 +110,8 @@ void Machine::initialStore() {
 
 void Machine::traverse(Phase ph) {
   try {
-    std::vector<std::pair<uint32_t, uint32_t>> stackLocal;
-    auto& stack = stackLocal;
+    auto& stack = stack_;
+    stack.clear();
     runBody(Store::kMain, ph);
     stack.push_back({Store::kMain, 0});
     while (!stack.empty()) {
@@ -897,8 +897,8 @@ bool Machine::evalNum(int32_t ni, Num& out) {
         case BinOp::Div:
           out.d = a.d / b.d;
           return true;
-        case BinOp::Pow:
-          out.d = std::pow(a.d, b.d);
+        case BinOp::Pow:  // x*x is the correctly rounded square
+          out.d = b.d == 2.0 ? a.d * a.d : std::pow(a.d, b.d);
           return true;
         default:
           return false;
@@ -1062,9 +1062,14 @@ Value Machine::evalGeneric(int32_t ni) {
     }
     case NodeOp::Let: {
       // All right sides first, in the outer scope; then bind.
-      ValueVec vals;
-      vals.reserve(n.argCount);
-      for (uint32_t i = 0; i < n.argCount; ++i) vals.push_back(eval(m_->argPool[n.argBegin + i]));
+      Value small[4];
+      ValueVec big;
+      Value* vals = small;
+      if (n.argCount > 4) {
+        big.resize(n.argCount);
+        vals = big.data();
+      }
+      for (uint32_t i = 0; i < n.argCount; ++i) vals[i] = eval(m_->argPool[n.argBegin + i]);
       for (uint32_t i = 0; i < n.argCount; ++i)
         locals_[frame_ + static_cast<uint32_t>(n.d) + i] = std::move(vals[i]);
       return eval(n.a);

@@ -103,6 +103,7 @@ class Machine {
   uint32_t frame_ = 0;
   int32_t selfClass_ = 0;
   std::vector<Value> locals_;
+  std::vector<std::pair<uint32_t, uint32_t>> stack_;  // traversal: (object, next child)
   std::vector<uint32_t> stamp_, pendIndex_;
   uint32_t epoch_ = 1;
   std::vector<uint32_t> eStamp_;
