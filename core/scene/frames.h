@@ -25,13 +25,20 @@ class FrameBuilder {
   bool build(const sim::Trace& trace, size_t row, Scene& out, Diagnostic& diag);
 
   // Where a class assigns `_3D` (or `_3DView`): the first such assignment in its body, else its
-  // declaration in the private section; empty when the class has no such field.
+  // declaration in the private section; empty when the class has no such field. An error is
+  // reported at the assignment whose right-hand side (a vector literal) has the shape of the
+  // offending value, when there are several (e.g. in the branches of an `if`).
   SourceRange assignmentRange(int classIndex, bool view) const;
 
  private:
-  struct ClassRanges {
-    SourceRange shape, view;
+  struct Assignment {
+    SourceRange range;
+    int32_t expr;  // node of the right-hand side, or -1 for the declaration
   };
+  struct ClassRanges {
+    std::vector<Assignment> shape, view;  // every assignment, in source order
+  };
+  SourceRange bestRange(const std::vector<Assignment>& as, const Value& v) const;
   const CompiledModel& model_;
   std::string objDirectory_;
   std::vector<ClassRanges> ranges_;

@@ -160,6 +160,8 @@ TEST(CliRender, ErrorLaterInTheRunNamesItsTime) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("an entry must have 5 or 6 elements"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("at time 0.5"), std::string::npos) << r.err;
+  // Of the two `_3D` assignments, the one in the else branch (line 11) made the bad value.
+  EXPECT_NE(r.err.find("fail_later.acm:11:5: error:"), std::string::npos) << r.err;
 }
 
 TEST(CliRender, BadViewIsReportedAtItsAssignment) {
