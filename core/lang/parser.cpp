@@ -154,13 +154,17 @@ class Parser {
   }
 
   Token expect(Tok k) {
-    if (!at(k)) fail(std::string("'") + tokenSpelling(k) + "'");
+    if (!at(k)) failExpecting(k);
     return take();
   }
 
   // The 'end' of a construct opened by `opener` (for the note of a missing 'end').
   Token expectEnd(const Token& opener) {
     if (at(Tok::KwEnd)) return take();
+    failEnd(opener);
+  }
+
+  [[noreturn, gnu::noinline]] void failEnd(const Token& opener) {
     Diagnostic d = expectedDiag("'end'");
     d.notes.push_back(
         {opener.range, std::string("to match this '") + tokenSpelling(opener.kind) + "'"});
@@ -198,7 +202,7 @@ class Parser {
     return tok().range;
   }
 
-  Diagnostic expectedDiag(const std::string& what) const {
+  [[gnu::noinline]] Diagnostic expectedDiag(const std::string& what) const {
     Diagnostic d;
     d.severity = Severity::Error;
     d.kind = DiagKind::Expected;
@@ -215,7 +219,7 @@ class Parser {
     return d;
   }
 
-  void report(Diagnostic d) {
+  [[gnu::noinline]] void report(Diagnostic d) {
     if (d.severity == Severity::Warning) {
       ++warnings_;
       diags_.add(std::move(d));
@@ -244,7 +248,34 @@ class Parser {
   }
 
   // "<what> expected but <token> found", then unwind to the nearest recovery point.
-  [[noreturn]] void fail(const std::string& what) {
+  // Out of line, so that the strings of a message do not enlarge the stack frames of the
+  // recursive parse functions (the depth bound is only useful if each level is small).
+  [[noreturn, gnu::noinline]] void failExpecting(Tok k) {
+    fail(std::string("'") + tokenSpelling(k) + "'");
+  }
+
+  [[noreturn, gnu::noinline]] void fail(const char* what) { fail(std::string(what)); }
+
+  // QUIRK-5: nothing that binds tighter than ':' may follow a range.
+  [[noreturn, gnu::noinline]] void failAfterRange() {
+    Diagnostic d = expectedDiag("end of range");
+    d.message += " (the operands after ':' are multiplicative: write 0:(n-1), not 0:n-1)";
+    report(std::move(d));
+    throw ParseAbort{};
+  }
+
+  // Spec 3.4: a primary takes one ".field"; a.b.c and a.p(0) are syntax errors.
+  [[noreturn, gnu::noinline]] void failAfterField() {
+    Diagnostic d = expectedDiag("operator");
+    d.message += at(Tok::Dot) ? " (only one '.field' may follow a primary: write "
+                                "let v = a.b in v.c end)"
+                              : " (a field of another object cannot be indexed directly: "
+                                "write let v = a.p in v(0) end)";
+    report(std::move(d));
+    throw ParseAbort{};
+  }
+
+  [[noreturn, gnu::noinline]] void fail(const std::string& what) {
     report(expectedDiag(what));
     throw ParseAbort{};
   }
@@ -759,13 +790,7 @@ class Parser {
     int maxLevel = kPlusMinus;
     while (const BinaryOpInfo* info = binaryOpFor(tok().kind)) {
       if (info->level < minLevel) break;
-      if (info->level > maxLevel) {
-        // QUIRK-5: nothing that binds tighter than ':' may follow a range.
-        Diagnostic d = expectedDiag("end of range");
-        d.message += " (the operands after ':' are multiplicative: write 0:(n-1), not 0:n-1)";
-        report(std::move(d));
-        throw ParseAbort{};
-      }
+      if (info->level > maxLevel) failAfterRange();
       depth.add();
       if (info->level == kRange) {
         lhs = parseRangeRest(std::move(lhs));
@@ -816,16 +841,7 @@ class Parser {
       f->name = parseVarName();
       f->range.end = prevEnd_;
       f->args.push_back(std::move(e));
-      if (at(Tok::Dot) || at(Tok::LParen)) {
-        // Spec 3.4: a primary takes one ".field"; a.b.c and a.p(0) are syntax errors.
-        Diagnostic d = expectedDiag("operator");
-        d.message += at(Tok::Dot) ? " (only one '.field' may follow a primary: write "
-                                    "let v = a.b in v.c end)"
-                                  : " (a field of another object cannot be indexed directly: "
-                                    "write let v = a.p in v(0) end)";
-        report(std::move(d));
-        throw ParseAbort{};
-      }
+      if (at(Tok::Dot) || at(Tok::LParen)) failAfterField();
       return f;
     }
     return e;

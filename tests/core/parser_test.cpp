@@ -1,6 +1,7 @@
 #include "core/lang/parser.h"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
 
 #include "core/lang/pretty.h"
 
@@ -495,4 +496,39 @@ TEST(ParserLimits, LexicalErrorsAreCountedAndSorted) {
   }
   EXPECT_EQ(p->diags.all()[0].kind, DiagKind::IllegalCharacter);
   EXPECT_GE(p->result.errors, 2u);
+}
+
+namespace {
+
+struct DeepJob {
+  std::string text;
+  size_t errors = 99;
+};
+
+void* runDeep(void* arg) {
+  auto* job = static_cast<DeepJob*>(arg);
+  SourceFile f("deep.acm", job->text);
+  Diagnostics d;
+  job->errors = parseProgram(f, d).errors;  // the tree is destroyed on this thread too
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(ParserLimits, FullDepthFitsInOneMegabyteOfStack) {
+  // The IDE parses on worker threads: the deepest accepted tree must not need a big stack.
+  std::string s = "class Main(simulator) private x := 0 end x = ";
+  for (int i = 0; i < 497; ++i) s += "f([";
+  s += "1";
+  for (int i = 0; i < 497; ++i) s += "])";
+  s += " end";
+  DeepJob job{s};
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, 1 << 20);
+  pthread_t t;
+  ASSERT_EQ(pthread_create(&t, &attr, runDeep, &job), 0);
+  pthread_join(t, nullptr);
+  pthread_attr_destroy(&attr);
+  EXPECT_EQ(job.errors, 0u);
 }
