@@ -18,7 +18,10 @@ struct OffscreenRenderer::Impl {
   Image image;
   std::string error;
 
+  // Re-binding the same context costs a buffer re-validation per frame; only switch when
+  // another renderer's context is current.
   bool makeCurrent() {
+    if (OSMesaGetCurrentContext() == ctx) return true;
     return OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, width, height) == GL_TRUE;
   }
 };
