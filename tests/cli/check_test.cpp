@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -19,7 +20,8 @@ struct Result {
   std::string err;
 };
 
-const fs::path kTmp = fs::path(ACUMEN_BINARY_DIR) / "cli_check_test_tmp";
+// One folder per process: CTest runs the cases of this file as parallel processes.
+const fs::path kTmp = fs::path(ACUMEN_BINARY_DIR) / "cli_check_test_tmp" / std::to_string(getpid());
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
