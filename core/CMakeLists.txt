@@ -18,7 +18,7 @@ acumen_core_part(acumen_lang lang acumen_support)
 acumen_core_part(acumen_sym sym acumen_lang)
 acumen_core_part(acumen_eval eval acumen_lang acumen_sym Eigen3::Eigen)
 acumen_core_part(acumen_sim sim acumen_eval nlohmann_json::nlohmann_json acumen_sundials)
-acumen_core_part(acumen_scene scene acumen_eval)
+acumen_core_part(acumen_scene scene acumen_sim acumen_eval)
 
 add_library(acumen_core INTERFACE)
 add_library(acumen::core ALIAS acumen_core)
