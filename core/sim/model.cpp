@@ -3,10 +3,7 @@
 
 #include "core/lang/parser.h"
 #include "core/lang/resolve.h"
-#if __has_include("core/sym/expand.h")
 #include "core/sym/expand.h"
-#define ACUMEN_HAVE_SYMBOLIC 1
-#endif
 
 namespace acumen {
 
@@ -17,9 +14,7 @@ std::optional<CompiledModel> compile(const SourceFile& file, Diagnostics& diags,
   po.strict2013 = options.strict2013;
   ParseResult parsed = parseProgram(file, diags, po);
   if (!parsed.ok() || diags.hasErrors()) return std::nullopt;
-#ifdef ACUMEN_HAVE_SYMBOLIC
   if (!expandSymbolic(parsed.program, diags) || diags.hasErrors()) return std::nullopt;
-#endif
   ResolvedProgram resolved;
   if (!resolve(parsed.program, diags, resolved)) return std::nullopt;
   return compileProgram(resolved, std::make_shared<const SourceFile>(file));

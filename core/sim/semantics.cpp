@@ -6,18 +6,9 @@
 
 #include "core/sim/engine.h"
 
-#if __has_include("core/sim/semantics_rk4.h")
 #include "core/sim/semantics_rk4.h"
-#define ACUMEN_HAVE_RK4 1
-#endif
-#if __has_include("core/sim/semantics_dopri45.h")
 #include "core/sim/semantics_dopri45.h"
-#define ACUMEN_HAVE_DOPRI45 1
-#endif
-#if __has_include("core/sim/semantics_bdf.h")
 #include "core/sim/semantics_bdf.h"
-#define ACUMEN_HAVE_BDF 1
-#endif
 
 namespace acumen::sim {
 
@@ -127,15 +118,9 @@ SemanticsRegistry& registry() {
     reg->add(std::make_unique<Traditional>());
     reg->add(std::make_unique<ForwardEuler>());
     reg->add(std::make_unique<Sequential2012>());
-#ifdef ACUMEN_HAVE_RK4
     registerRk4Semantics(*reg);
-#endif
-#ifdef ACUMEN_HAVE_DOPRI45
     registerDopri45Semantics(*reg);
-#endif
-#ifdef ACUMEN_HAVE_BDF
     registerBdfSemantics(*reg);
-#endif
     return reg;
   }();
   return *r;
