@@ -187,6 +187,19 @@ void CodeEditor::changeEvent(QEvent* event) {
   }
 }
 
+void CodeEditor::visibleBlocks(int& first, int& last) const {
+  QTextBlock block = firstVisibleBlock();
+  first = block.blockNumber();
+  int height = viewport()->height();
+  qreal top = blockBoundingGeometry(block).translated(contentOffset()).top();
+  last = first;
+  while (block.isValid() && top <= height) {
+    last = block.blockNumber();
+    top += blockBoundingRect(block).height();
+    block = block.next();
+  }
+}
+
 int CodeEditor::gutterWidth() const {
   int digits = 1;
   for (int max = std::max(1, blockCount()); max >= 10; max /= 10) ++digits;

@@ -50,6 +50,8 @@ class CodeEditor : public QPlainTextEdit {
   void resetZoom();
   int pointSize() const;
 
+  // Numbers of the first and last blocks on screen.
+  void visibleBlocks(int& first, int& last) const;
   int gutterWidth() const;
   void paintGutter(QPaintEvent* event);
 

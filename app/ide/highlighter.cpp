@@ -1,5 +1,6 @@
 #include "app/ide/highlighter.h"
 
+#include <QTextBlock>
 #include <vector>
 
 #include "app/ide/text_positions.h"
@@ -33,11 +34,34 @@ void Highlighter::setEnabled(bool on) {
   rehighlight();
 }
 
+namespace {
+struct Formatted : QTextBlockUserData {};  // marks a block that has its formats (lazy mode)
+}  // namespace
+
+void Highlighter::setLazy(bool on) {
+  m_lazy = on;
+}
+
+void Highlighter::formatVisible(int firstBlock, int lastBlock) {
+  m_visibleFirst = firstBlock;
+  m_visibleLast = lastBlock;
+  if (!m_lazy || !m_enabled || !document()) return;
+  for (QTextBlock b = document()->findBlockByNumber(firstBlock);
+       b.isValid() && b.blockNumber() <= lastBlock; b = b.next()) {
+    if (b.userData()) continue;
+    m_force = true;
+    rehighlightBlock(b);
+    m_force = false;
+  }
+}
+
 void Highlighter::highlightBlock(const QString& text) {
   if (!m_enabled) {
     setCurrentBlockState(0);
     return;
   }
+  int number = currentBlock().blockNumber();
+  bool format = !m_lazy || m_force || (number >= m_visibleFirst && number <= m_visibleLast);
   LexState in;
   in.inBlockComment = previousBlockState() == 1;
   QByteArray utf8 = text.toUtf8();
@@ -46,6 +70,11 @@ void Highlighter::highlightBlock(const QString& text) {
   LexState out =
       lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in, tokens);
   setCurrentBlockState(out.inBlockComment ? 1 : 0);
+  if (!format) {
+    setCurrentBlockUserData(nullptr);
+    return;
+  }
+  if (m_lazy) setCurrentBlockUserData(new Formatted);
 
   Utf8Index index(text, utf8);
   for (const Token& t : tokens) {

@@ -28,6 +28,11 @@ class Highlighter : public QSyntaxHighlighter {
 
   // README and other non-model files are shown as plain text.
   void setEnabled(bool on);
+  // Lazy mode (huge files): every line is still lexed, to carry the comment state, but only
+  // the lines on screen get formats; formatVisible() formats the lines that scroll into view.
+  void setLazy(bool on);
+  bool isLazy() const { return m_lazy; }
+  void formatVisible(int firstBlock, int lastBlock);
   bool isEnabled() const { return m_enabled; }
   const QTextCharFormat& format(Role role) const { return m_formats[role]; }
 
@@ -37,6 +42,10 @@ class Highlighter : public QSyntaxHighlighter {
  private:
   QTextCharFormat m_formats[Count];
   bool m_enabled = true;
+  bool m_lazy = false;
+  bool m_force = false;
+  int m_visibleFirst = 0;
+  int m_visibleLast = -1;
 };
 
 }  // namespace acumen::ide

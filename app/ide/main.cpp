@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "acumen: unknown semantics '%s'\n", qPrintable(cli.value(semantics)));
     return 2;
   }
+  // The picture shows editor, plot and 3D scene together.
+  if (scripted) window.setSceneBesidePlot(true);
   window.show();
   if (!files.isEmpty() && !window.loadFile(files.first())) {
     if (scripted) {

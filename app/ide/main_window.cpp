@@ -50,6 +50,8 @@ constexpr int kCheckDelayMs = 500;
 // Above this size the front end is not re-run while typing (a 10 MB file would keep a core
 // busy); Run still checks it.
 constexpr int kMaxLiveCheckChars = 2'000'000;
+// Above this size only the lines on screen are given colours (the rest is lexed for state).
+constexpr int kLazyHighlightChars = 1'000'000;
 
 bool isModelFile(const QString& path) {
   return path.isEmpty() || path.endsWith(QStringLiteral(".acm"), Qt::CaseInsensitive);
@@ -75,6 +77,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   m_checker = std::make_unique<ModelChecker>(nullptr);
   createWidgets();
   createActions();
+  // The control row under the editor shares the Model menu's actions.
+  m_runButton->setDefaultAction(m_runAct);
+  m_stepButton->setDefaultAction(m_stepAct);
+  m_stopButton->setDefaultAction(m_stopAct);
   createMenus();
   createToolBars();
   createStatusBar();
@@ -131,6 +137,12 @@ void MainWindow::createWidgets() {
   m_editor->setCompletionWords(completionWords());
   m_editor->setContextWords([this](int pos) { return fieldsAt(m_checker->last.classes, pos); });
   m_highlighter = new Highlighter(m_editor->document());
+  connect(m_editor, &QPlainTextEdit::updateRequest, this, [this] {
+    if (!m_highlighter->isLazy()) return;
+    int first = 0, last = 0;
+    m_editor->visibleBlocks(first, last);
+    m_highlighter->formatVisible(first, last + 5);
+  });
   m_findBar = new FindBar(m_editor);
   m_findBar->hide();
   m_fileLabel = new QLabel;
@@ -139,9 +151,9 @@ void MainWindow::createWidgets() {
   auto* controls = new QWidget;
   auto* controlRow = new QHBoxLayout(controls);
   controlRow->setContentsMargins(2, 0, 2, 0);
-  auto* runButton = new QToolButton;
-  auto* stepButton = new QToolButton;
-  auto* stopButton = new QToolButton;
+  auto* runButton = m_runButton = new QToolButton;
+  auto* stepButton = m_stepButton = new QToolButton;
+  auto* stopButton = m_stopButton = new QToolButton;
   m_progress = new QProgressBar;
   m_progress->setTextVisible(true);
   m_progress->setRange(0, 1000);
@@ -183,9 +195,11 @@ void MainWindow::createWidgets() {
   m_results->addTab(m_table, tr("Table"));
   m_results->addTab(m_scene, tr("_3D"));
 
+  m_rightSplitter = new QSplitter(Qt::Vertical);
+  m_rightSplitter->addWidget(m_results);
   m_mainSplitter = new QSplitter(Qt::Horizontal);
   m_mainSplitter->addWidget(m_leftSplitter);
-  m_mainSplitter->addWidget(m_results);
+  m_mainSplitter->addWidget(m_rightSplitter);
   m_mainSplitter->setStretchFactor(0, 1);
   m_mainSplitter->setStretchFactor(1, 1);
   setCentralWidget(m_mainSplitter);
@@ -206,13 +220,6 @@ void MainWindow::createWidgets() {
   });
   connect(m_findBar, &FindBar::closed, this, [this] { m_findAct->setChecked(false); });
   connect(m_scene, &SceneView::timeChanged, m_plot, &PlotView::setTimeCursor);
-
-  // The buttons share the menu actions (created next), so set them up after createActions.
-  QTimer::singleShot(0, this, [=, this] {
-    runButton->setDefaultAction(m_runAct);
-    stepButton->setDefaultAction(m_stepAct);
-    stopButton->setDefaultAction(m_stopAct);
-  });
 }
 
 void MainWindow::createActions() {
@@ -253,6 +260,10 @@ void MainWindow::createActions() {
   m_lineNumbersAct->setCheckable(true);
   m_lineNumbersAct->setChecked(true);
   connect(m_lineNumbersAct, &QAction::toggled, m_editor, &CodeEditor::setLineNumbersVisible);
+  m_splitSceneAct = new QAction(tr("3D View &Beside the Plot"), this);
+  m_splitSceneAct->setCheckable(true);
+  m_splitSceneAct->setToolTip(tr("Show the 3D view under the Plot/Table tabs, to watch both"));
+  connect(m_splitSceneAct, &QAction::toggled, this, &MainWindow::setSceneBesidePlot);
 
   // The effective 2013 mapping (11.2): Ctrl+R run/pause, Ctrl+G step, Ctrl+T stop.
   m_runAct = make(tr("&Run"), QKeySequence(QStringLiteral("Ctrl+R")), &MainWindow::runOrPause,
@@ -312,6 +323,7 @@ void MainWindow::createMenus() {
   add(view, tr("Re&set Font"), QKeySequence(QStringLiteral("Ctrl+0")),
       [this] { m_editor->resetZoom(); });
   view->addAction(m_lineNumbersAct);
+  view->addAction(m_splitSceneAct);
 
   QMenu* model = menuBar()->addMenu(tr("&Model"));
   model->addAction(m_runAct);
@@ -397,6 +409,7 @@ void MainWindow::readSettings() {
       s.value(QStringLiteral("editor/pointSize"), CodeEditor::kDefaultPointSize).toInt());
   m_editor->setFont(f);
   m_lineNumbersAct->setChecked(s.value(QStringLiteral("editor/lineNumbers"), true).toBool());
+  m_splitSceneAct->setChecked(s.value(QStringLiteral("sceneBesidePlot"), false).toBool());
   QString sem = s.value(QStringLiteral("semantics")).toString();
   if (!sem.isEmpty()) selectSemantics(sem);
   updateRecentActions();
@@ -410,6 +423,7 @@ void MainWindow::writeSettings() {
   s.setValue(QStringLiteral("leftSplitter"), m_leftSplitter->saveState());
   s.setValue(QStringLiteral("editor/pointSize"), m_editor->pointSize());
   s.setValue(QStringLiteral("editor/lineNumbers"), m_lineNumbersAct->isChecked());
+  s.setValue(QStringLiteral("sceneBesidePlot"), m_splitSceneAct->isChecked());
   s.setValue(QStringLiteral("semantics"), semanticsId());
 }
 
@@ -467,6 +481,7 @@ bool MainWindow::maybeSave() {
 
 void MainWindow::newFile() {
   if (m_runner->isActive() || !maybeSave()) return;
+  m_highlighter->setLazy(false);
   m_editor->clear();
   m_runner->clearResults();
   setCurrentFile(QString());
@@ -507,6 +522,8 @@ bool MainWindow::loadFile(const QString& path) {
   QGuiApplication::setOverrideCursor(Qt::WaitCursor);
   QString text = QString::fromUtf8(file.readAll());
   m_highlighter->setEnabled(isModelFile(path));
+  m_highlighter->setLazy(text.size() > kLazyHighlightChars);
+  m_highlighter->formatVisible(0, 80);
   m_editor->setDiagnostics({});
   m_editor->setPlainText(text);
   QGuiApplication::restoreOverrideCursor();
@@ -782,7 +799,7 @@ void MainWindow::onRunFinished() {
   m_scene->refresh();
   // 10.9: a completed run with _3D data switches to the 3D tab and plays it.
   if (out.ran && out.completed && !m_stopRequested && m_scene->hasFrames() && !m_runDone) {
-    m_results->setCurrentWidget(m_scene);
+    if (m_results->indexOf(m_scene) >= 0) m_results->setCurrentWidget(m_scene);
     m_scene->play();
   } else if (out.ran && !m_scene->hasFrames() && m_results->currentWidget() == m_scene) {
     m_results->setCurrentWidget(m_plot);
@@ -817,6 +834,22 @@ void MainWindow::updateRunState() {
   m_recentMenu->setEnabled(!active);
   m_semanticsMenu->setEnabled(!active);
   m_files->setEnabled(!active);
+}
+
+void MainWindow::setSceneBesidePlot(bool on) {
+  if (m_splitSceneAct->isChecked() != on) {
+    m_splitSceneAct->setChecked(on);  // comes back here through toggled
+    return;
+  }
+  bool inTab = m_results->indexOf(m_scene) >= 0;
+  if (on && inTab) {
+    m_results->removeTab(m_results->indexOf(m_scene));
+    m_rightSplitter->addWidget(m_scene);
+    m_scene->show();
+    m_rightSplitter->setSizes({1, 1});
+  } else if (!on && !inTab) {
+    m_results->addTab(m_scene, tr("_3D"));
+  }
 }
 
 void MainWindow::flashConsoleTab() {

@@ -65,6 +65,8 @@ class MainWindow : public QMainWindow {
   QAction* stopAction() const { return m_stopAct; }
   QAction* resetAction() const { return m_resetAct; }
   void checkNow();  // re-check the editor text at once (tests)
+  // The 3D view in its own pane under the Plot/Table tabs instead of in the _3D tab.
+  void setSceneBesidePlot(bool on);
 
   // For the unsaved-changes dialog in tests: answer it without showing it.
   enum class SaveChoice { Ask, Save, Discard, Cancel };
@@ -122,9 +124,13 @@ class MainWindow : public QMainWindow {
   QTabWidget* m_results = nullptr;
   QSplitter* m_mainSplitter = nullptr;
   QSplitter* m_leftSplitter = nullptr;
+  QSplitter* m_rightSplitter = nullptr;
   QLabel* m_fileLabel = nullptr;
   QLabel* m_semanticsLabel = nullptr;
   QProgressBar* m_progress = nullptr;
+  QToolButton* m_runButton = nullptr;
+  QToolButton* m_stepButton = nullptr;
+  QToolButton* m_stopButton = nullptr;
   QTimer* m_checkTimer = nullptr;
   QTimer* m_mirrorTimer = nullptr;
   RunController* m_runner = nullptr;
@@ -140,6 +146,7 @@ class MainWindow : public QMainWindow {
   QAction* m_exitAct = nullptr;
   QAction* m_findAct = nullptr;
   QAction* m_lineNumbersAct = nullptr;
+  QAction* m_splitSceneAct = nullptr;
   QAction* m_runAct = nullptr;
   QAction* m_stepAct = nullptr;
   QAction* m_stopAct = nullptr;

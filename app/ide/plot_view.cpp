@@ -121,7 +121,7 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   split->addWidget(right);
   split->setStretchFactor(0, 0);
   split->setStretchFactor(1, 1);
-  split->setSizes({150, 450});
+  split->setSizes({180, 450});
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(split);
@@ -514,6 +514,8 @@ void PlotCanvas::render(QPainter& p, QSize size) {
     for (double t : ticks(s.y0, s.y1, yTarget)) {
       double y = mapY(t);
       p.drawLine(QPointF(r.left() - 4, y), QPointF(r.left(), y));
+      // Labels at the very edge would run into the next strip's.
+      if (y - r.top() < fm.height() / 2.0 - 1 || r.bottom() - y < fm.height() / 2.0 - 1) continue;
       p.drawText(QRectF(0, y - fm.height() / 2.0, r.left() - 6, fm.height()),
                  Qt::AlignRight | Qt::AlignVCenter, tickLabel(t));
     }
