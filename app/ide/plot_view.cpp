@@ -27,6 +27,7 @@ namespace {
 
 constexpr int kColumnRole = Qt::UserRole + 1;
 constexpr int kAutoOffColumns = 24;  // 11.8: with this many columns plotting starts off
+constexpr int kSampleColumns = 6;    // ... so we plot only this many to begin with
 constexpr int kLeftMargin = 64;
 constexpr int kRightMargin = 12;
 constexpr int kBottomMargin = 22;
@@ -203,8 +204,13 @@ void PlotView::addColumns(const TraceAccess& t, int from, int to) {
     plottable += info.numeric && !info.internal && !info.simulator;
   }
   bool autoCheck = plottable < kAutoOffColumns;
+  // With many columns (11.8 switched plotting off) start with a few scalars instead, so the
+  // plot is never empty after a run; the tree offers the rest.
+  int sample = 0;
   if (!autoCheck && from == 0)
-    m_readout->setText(tr("%1 variables: tick the ones to plot in the tree").arg(plottable));
+    m_readout->setText(tr("%1 variables: showing the first %2 scalars; tick others in the tree")
+                           .arg(plottable)
+                           .arg(kSampleColumns));
   for (int c = from; c < to; ++c) {
     const ColumnInfo& info = t.column(c);
     if (!info.numeric || info.internal) continue;
@@ -238,7 +244,9 @@ void PlotView::addColumns(const TraceAccess& t, int from, int to) {
     leaf->setCheckable(true);
     leaf->setData(c, kColumnRole);
     leaf->setToolTip(info.name);
-    bool on = autoCheck && !info.simulator;
+    bool on = !info.simulator &&
+              (autoCheck || (from == 0 && info.element < 0 && sample < kSampleColumns));
+    sample += on && !autoCheck;
     leaf->setCheckState(on ? Qt::Checked : Qt::Unchecked);
     parent->appendRow(leaf);
     m_columnItems.insert(c, leaf);
