@@ -530,7 +530,7 @@ bool MainWindow::loadFile(const QString& path) {
   m_runner->clearResults();
   setCurrentFile(path);
   statusBar()->showMessage(tr("Loaded %1").arg(QFileInfo(path).fileName()), 2000);
-  checkNow();
+  if (text.size() <= kMaxLiveCheckChars) checkNow();
   return true;
 }
 

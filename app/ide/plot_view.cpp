@@ -444,7 +444,7 @@ void PlotCanvas::yRange(int series, double x0, double x1, double& y0, double& y1
     y0 -= pad;
     y1 += pad;
   } else {
-    double pad = (y1 - y0) * 0.05;
+    double pad = (y1 - y0) * 0.08;
     y0 -= pad;
     y1 += pad;
   }
@@ -515,7 +515,7 @@ void PlotCanvas::render(QPainter& p, QSize size) {
     auto mapY = [&](double v) { return r.bottom() - (v - s.y0) / (s.y1 - s.y0) * r.height(); };
     // Grid and ticks.
     p.setPen(QColor(0xf0, 0xf0, 0xf0));
-    int yTarget = std::max(2, r.height() / 40);
+    int yTarget = std::max(3, r.height() / 30);
     for (double t : ticks(s.y0, s.y1, yTarget))
       p.drawLine(QPointF(r.left(), mapY(t)), QPointF(r.right(), mapY(t)));
     p.setPen(QColor(0x60, 0x60, 0x60));
@@ -523,7 +523,7 @@ void PlotCanvas::render(QPainter& p, QSize size) {
       double y = mapY(t);
       p.drawLine(QPointF(r.left() - 4, y), QPointF(r.left(), y));
       // Labels at the very edge would run into the next strip's.
-      if (y - r.top() < fm.height() / 2.0 - 1 || r.bottom() - y < fm.height() / 2.0 - 1) continue;
+      if (y - r.top() < fm.height() / 2.0 - 3 || r.bottom() - y < fm.height() / 2.0 - 3) continue;
       p.drawText(QRectF(0, y - fm.height() / 2.0, r.left() - 6, fm.height()),
                  Qt::AlignRight | Qt::AlignVCenter, tickLabel(t));
     }
