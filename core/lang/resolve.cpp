@@ -4,12 +4,18 @@
 #include "core/lang/resolve.h"
 
 #include <algorithm>
-#include <map>
+#include <atomic>
 #include <set>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace acumen {
 
 namespace {
+
+// Names compared or hashed by all resolver runs (resolveWorkCounter).
+std::atomic<uint64_t> gWork{0};
 
 const char* const kFunctions[] = {
     "not",  "xor",   "atan2", "dot",  "cross", "norm",   "length", "sin",       "cos",      "tan",
@@ -82,8 +88,6 @@ ExprPtr constantExpr(const std::string& id, SourceRange r) {
   return v;
 }
 
-enum class Mode { Top, Local2012 };
-
 class Resolver {
  public:
   Resolver(const Program& p, Diagnostics& d, ResolvedProgram& out)
@@ -94,7 +98,8 @@ class Resolver {
     collectClasses();
     for (size_t i = 0; i < prog_.classes.size(); ++i) declareFields(i);
     checkMain();
-    for (size_t i = 0; i < out_.classes.size(); ++i) resolveClass(out_.classes[i]);
+    for (size_t i = 0; i < out_.classes.size(); ++i) resolveClass(i);
+    gWork.fetch_add(work_, std::memory_order_relaxed);
     return diags_.errorCount() == before;
   }
 
@@ -102,22 +107,63 @@ class Resolver {
   const Program& prog_;
   Diagnostics& diags_;
   ResolvedProgram& out_;
-  std::map<std::string, int> classIndex_;
+  // Hashed, not ordered: a model may have tens of thousands of classes, and every variable
+  // reference asks whether its identifier is a class name (4.1 rule 1).
+  std::unordered_map<std::string, int> classIndex_;
+  // Per class, a hashed slot index when the class has many fields (slotOf is a linear scan).
+  std::vector<std::unordered_map<std::string, std::vector<std::pair<int, int>>>> bigSlots_;
+  // Continuous assignments of the resolved body that the 2012 local rule expands (spec 9).
+  std::unordered_set<const Stmt*> local2012_;
+  uint64_t work_ = 0;
   // Per-class resolution state.
   ResolvedClass* cls_ = nullptr;
+  size_t clsIndex_ = 0;
   bool initScope_ = false;  // private initialisers see only the parameters
-  bool report_ = true;      // report errors in the first of the two desugarings only
   bool inMain_ = false;
   bool filterSimulator_ = true;
   std::vector<Name> locals_;
 
-  void error(DiagKind k, SourceRange r, std::string msg) {
-    if (report_) diags_.error(k, r, std::move(msg));
+  void error(DiagKind k, SourceRange r, std::string msg) { diags_.error(k, r, std::move(msg)); }
+
+  static constexpr size_t kBigClass = 16;  // fields; above it, slot lookups are hashed
+
+  int findClass(const std::string& id) {
+    ++work_;
+    auto it = classIndex_.find(id);
+    return it == classIndex_.end() ? -1 : it->second;
+  }
+
+  int slot(size_t cls, const Name& n) {
+    const ResolvedClass& rc = out_.classes[cls];
+    if (rc.fields.size() <= kBigClass) {
+      work_ += rc.fields.size();
+      return rc.slotOf(n);
+    }
+    ++work_;
+    auto it = bigSlots_[cls].find(n.id);
+    if (it == bigSlots_[cls].end()) return -1;
+    for (const auto& [primes, s] : it->second)
+      if (primes == n.primes) return s;
+    return -1;
+  }
+
+  void addField(size_t cls, const Name& n, SourceRange r) {
+    ResolvedClass& rc = out_.classes[cls];
+    rc.fields.push_back(n);
+    rc.fieldRanges.push_back(r);
+    if (rc.fields.size() == kBigClass + 1) {
+      for (size_t i = 0; i < rc.fields.size(); ++i)
+        bigSlots_[cls][rc.fields[i].id].push_back({rc.fields[i].primes, static_cast<int>(i)});
+    } else if (rc.fields.size() > kBigClass + 1) {
+      bigSlots_[cls][n.id].push_back({n.primes, static_cast<int>(rc.fields.size() - 1)});
+    }
   }
 
   void collectClasses() {
+    classIndex_.reserve(prog_.classes.size());
+    out_.classes.reserve(prog_.classes.size());
     for (const ClassDecl& c : prog_.classes) {
-      if (classIndex_.count(c.name)) {
+      if (findClass(c.name) >= 0) {
         diags_.error(DiagKind::DuplicateClass, c.nameRange, "class " + c.name + " defined twice");
         continue;
       }
@@ -127,15 +173,16 @@ class Resolver {
       rc.name = c.name;
       out_.classes.push_back(std::move(rc));
     }
-    auto it = classIndex_.find("Main");
-    out_.mainClass = it == classIndex_.end() ? -1 : it->second;
+    bigSlots_.resize(out_.classes.size());
+    out_.mainClass = findClass("Main");
   }
 
   void declareFields(size_t declIndex) {
     const ClassDecl& c = prog_.classes[declIndex];
-    auto it = classIndex_.find(c.name);
-    if (it == classIndex_.end() || out_.classes[it->second].decl != &c) return;
-    ResolvedClass& rc = out_.classes[it->second];
+    int ci = findClass(c.name);
+    if (ci < 0 || out_.classes[static_cast<size_t>(ci)].decl != &c) return;
+    const size_t cls = static_cast<size_t>(ci);
+    ResolvedClass& rc = out_.classes[cls];
     auto add = [&](const Name& n, SourceRange r) {
       if (n.id == "className" || n.id == "parent" || n.id == "children") {
         if (n.primes == 0) {
@@ -144,12 +191,11 @@ class Resolver {
           return;
         }
       }
-      if (rc.slotOf(n) >= 0) {
+      if (slot(cls, n) >= 0) {
         diags_.error(DiagKind::DuplicateDeclaration, r, n.str() + " declared twice");
         return;
       }
-      rc.fields.push_back(n);
-      rc.fieldRanges.push_back(r);
+      addField(cls, n, r);
     };
     for (const Param& p : c.params) add(p.name, p.range);
     rc.paramCount = rc.fields.size();
@@ -159,7 +205,7 @@ class Resolver {
       const Name& n = rc.fields[i];
       if (n.primes == 0) continue;
       Name lower{n.id, n.primes - 1};
-      if (rc.slotOf(lower) < 0)
+      if (slot(cls, lower) < 0)
         diags_.error(DiagKind::MissingLowerDerivative, rc.fieldRanges[i],
                      n.str() + " declared without " + lower.str());
     }
@@ -177,13 +223,14 @@ class Resolver {
           "Main must have exactly one parameter (it has " + std::to_string(m.params.size()) + ")");
   }
 
-  bool isLocal(const Name& n) const {
+  bool isLocal(const Name& n) {
     if (n.id == "self" && n.primes == 0) return true;
+    work_ += locals_.size();
     return std::find(locals_.begin(), locals_.end(), n) != locals_.end();
   }
 
-  bool isField(const Name& n) const {
-    int s = cls_->slotOf(n);
+  bool isField(const Name& n) {
+    int s = slot(clsIndex_, n);
     if (s < 0)
       return n.primes == 0 && !initScope_ &&
              (n.id == "className" || n.id == "parent" || n.id == "children");
@@ -199,7 +246,7 @@ class Resolver {
       v->name = n;
       return v;
     }
-    if (classIndex_.count(n.id)) {
+    if (findClass(n.id) >= 0) {
       if (n.primes > 0)
         error(DiagKind::PrimesAfterClassName, e.range, "primes after the class name " + n.id);
       auto t = mk(ExprKind::TypeOf, e.range);
@@ -216,6 +263,7 @@ class Resolver {
   }
 
   void args(const Expr& e, Expr& out, size_t from = 0) {
+    if (e.args.size() > from) out.args.reserve(out.args.size() + e.args.size() - from);
     for (size_t i = from; i < e.args.size(); ++i) out.args.push_back(expr(*e.args[i]));
   }
 
@@ -223,8 +271,8 @@ class Resolver {
     auto out = mk(ExprKind::Create, e.range);
     out->name = e.name;
     const Name cn{e.name.id, 0};
-    auto it = classIndex_.find(e.name.id);
-    if (it == classIndex_.end() && (isLocal(cn) || isField(cn))) {
+    const int ci = findClass(e.name.id);
+    if (ci < 0 && (isLocal(cn) || isField(cn))) {
       out->text = kDynamicCreate;
       Expr v(ExprKind::Var, e.range);
       v.name = cn;
@@ -232,10 +280,10 @@ class Resolver {
       args(e, *out);
       return out;
     }
-    if (it == classIndex_.end()) {
+    if (ci < 0) {
       error(DiagKind::UndefinedClass, e.range, "class " + e.name.id + " not defined");
     } else {
-      const ResolvedClass& c = out_.classes[it->second];
+      const ResolvedClass& c = out_.classes[static_cast<size_t>(ci)];
       if (c.paramCount != e.args.size() && c.decl->params.size() == c.paramCount)
         error(DiagKind::CreateArity, e.range,
               std::string(e.args.size() > c.paramCount ? "too many" : "not enough") +
@@ -292,7 +340,7 @@ class Resolver {
         return div;
       }
       case ExprKind::TypeOf: {
-        if (!classIndex_.count(e.name.id))
+        if (findClass(e.name.id) < 0)
           error(DiagKind::UndefinedClass, e.range, "class " + e.name.id + " not defined");
         auto t = mk(ExprKind::TypeOf, e.range);
         t->name = {e.name.id, 0};
@@ -340,17 +388,18 @@ class Resolver {
 
   // --- statements ----------------------------------------------------------------------
 
-  bool isSimulatorParam(const Expr& target, std::string* param) const {
+  bool isSimulatorParam(const Expr& target, std::string* param) {
     if (!inMain_ || target.kind != ExprKind::Field) return false;
     const Expr& o = *target.args[0];
     if (o.kind != ExprKind::Var || isLocal(o.name)) return false;
-    if (cls_->slotOf(o.name) != 0) return false;
+    if (slot(clsIndex_, o.name) != 0) return false;
     *param = target.name.str();
     return true;
   }
 
-  void stmts(const std::vector<StmtPtr>& in, std::vector<StmtPtr>& out, Mode mode) {
-    for (const StmtPtr& s : in) stmt(*s, out, mode);
+  void stmts(const std::vector<StmtPtr>& in, std::vector<StmtPtr>& out) {
+    out.reserve(out.size() + in.size());
+    for (const StmtPtr& s : in) stmt(*s, out);
   }
 
   static StmtPtr increment(const Expr& target, int primes, SourceRange r) {
@@ -381,7 +430,7 @@ class Resolver {
     return c;
   }
 
-  void assign(const Stmt& s, std::vector<StmtPtr>& out, Mode mode) {
+  void assign(const Stmt& s, std::vector<StmtPtr>& out) {
     std::string param;
     if (s.assign == AssignKind::Discrete && filterSimulator_ &&
         isSimulatorParam(*s.exprs[0], &param) && isEnclosureOnlyParameter(param))
@@ -396,30 +445,88 @@ class Resolver {
             std::string("target of a ") + (cont ? "continuous" : "discrete") +
                 " assignment is not a field");
     }
-    bool expandLocally = mode == Mode::Local2012 && s.assign == AssignKind::Continuous &&
-                         target->kind == ExprKind::Field && target->name.primes > 0;
-    Name tn = target->name;
+    if (s.assign == AssignKind::Continuous && target->kind == ExprKind::Field &&
+        target->name.primes > 0)
+      local2012_.insert(a.get());
     a->exprs.push_back(std::move(target));
     a->exprs.push_back(expr(*s.exprs[1]));
-    const Expr& t = *a->exprs[0];
-    std::vector<StmtPtr> incs;
-    if (expandLocally)
-      for (int k = tn.primes; k >= 1; --k) incs.push_back(increment(t, k, s.range));
     out.push_back(std::move(a));
-    for (auto& i : incs) out.push_back(std::move(i));
   }
 
-  void stmt(const Stmt& s, std::vector<StmtPtr>& out, Mode mode) {
+  // The 2012 body (spec 9) is the resolved body with the increments of each continuous
+  // assignment to a derivative placed right after it: a copy, not a second resolution.
+  void copy2012(const std::vector<StmtPtr>& in, std::vector<StmtPtr>& out) const {
+    for (const StmtPtr& s : in) {
+      if (s->kind == StmtKind::Assign) {
+        out.push_back(s->clone());
+        if (!local2012_.count(s.get())) continue;
+        const Expr& t = *out.back()->exprs[0];
+        for (int k = t.name.primes; k >= 1; --k) out.push_back(increment(t, k, s->range));
+        continue;
+      }
+      if (local2012_.empty() || (s->body.empty() && s->elseBody.empty() && s->cases.empty())) {
+        out.push_back(s->clone());
+        continue;
+      }
+      auto n = std::make_unique<Stmt>(s->kind, s->range);
+      n->assign = s->assign;
+      n->name = s->name;
+      n->names = s->names;
+      n->nameRanges = s->nameRanges;
+      n->hasElse = s->hasElse;
+      for (const ExprPtr& e : s->exprs) n->exprs.push_back(e ? e->clone() : nullptr);
+      copy2012(s->body, n->body);
+      copy2012(s->elseBody, n->elseBody);
+      for (const SwitchCase& c : s->cases) {
+        SwitchCase nc;
+        nc.range = c.range;
+        if (c.label) nc.label = c.label->clone();
+        if (c.claim) nc.claim = c.claim->clone();
+        copy2012(c.body, nc.body);
+        n->cases.push_back(std::move(nc));
+      }
+      out.push_back(std::move(n));
+    }
+  }
+
+  size_t firstSlot(size_t cls, const std::string& id) {
+    const ResolvedClass& rc = out_.classes[cls];
+    if (rc.fields.size() > kBigClass) {
+      ++work_;
+      return static_cast<size_t>(bigSlots_[cls][id].front().second);
+    }
+    size_t i = 0;
+    while (rc.fields[i].id != id) ++i;
+    work_ += i + 1;
+    return i;
+  }
+
+  // The most primes among the declarations of `id` in class `cls`.
+  int topPrimes(size_t cls, const std::string& id) {
+    const ResolvedClass& rc = out_.classes[cls];
+    int top = -1;
+    if (rc.fields.size() > kBigClass) {
+      ++work_;
+      for (const auto& [primes, s] : bigSlots_[cls][id]) top = std::max(top, primes);
+      return top;
+    }
+    work_ += rc.fields.size();
+    for (const Name& m : rc.fields)
+      if (m.id == id) top = std::max(top, m.primes);
+    return top;
+  }
+
+  void stmt(const Stmt& s, std::vector<StmtPtr>& out) {
     switch (s.kind) {
       case StmtKind::Assign:
-        assign(s, out, mode);
+        assign(s, out);
         return;
       case StmtKind::If: {
         auto n = std::make_unique<Stmt>(StmtKind::If, s.range);
         n->exprs.push_back(expr(*s.exprs[0]));
-        stmts(s.body, n->body, mode);
+        stmts(s.body, n->body);
         n->hasElse = s.hasElse;
-        stmts(s.elseBody, n->elseBody, mode);
+        stmts(s.elseBody, n->elseBody);
         out.push_back(std::move(n));
         return;
       }
@@ -430,7 +537,7 @@ class Resolver {
           SwitchCase nc;
           nc.range = c.range;
           nc.label = expr(*c.label);  // claims are ignored (4.6)
-          stmts(c.body, nc.body, mode);
+          stmts(c.body, nc.body);
           n->cases.push_back(std::move(nc));
         }
         out.push_back(std::move(n));
@@ -441,7 +548,7 @@ class Resolver {
         n->name = s.name;
         n->exprs.push_back(expr(*s.exprs[0]));
         locals_.push_back(s.name);
-        stmts(s.body, n->body, mode);
+        stmts(s.body, n->body);
         locals_.pop_back();
         out.push_back(std::move(n));
         return;
@@ -461,7 +568,7 @@ class Resolver {
         n->names = s.names;
         n->nameRanges = s.nameRanges;
         for (size_t i = 0; i < s.names.size(); ++i)
-          if (cls_->slotOf(s.names[i]) < 0)
+          if (slot(clsIndex_, s.names[i]) < 0)
             error(DiagKind::UndeclaredVariable, i < s.nameRanges.size() ? s.nameRanges[i] : s.range,
                   "variable " + s.names[i].str() + " not declared");
         for (const ExprPtr& e : s.exprs) n->exprs.push_back(expr(*e));
@@ -476,10 +583,10 @@ class Resolver {
     }
   }
 
-  bool assignsSimulatorItself(const std::vector<StmtPtr>& ss) const {
+  bool assignsSimulatorItself(const std::vector<StmtPtr>& ss) {
     for (const StmtPtr& s : ss) {
       if (s->kind == StmtKind::Assign && s->exprs[0]->kind == ExprKind::Var &&
-          cls_->slotOf(s->exprs[0]->name) == 0)
+          slot(clsIndex_, s->exprs[0]->name) == 0)
         return true;
       if (assignsSimulatorItself(s->body) || assignsSimulatorItself(s->elseBody)) return true;
       for (const SwitchCase& c : s->cases)
@@ -488,8 +595,11 @@ class Resolver {
     return false;
   }
 
-  void resolveClass(ResolvedClass& rc) {
+  void resolveClass(size_t cls) {
+    ResolvedClass& rc = out_.classes[cls];
     cls_ = &rc;
+    clsIndex_ = cls;
+    local2012_.clear();
     const ClassDecl& c = *rc.decl;
     inMain_ = &rc == &out_.classes[static_cast<size_t>(std::max(out_.mainClass, 0))] &&
               out_.mainClass >= 0 && !rc.fields.empty();
@@ -500,29 +610,21 @@ class Resolver {
           DiagKind::SimulatorAssigned, c.nameRange,
           "assignment to the simulator itself turns off the filtering of simulator parameters");
     }
-    report_ = true;
     initScope_ = true;
     for (const PrivateInit& pi : c.privates) {
-      int slot = rc.slotOf(pi.name);
-      ResolvedInit ri{slot, pi.range, expr(*pi.value)};
+      ResolvedInit ri{slot(cls, pi.name), pi.range, expr(*pi.value)};
       rc.inits.push_back(std::move(ri));
     }
     initScope_ = false;
-    stmts(c.body, rc.body, Mode::Top);
-    report_ = false;
-    stmts(c.body, rc.body2012, Mode::Local2012);
-    report_ = true;
+    stmts(c.body, rc.body);
+    copy2012(rc.body, rc.body2012);
     // 4.4: for each identifier, the chain of its most-primed declaration, highest first.
-    std::set<std::string> done;
-    for (const Name& n : rc.fields) {
-      if (done.count(n.id)) continue;
-      done.insert(n.id);
-      int top = -1;
-      for (const Name& m : rc.fields)
-        if (m.id == n.id) top = std::max(top, m.primes);
-      for (int k = top; k >= 1; --k) {
-        int tgt = rc.slotOf({n.id, k - 1});
-        int src = rc.slotOf({n.id, k});
+    for (size_t i = 0; i < rc.fields.size(); ++i) {
+      const Name& n = rc.fields[i];
+      if (firstSlot(cls, n.id) != i) continue;  // once per identifier, in declaration order
+      for (int k = topPrimes(cls, n.id); k >= 1; --k) {
+        int tgt = slot(cls, {n.id, k - 1});
+        int src = slot(cls, {n.id, k});
         if (tgt < 0 || src < 0) continue;  // FIX-5 already reported it
         rc.integrations.push_back({tgt, src, rc.fieldRanges[static_cast<size_t>(src)]});
       }
@@ -542,6 +644,10 @@ int ResolvedProgram::classIndex(std::string_view name) const {
   for (size_t i = 0; i < classes.size(); ++i)
     if (classes[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+uint64_t resolveWorkCounter() {
+  return gWork.load(std::memory_order_relaxed);
 }
 
 bool isKnownFunction(std::string_view name) {

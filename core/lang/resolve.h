@@ -13,6 +13,7 @@
 //    the 2012 local expansion is written into body2012 as `=[i]` statements (spec 9).
 #pragma once
 
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -59,6 +60,10 @@ struct ResolvedProgram {
 
 // Runs passes 4.1 to 4.6 and the checks of 4.8. Returns false when an error was reported.
 bool resolve(const Program& program, Diagnostics& diags, ResolvedProgram& out);
+
+// The number of names the resolver has compared or hashed so far, over all runs (a work
+// measure for the scaling test: per class it must not grow with the number of classes).
+uint64_t resolveWorkCounter();
 
 // The built-in function names of spec 6 (FIX-3 reports calls of any other name).
 bool isKnownFunction(std::string_view name);
