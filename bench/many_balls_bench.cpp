@@ -5,6 +5,7 @@
 // states are bit-identical.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <vector>
@@ -14,6 +15,7 @@
 
 using namespace acumen;
 
+// %d: the last ball's index, %g: the end time (command-line overridable for profiling runs).
 static const char* kModel = R"(
 class Ball(x)
   private x' := 0; x'' := 0 end
@@ -23,15 +25,17 @@ end
 class Main(simulator)
   private made := false end
   simulator.timeStep := 0.001;
-  simulator.endTime := 10;
+  simulator.endTime := %g;
   if not(made)
-    for i = 0:9999  create Ball(1 + i/10000)  end;
+    for i = 0:%d  create Ball(1 + i/10000)  end;
     made := true
   end
 end
 )";
 
-constexpr int kBalls = 10000;
+// Defaults: 10 000 balls, 10 s; `many_balls_bench BALLS END` for shorter (profiling) runs.
+static int kBalls = 10000;
+static double kEnd = 10.0;
 
 struct Hand {
   std::vector<double> x, xd, xdd;
@@ -47,7 +51,7 @@ static Hand handLoop() {
   s.xd.assign(kBalls, 0.0);
   s.xdd.assign(kBalls, 0.0);
   for (int i = 0; i < kBalls; ++i) s.x[i] = 1.0 + static_cast<double>(i) / 10000.0;
-  const double h = 0.001, end = 10.0;
+  const double h = 0.001, end = kEnd;
   std::vector<int> hits;
   hits.reserve(kBalls);
   while (!(s.time > end)) {
@@ -81,8 +85,16 @@ static bool same(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-int main() {
-  SourceFile file("many_balls.acm", kModel);
+int main(int argc, char** argv) {
+  if (argc > 1) kBalls = std::atoi(argv[1]);
+  if (argc > 2) kEnd = std::atof(argv[2]);
+  if (kBalls < 1 || !(kEnd > 0)) {
+    std::fprintf(stderr, "usage: many_balls_bench [BALLS [END_TIME]]\n");
+    return 2;
+  }
+  char text[1024];
+  std::snprintf(text, sizeof text, kModel, kEnd, kBalls - 1);
+  SourceFile file("many_balls.acm", text);
   Diagnostics diags;
   auto model = compile(file, diags);
   if (!model) {
@@ -127,7 +139,7 @@ int main() {
       ++mismatches;
   }
   bool timeSame = same(simulation.time(), hand.time);
-  std::printf("many balls: %d balls, h = 0.001, 10 s, final time %s\n", found,
+  std::printf("many balls: %d balls, h = 0.001, %g s, final time %s\n", found, kEnd,
               formatDouble(simulation.time()).c_str());
   std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
   std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);

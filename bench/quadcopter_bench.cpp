@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <string>
@@ -15,6 +16,7 @@
 
 using namespace acumen;
 
+// %g: the end time (`quadcopter_bench END` for shorter, profiling runs; default 20 s).
 static const char* kModel = R"(
 class QuadCopter(P,phi,theta,psi)
 private
@@ -78,7 +80,7 @@ class Main(simulator)
     z := 0; zd := 0; e := 0; ei := 0; ei' := 0; u := 0; w := 0
   end
   simulator.timeStep := 0.0001;
-  simulator.endTime := 20;
+  simulator.endTime := %g;
   z = dot(quad.P, [0,0,1]);
   zd = dot(quad.P', [0,0,1]);
   e = 1.5 - z;
@@ -92,6 +94,8 @@ class Main(simulator)
   quad.w1 = w; quad.w2 = w; quad.w3 = w; quad.w4 = w
 end
 )";
+
+static double kEnd = 20.0;
 
 struct Hand {
   // QuadCopter
@@ -130,7 +134,7 @@ static void inc(double& x, double d, double h) {
 static Hand handLoop() {
   Hand s;
   const double h = 0.0001;
-  while (!(s.time > 20.0)) {
+  while (!(s.time > kEnd)) {
     // Main's body (the parent first), then Main's integration.
     s.z = dot3(s.P, 0.0, 0.0, 1.0);
     s.zd = dot3(s.Pd, 0.0, 0.0, 1.0);
@@ -196,8 +200,15 @@ static bool same(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-int main() {
-  SourceFile file("quadcopter_bench.acm", kModel);
+int main(int argc, char** argv) {
+  if (argc > 1) kEnd = std::atof(argv[1]);
+  if (!(kEnd > 0)) {
+    std::fprintf(stderr, "usage: quadcopter_bench [END_TIME]\n");
+    return 2;
+  }
+  static char text[8192];
+  std::snprintf(text, sizeof text, kModel, kEnd);
+  SourceFile file("quadcopter_bench.acm", text);
   Diagnostics diags;
   auto model = compile(file, diags);
   if (!model) {
@@ -253,8 +264,8 @@ int main() {
   check("time", simulation.time(), hand.time);
   double handS = std::chrono::duration<double>(t1 - t0).count();
   double engS = std::chrono::duration<double>(t2 - t1).count();
-  std::printf("quadcopter + PID hover: h = 1e-4, 20 s (%.0f steps), final height %.6f\n", 20 / 1e-4,
-              hand.P[2]);
+  std::printf("quadcopter + PID hover: h = 1e-4, %g s (%.0f steps), final height %.6f\n", kEnd,
+              kEnd / 1e-4, hand.P[2]);
   std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
   std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);
   std::printf("  ratio: %.2f (CPU time), %.2f (wall time)\n", (c2 - c1) / (c1 - c0), engS / handS);

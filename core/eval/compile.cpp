@@ -387,6 +387,40 @@ class Compiler {
     }
     stmts(rc.body, c.body);
     stmts(rc.body2012, c.body2012);
+    for (int cont = 0; cont < 2; ++cont) {
+      c.phaseBody[0][cont] = forPhase(c.body, cont == 1);
+      c.phaseBody[1][cont] = forPhase(c.body2012, cont == 1);
+    }
+  }
+
+  // Drops exactly the statements Machine::execStmt returns from at once in this phase.
+  static std::vector<CStmt> forPhase(const std::vector<CStmt>& ss, bool continuous) {
+    std::vector<CStmt> out;
+    for (const CStmt& s : ss) {
+      switch (s.op) {
+        case StmtOp::AssignSelf:
+        case StmtOp::AssignDyn:
+          if ((s.assign == AssignKind::Discrete) == continuous) continue;
+          break;
+        case StmtOp::CreateStmt:
+        case StmtOp::CreateAssign:
+        case StmtOp::Terminate:
+        case StmtOp::Move:
+          if (continuous) continue;
+          break;
+        case StmtOp::SolveLinear:
+          if (!continuous) continue;
+          break;
+        default:
+          break;
+      }
+      out.push_back(s);
+      CStmt& c = out.back();
+      c.body = forPhase(s.body, continuous);
+      c.elseBody = forPhase(s.elseBody, continuous);
+      for (auto& k : c.cases) k = forPhase(k, continuous);
+    }
+    return out;
   }
 
   void finishClass(ClassInfo& c) {
@@ -428,23 +462,40 @@ void markFastPaths(CompiledModel& m) {
         const Value& v = m.constants[static_cast<size_t>(n.a)];
         if (v.isNumber()) n.flags = kNodeNumeric;
         if (v.isBool()) n.flags = kNodeCond;
+        if (v.isVector()) {
+          bool nums = v.size() <= kVecFastMax;
+          for (const Value& e : v.elems()) nums = nums && e.isNumber();
+          if (nums) n.flags = kNodeVec;
+        }
         break;
       }
       case NodeOp::SelfSlot:
       case NodeOp::Local:
       case NodeOp::FieldDyn:
-        n.flags = kNodeNumeric | kNodeCond;
+        n.flags = kNodeNumeric | kNodeCond | kNodeVec;
         break;
+      case NodeOp::Vector: {
+        bool nums = n.argCount <= kVecFastMax;
+        for (uint32_t i = 0; i < n.argCount; ++i)
+          nums = nums && flag(m.argPool[n.argBegin + i], kNodeNumeric);
+        if (nums) n.flags = kNodeVec;
+        break;
+      }
       case NodeOp::Neg:
         if (flag(n.a, kNodeNumeric)) n.flags = kNodeNumeric;
+        if (flag(n.a, kNodeVec)) n.flags |= kNodeVec;
         break;
       case NodeOp::Binary: {
         auto op = static_cast<BinOp>(n.aux);
+        bool arith = op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul || op == BinOp::Div;
+        auto any = [&](int32_t i) { return flag(i, kNodeNumeric) || flag(i, kNodeVec); };
+        if (arith && any(n.a) && any(n.b) && (flag(n.a, kNodeVec) || flag(n.b, kNodeVec)))
+          n.flags = kNodeVec;
         bool num = flag(n.a, kNodeNumeric) && flag(n.b, kNodeNumeric);
         if (!num) break;
         if (op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul || op == BinOp::Div ||
             op == BinOp::Pow)
-          n.flags = kNodeNumeric;
+          n.flags |= kNodeNumeric;
         if (op == BinOp::Lt || op == BinOp::Gt || op == BinOp::Le || op == BinOp::Ge ||
             op == BinOp::Eq || op == BinOp::Neq)
           n.flags = kNodeCond;
@@ -456,6 +507,12 @@ void markFastPaths(CompiledModel& m) {
         break;
       case NodeOp::Call: {
         auto f = static_cast<Builtin>(n.aux);
+        if (f == Builtin::Dot) {  // dot of two numeric vectors: a double
+          if (n.argCount == 2 && flag(m.argPool[n.argBegin], kNodeVec) &&
+              flag(m.argPool[n.argBegin + 1], kNodeVec))
+            n.flags = kNodeNumeric;
+          break;
+        }
         bool args = true;
         for (uint32_t i = 0; i < n.argCount; ++i)
           args =

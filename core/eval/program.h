@@ -39,7 +39,10 @@ enum class NodeOp : uint8_t {
 
 // A node whose value is a number whenever its leaves are (arithmetic over numbers), or a
 // boolean built from such comparisons: the interpreter evaluates these without boxing.
-enum : uint8_t { kNodeNumeric = 1, kNodeCond = 2 };
+// kNodeVec: a number or a vector of numbers whenever its leaves are (vector arithmetic of 6.6,
+// vector literals), evaluated unboxed for short vectors.
+enum : uint8_t { kNodeNumeric = 1, kNodeCond = 2, kNodeVec = 4 };
+inline constexpr uint32_t kVecFastMax = 16;  // longest vector of the kNodeVec fast path
 
 struct Node {
   NodeOp op = NodeOp::Const;
@@ -98,8 +101,13 @@ struct ClassInfo {
   size_t paramCount = 0;
   std::vector<std::pair<int32_t, int32_t>> inits;  // (slot, node), declaration order
   std::vector<SourceRange> initRanges;
-  std::vector<CStmt> body;                // Traditional (top-level expansion, 4.4)
-  std::vector<CStmt> body2012;            // Traditional 2012 (local expansion)
+  std::vector<CStmt> body;      // Traditional (top-level expansion, 4.4)
+  std::vector<CStmt> body2012;  // Traditional 2012 (local expansion)
+  // The same bodies without the statements that do nothing in one phase (an assignment of the
+  // other kind, create/terminate/move in the continuous phase, SolveLinear in the discrete
+  // one); if/switch/for stay, with their bodies filtered, since their conditions are still
+  // evaluated. Indexed [body2012][continuous]; what the interpreter runs.
+  std::vector<CStmt> phaseBody[2][2];
   std::vector<Integration> integrations;  // appended after body, in order (4.4)
   std::vector<int32_t> slotByName;        // interned name id -> slot or kNoSlot / kSlot*
   std::vector<RowField> rowFields;        // fields of an output row, in name order (8.11, 11.9)

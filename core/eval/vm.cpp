@@ -13,10 +13,6 @@ struct Located {
   RuntimeError e;
 };
 
-bool sameBitsScalar(const Value& a, const Value& b) {
-  return Value::sameBits(a, b);
-}
-
 std::string shortText(const Value& v, const Store& st) {
   std::string s = formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
   if (s.size() > 60) s = s.substr(0, 57) + "...";
@@ -140,14 +136,29 @@ void Machine::runBody(uint32_t obj, Phase ph) {
   selfClass_ = r.cls;
   frame_ = 0;
   if (c.localCount) setFrameFor(r.cls);
-  exec(config.body2012 ? c.body2012 : c.body, ph);
-  if (ph == Phase::Continuous && !config.body2012 && !config.skipIntegration) {
+  exec(c.phaseBody[config.body2012][ph == Phase::Continuous], ph);
+  if (ph == Phase::Continuous && !config.body2012 && !config.skipIntegration &&
+      !c.integrations.empty()) {
+    // The common case of integrate() inline: doubles, a finite result, no deferral.
+    const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
+    bool fast = hv.isDouble() && !config.deferContinuous;
+    double h = hv.asDouble();
     for (const Integration& in : c.integrations) {
+      uint32_t abs = selfBase_ + static_cast<uint32_t>(in.target);
+      Value& cur = store.slots[abs];
+      const Value& e = store.slots[selfBase_ + static_cast<uint32_t>(in.source)];
+      if (fast && cur.isDouble() && e.isDouble()) {
+        double p = e.asDouble() * h;
+        double y = cur.asDouble() + p;
+        if (std::isfinite(y) && eStamp_[abs] != eEpoch_) {
+          cur.setReal(y);
+          continue;
+        }
+      }
       curField_ = in.target;
-      integrate(obj, in.target, store.slots[selfBase_ + static_cast<uint32_t>(in.source)],
-                in.range);
+      integrate(obj, in.target, e, in.range);
+      curField_ = -1;
     }
-    curField_ = -1;
   }
 }
 
@@ -725,6 +736,36 @@ inline bool toNum(const Value& v, Machine::Num& out) {
 inline int32_t wrap(int64_t x) {
   return static_cast<int32_t>(static_cast<uint32_t>(static_cast<uint64_t>(x)));
 }
+// Number op number, as builtins.cpp's arith / scalarDouble (int32 wrap-around for + - *).
+inline bool arithNum(BinOp op, const Machine::Num& a, const Machine::Num& b, Machine::Num& out) {
+  if (a.isInt && b.isInt && (op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul)) {
+    int64_t x = a.i, y = b.i;
+    out.i = wrap(op == BinOp::Add ? x + y : op == BinOp::Sub ? x - y : x * y);
+    out.d = out.i;
+    out.isInt = true;
+    return true;
+  }
+  out.isInt = false;
+  switch (op) {
+    case BinOp::Add:
+      out.d = a.d + b.d;
+      return true;
+    case BinOp::Sub:
+      out.d = a.d - b.d;
+      return true;
+    case BinOp::Mul:
+      out.d = a.d * b.d;
+      return true;
+    case BinOp::Div:
+      out.d = a.d / b.d;
+      return true;
+    case BinOp::Pow:  // x*x is the correctly rounded square
+      out.d = b.d == 2.0 ? a.d * a.d : std::pow(a.d, b.d);
+      return true;
+    default:
+      return false;
+  }
+}
 }  // namespace
 
 // Leaves inline, anything else through evalNum: saves a call per operand in the hot loops.
@@ -838,14 +879,139 @@ Value Machine::eval(int32_t ni) {
     default:
       break;
   }
-  if (n.flags & kNodeNumeric && n.op != NodeOp::FieldDyn && n.op != NodeOp::Local) {
+  if (n.op == NodeOp::FieldDyn || n.op == NodeOp::Local) return evalGeneric(ni);
+  if (n.flags & kNodeNumeric) {
     Num r;
     if (evalNum(ni, r)) return r.isInt ? Value::integer(r.i) : Value::real(r.d);
-  } else if (n.flags & kNodeCond && n.op != NodeOp::FieldDyn && n.op != NodeOp::Local) {
+  } else if (n.flags & kNodeCond) {
     bool b;
     if (evalCond(ni, b)) return Value::boolean(b);
   }
+  if (n.flags & kNodeVec) {
+    Num r;
+    NumVec v;
+    int k = evalAny(ni, r, v);
+    if (k == 1) return r.isInt ? Value::integer(r.i) : Value::real(r.d);
+    if (k == 2) {
+      ValueVec out(v.n);
+      for (uint32_t i = 0; i < v.n; ++i)
+        out[i] = v.e[i].isInt ? Value::integer(v.e[i].i) : Value::real(v.e[i].d);
+      return Value::vector(std::move(out));
+    }
+  }
   return evalGeneric(ni);
+}
+
+const Value& Machine::fieldRef(const Value& o, int32_t name, const Node& n, Value& tmp) {
+  if (o.isObject()) {
+    uint32_t obj = o.objectIndex();
+    if (obj < store.objects.size() && store.objects[obj].alive &&
+        (obj == self_ || store.objects[obj].parent == self_)) {
+      const ObjectRec& r = store.objects[obj];
+      int32_t slot = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(name)];
+      if (slot >= 0) return store.slots[r.base + static_cast<uint32_t>(slot)];
+    }
+  }
+  tmp = readField(o, name, n);
+  return tmp;
+}
+
+bool Machine::leafAny(const Value& x, Num& s, NumVec& v, int& kind) {
+  if (toNum(x, s)) {
+    kind = 1;
+    return true;
+  }
+  if (!x.isVector()) return false;
+  const ValueVec& es = x.elems();
+  if (es.size() > kVecMax) return false;
+  v.n = static_cast<uint32_t>(es.size());
+  for (uint32_t i = 0; i < v.n; ++i)
+    if (!toNum(es[i], v.e[i])) return false;
+  kind = 2;
+  return true;
+}
+
+// Mirrors evalGeneric + builtins.cpp (negate, arith, vectorOp, the Vector node) for numbers
+// and numeric vectors: vector results are doubles, except a vector literal's elements, which
+// keep their kinds. Returns 0 without side effects when anything else turns up.
+int Machine::evalAny(int32_t ni, Num& s, NumVec& v) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  int kind = 0;
+  switch (n.op) {
+    case NodeOp::Const:
+      return leafAny(m_->constants[static_cast<size_t>(n.a)], s, v, kind) ? kind : 0;
+    case NodeOp::SelfSlot:
+      return leafAny(store.slots[selfBase_ + static_cast<uint32_t>(n.a)], s, v, kind) ? kind : 0;
+    case NodeOp::Local:
+      return leafAny(locals_[frame_ + static_cast<uint32_t>(n.a)], s, v, kind) ? kind : 0;
+    case NodeOp::FieldDyn: {
+      Value o = eval(n.b);
+      Value tmp;
+      return leafAny(fieldRef(o, n.a, n, tmp), s, v, kind) ? kind : 0;
+    }
+    case NodeOp::Vector: {
+      if (!(n.flags & kNodeVec) || n.argCount > kVecMax) return 0;
+      v.n = n.argCount;
+      for (uint32_t i = 0; i < n.argCount; ++i)
+        if (!evalNum(m_->argPool[n.argBegin + i], v.e[i])) return 0;
+      return 2;
+    }
+    case NodeOp::Neg: {
+      if (!(n.flags & (kNodeVec | kNodeNumeric))) return 0;
+      kind = evalAny(n.a, s, v);
+      if (kind == 1) {
+        if (s.isInt) {
+          s.i = wrap(-static_cast<int64_t>(s.i));
+          s.d = s.i;
+        } else {
+          s.d = -s.d;
+        }
+      } else if (kind == 2) {
+        for (uint32_t i = 0; i < v.n; ++i) v.e[i] = {-v.e[i].d, 0, false};
+      }
+      return kind;
+    }
+    case NodeOp::Binary: {
+      if (!(n.flags & kNodeVec)) return (n.flags & kNodeNumeric) && evalNum(ni, s) ? 1 : 0;
+      auto op = static_cast<BinOp>(n.aux);
+      Num sa, sb;
+      NumVec va, vb;
+      int ka = evalAny(n.a, sa, va);
+      if (ka == 0) return 0;
+      int kb = evalAny(n.b, sb, vb);
+      if (kb == 0) return 0;
+      if (ka == 1 && kb == 1) return arithNum(op, sa, sb, s) ? 1 : 0;
+      auto f = [op](double x, double y) {
+        switch (op) {
+          case BinOp::Add:
+            return x + y;
+          case BinOp::Sub:
+            return x - y;
+          case BinOp::Mul:
+            return x * y;
+          default:
+            return x / y;
+        }
+      };
+      if (ka == 2 && kb == 2) {  // only + and - are defined vector-vector
+        if (op != BinOp::Add && op != BinOp::Sub) return 0;
+        v.n = std::min(va.n, vb.n);
+        for (uint32_t i = 0; i < v.n; ++i) v.e[i] = {f(va.e[i].d, vb.e[i].d), 0, false};
+        return 2;
+      }
+      if (op != BinOp::Add && op != BinOp::Sub && op != BinOp::Mul && op != BinOp::Div) return 0;
+      if (ka == 2) {
+        v.n = va.n;
+        for (uint32_t i = 0; i < v.n; ++i) v.e[i] = {f(va.e[i].d, sb.d), 0, false};
+      } else {
+        v.n = vb.n;
+        for (uint32_t i = 0; i < v.n; ++i) v.e[i] = {f(sa.d, vb.e[i].d), 0, false};
+      }
+      return 2;
+    }
+    default:
+      return (n.flags & kNodeNumeric) && evalNum(ni, s) ? 1 : 0;
+  }
 }
 
 bool Machine::evalNum(int32_t ni, Num& out) {
@@ -875,38 +1041,22 @@ bool Machine::evalNum(int32_t ni, Num& out) {
       Num a, b;
       ACUMEN_NUM_OPERAND(n.a, a);
       ACUMEN_NUM_OPERAND(n.b, b);
-      auto op = static_cast<BinOp>(n.aux);
-      if (a.isInt && b.isInt && (op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul)) {
-        int64_t x = a.i, y = b.i;
-        out.i = wrap(op == BinOp::Add ? x + y : op == BinOp::Sub ? x - y : x * y);
-        out.d = out.i;
-        out.isInt = true;
-        return true;
-      }
-      out.isInt = false;
-      switch (op) {
-        case BinOp::Add:
-          out.d = a.d + b.d;
-          return true;
-        case BinOp::Sub:
-          out.d = a.d - b.d;
-          return true;
-        case BinOp::Mul:
-          out.d = a.d * b.d;
-          return true;
-        case BinOp::Div:
-          out.d = a.d / b.d;
-          return true;
-        case BinOp::Pow:  // x*x is the correctly rounded square
-          out.d = b.d == 2.0 ? a.d * a.d : std::pow(a.d, b.d);
-          return true;
-        default:
-          return false;
-      }
+      return arithNum(static_cast<BinOp>(n.aux), a, b, out);
     }
     case NodeOp::Call: {
       if (!(n.flags & kNodeNumeric)) return false;
       auto f = static_cast<Builtin>(n.aux);
+      if (f == Builtin::Dot) {  // as builtins.cpp: s = 0.0; s = s + u_i * v_i
+        Num s1, s2;
+        NumVec u, v;
+        if (evalAny(m_->argPool[n.argBegin], s1, u) != 2) return false;
+        if (evalAny(m_->argPool[n.argBegin + 1], s2, v) != 2) return false;
+        double acc = 0.0;
+        for (uint32_t i = 0; i < std::min(u.n, v.n); ++i) acc = acc + u.e[i].d * v.e[i].d;
+        out.d = acc;
+        out.isInt = false;
+        return true;
+      }
       Num a;
       if (!evalNum(m_->argPool[n.argBegin], a)) return false;
       if (f == Builtin::Atan2) {

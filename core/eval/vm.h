@@ -95,6 +95,12 @@ class Machine {
     int32_t i;
     bool isInt;
   };
+  // A short numeric vector held unboxed (the vector fast path; longer ones go generic).
+  static constexpr uint32_t kVecMax = kVecFastMax;
+  struct NumVec {
+    uint32_t n;
+    Num e[kVecMax];
+  };
 
  private:
   const CompiledModel* m_;
@@ -125,6 +131,11 @@ class Machine {
   // the node generically, which also produces the right error message.
   bool evalNum(int32_t node, Num& out);
   bool evalCond(int32_t node, bool& out);
+  // Nodes flagged kNodeVec: a number (returns 1, in s) or a numeric vector (returns 2, in v),
+  // computed exactly as builtins.cpp does, without allocating; 0 (no side effect) otherwise.
+  int evalAny(int32_t node, Num& s, NumVec& v);
+  bool leafAny(const Value& x, Num& s, NumVec& v, int& kind);
+  const Value& fieldRef(const Value& o, int32_t name, const Node& n, Value& tmp);
   Value evalGeneric(int32_t node);
   Value evalBinary(const Node& n);
   Value readField(const Value& o, int32_t name, const Node& n);
