@@ -142,6 +142,9 @@ TEST(ResolveScaling, WorkPerClassDoesNotGrowWithTheNumberOfClasses) {
       small, large, tLarge);
   EXPECT_GT(small, 0.0);
   EXPECT_LT(large, small * 1.5);
+  // About 1.5 s on the development machine (most of it first-touch page faults of the
+  // output tree); the bound only catches a hang or a gross regression, not speed.
+  EXPECT_LT(tLarge, 30.0);
 }
 
 // ---- every diagnostic kind has a golden file ---------------------------------------------------
