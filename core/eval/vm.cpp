@@ -289,7 +289,7 @@ void Machine::execAssign(const CStmt& s, Phase ph) {
   if (s.assign == AssignKind::EqT && !config.deferContinuous) {
     Num r;
     const Node& en = m_->nodes[static_cast<size_t>(s.expr)];
-    if ((en.flags & kNodeNumeric) && evalNum(s.expr, r) && !r.isInt) {
+    if ((en.flags & kNodeNumeric) && evalNumRoot(s.expr, r) && !r.isInt) {
       uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
       Value& cur = store.slots[abs];
       if (eStamp_[abs] != eEpoch_) {
@@ -776,7 +776,7 @@ inline bool arithNum(BinOp op, const Machine::Num& a, const Machine::Num& b, Mac
       if (!toNum(store.slots[selfBase_ + static_cast<uint32_t>(ln.a)], dst)) return false; \
     } else if (ln.op == NodeOp::Const) {                                                   \
       if (!toNum(m_->constants[static_cast<size_t>(ln.a)], dst)) return false;             \
-    } else if (!evalNum(idx, dst)) {                                                       \
+    } else if (!evalNumRoot(idx, dst)) {                                                   \
       return false;                                                                        \
     }                                                                                      \
   } while (0)
@@ -882,7 +882,7 @@ Value Machine::eval(int32_t ni) {
   if (n.op == NodeOp::FieldDyn || n.op == NodeOp::Local) return evalGeneric(ni);
   if (n.flags & kNodeNumeric) {
     Num r;
-    if (evalNum(ni, r)) return r.isInt ? Value::integer(r.i) : Value::real(r.d);
+    if (evalNumRoot(ni, r)) return r.isInt ? Value::integer(r.i) : Value::real(r.d);
   } else if (n.flags & kNodeCond) {
     bool b;
     if (evalCond(ni, b)) return Value::boolean(b);
@@ -900,6 +900,225 @@ Value Machine::eval(int32_t ni) {
     }
   }
   return evalGeneric(ni);
+}
+
+// --- straight-line numeric code -------------------------------------------------------------
+
+namespace {
+enum FlatCode : uint8_t {
+  kFLoadSlot,
+  kFLoadField,
+  kFAdd,
+  kFSub,
+  kFMul,
+  kFDiv,
+  kFPow,
+  kFNeg,
+  kFCall1,
+  kFAbs,
+  kFAtan2
+};
+}
+
+bool Machine::evalNumRoot(int32_t ni, Num& out) {
+  if (guards) return evalNum(ni, out);  // guard atoms are recorded by the tree walk only
+  if (flatOf_.size() != m_->nodes.size()) flatOf_.assign(m_->nodes.size(), -2);
+  int32_t p = flatOf_[static_cast<size_t>(ni)];
+  if (p == -2) p = flatOf_[static_cast<size_t>(ni)] = flatCompile(ni);
+  if (p >= 0) {
+    double d;
+    if (flatRun(p, d)) {
+      out.d = d;
+      out.isInt = false;
+      return true;
+    }
+  }
+  return evalNum(ni, out);
+}
+
+int32_t Machine::flatCompile(int32_t ni) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  if (n.op != NodeOp::Binary && n.op != NodeOp::Neg && n.op != NodeOp::Call) return -1;
+  if (!(n.flags & kNodeNumeric)) return -1;
+  size_t codeMark = flatCode_.size(), regMark = flatRegs_.size();
+  FlatProg prog;
+  prog.begin = static_cast<uint32_t>(codeMark);
+  bool isInt = false;
+  Num c;
+  int32_t r = flatEmit(ni, isInt, c);
+  if (r < 0 || isInt || flatCode_.size() == codeMark) {  // integer result, or nothing to run
+    flatCode_.resize(codeMark);
+    flatRegs_.resize(regMark);
+    return -1;
+  }
+  prog.end = static_cast<uint32_t>(flatCode_.size());
+  prog.result = static_cast<uint32_t>(r);
+  flatProgs_.push_back(prog);
+  return static_cast<int32_t>(flatProgs_.size() - 1);
+}
+
+// Returns the register holding the node's value (constants: preloaded registers), or -1.
+// Integer constants (and integer-only subtrees, folded here exactly as evalNum would compute
+// them) are reported through isIntConst; every slot load is a double at run time (guarded), so
+// every operation with a slot operand is a double operation, as in evalNum.
+int32_t Machine::flatEmit(int32_t ni, bool& isIntConst, Num& cv) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  auto newReg = [&](double init) {
+    flatRegs_.push_back(init);
+    return static_cast<int32_t>(flatRegs_.size() - 1);
+  };
+  auto emit = [&](uint8_t op, uint8_t fn, int32_t a, int32_t b, int32_t x, int32_t y) {
+    int32_t dst = newReg(0.0);
+    flatCode_.push_back({op, fn, static_cast<uint32_t>(dst), static_cast<uint32_t>(a),
+                         static_cast<uint32_t>(b), x, y});
+    return dst;
+  };
+  isIntConst = false;
+  switch (n.op) {
+    case NodeOp::Const: {
+      if (!toNum(m_->constants[static_cast<size_t>(n.a)], cv)) return -1;
+      isIntConst = cv.isInt;
+      return newReg(cv.d);
+    }
+    case NodeOp::SelfSlot:
+      return emit(kFLoadSlot, 0, 0, 0, n.a, 0);
+    case NodeOp::FieldDyn: {
+      const Node& o = m_->nodes[static_cast<size_t>(n.b)];
+      if (o.op != NodeOp::SelfSlot) return -1;
+      return emit(kFLoadField, 0, 0, 0, o.a, n.a);
+    }
+    case NodeOp::Neg: {
+      if (!(n.flags & kNodeNumeric)) return -1;
+      bool ai;
+      Num ac;
+      int32_t a = flatEmit(n.a, ai, ac);
+      if (a < 0) return -1;
+      if (ai) {  // an integer constant: fold
+        cv.i = wrap(-static_cast<int64_t>(ac.i));
+        cv.d = cv.i;
+        cv.isInt = isIntConst = true;
+        return newReg(cv.d);
+      }
+      return emit(kFNeg, 0, a, 0, 0, 0);
+    }
+    case NodeOp::Binary: {
+      if (!(n.flags & kNodeNumeric)) return -1;
+      auto op = static_cast<BinOp>(n.aux);
+      bool ai, bi;
+      Num ac, bc;
+      int32_t a = flatEmit(n.a, ai, ac);
+      if (a < 0) return -1;
+      int32_t b = flatEmit(n.b, bi, bc);
+      if (b < 0) return -1;
+      if (ai && bi) {  // integer constants: fold with evalNum's arithmetic
+        if (!arithNum(op, ac, bc, cv)) return -1;
+        isIntConst = cv.isInt;
+        return newReg(cv.d);
+      }
+      uint8_t code;
+      switch (op) {
+        case BinOp::Add:
+          code = kFAdd;
+          break;
+        case BinOp::Sub:
+          code = kFSub;
+          break;
+        case BinOp::Mul:
+          code = kFMul;
+          break;
+        case BinOp::Div:
+          code = kFDiv;
+          break;
+        case BinOp::Pow:
+          code = kFPow;
+          break;
+        default:
+          return -1;
+      }
+      return emit(code, 0, a, b, 0, 0);
+    }
+    case NodeOp::Call: {
+      if (!(n.flags & kNodeNumeric)) return -1;
+      auto f = static_cast<Builtin>(n.aux);
+      if (f == Builtin::Dot) return -1;
+      bool ai;
+      Num ac;
+      int32_t a = flatEmit(m_->argPool[n.argBegin], ai, ac);
+      if (a < 0 || ai) return -1;  // integer arguments: leave to evalNum
+      if (f == Builtin::Atan2) {
+        bool bi;
+        Num bc;
+        int32_t b = flatEmit(m_->argPool[n.argBegin + 1], bi, bc);
+        if (b < 0 || bi) return -1;
+        return emit(kFAtan2, 0, a, b, 0, 0);
+      }
+      if (n.argCount != 1) return -1;
+      if (f == Builtin::Abs) return emit(kFAbs, 0, a, 0, 0, 0);
+      return emit(kFCall1, static_cast<uint8_t>(f), a, 0, 0, 0);
+    }
+    default:
+      return -1;
+  }
+}
+
+bool Machine::flatRun(int32_t pi, double& out) {
+  const FlatProg& p = flatProgs_[static_cast<size_t>(pi)];
+  double* R = flatRegs_.data();
+  const Value* S = store.slots.data() + selfBase_;
+  for (uint32_t k = p.begin; k < p.end; ++k) {
+    const FlatOp& o = flatCode_[k];
+    switch (o.op) {
+      case kFLoadSlot: {
+        const Value& v = S[o.x];
+        if (!v.isDouble()) return false;
+        R[o.dst] = v.asDouble();
+        break;
+      }
+      case kFLoadField: {  // the access rules of 7.7 hold, else the tree walk reports them
+        const Value& ref = S[o.x];
+        if (!ref.isObject()) return false;
+        uint32_t obj = ref.objectIndex();
+        if (obj >= store.objects.size()) return false;
+        const ObjectRec& r = store.objects[obj];
+        if (!r.alive || (obj != self_ && r.parent != self_)) return false;
+        int32_t slot = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(o.y)];
+        if (slot < 0) return false;
+        const Value& v = store.slots[r.base + static_cast<uint32_t>(slot)];
+        if (!v.isDouble()) return false;
+        R[o.dst] = v.asDouble();
+        break;
+      }
+      case kFAdd:
+        R[o.dst] = R[o.a] + R[o.b];
+        break;
+      case kFSub:
+        R[o.dst] = R[o.a] - R[o.b];
+        break;
+      case kFMul:
+        R[o.dst] = R[o.a] * R[o.b];
+        break;
+      case kFDiv:
+        R[o.dst] = R[o.a] / R[o.b];
+        break;
+      case kFPow:  // x*x is the correctly rounded square
+        R[o.dst] = R[o.b] == 2.0 ? R[o.a] * R[o.a] : std::pow(R[o.a], R[o.b]);
+        break;
+      case kFNeg:
+        R[o.dst] = -R[o.a];
+        break;
+      case kFAbs:
+        R[o.dst] = std::fabs(R[o.a]);
+        break;
+      case kFAtan2:
+        R[o.dst] = std::atan2(R[o.a], R[o.b]);
+        break;
+      default:
+        R[o.dst] = mathDouble(static_cast<Builtin>(o.fn), R[o.a]);
+        break;
+    }
+  }
+  out = R[p.result];
+  return true;
 }
 
 const Value& Machine::fieldRef(const Value& o, int32_t name, const Node& n, Value& tmp) {

@@ -134,6 +134,26 @@ class Machine {
   // Nodes flagged kNodeVec: a number (returns 1, in s) or a numeric vector (returns 2, in v),
   // computed exactly as builtins.cpp does, without allocating; 0 (no side effect) otherwise.
   int evalAny(int32_t node, Num& s, NumVec& v);
+  // A numeric expression compiled (on first use) to straight-line double code over a
+  // register file: slot loads guarded to hold doubles, integer-only parts folded. evalNumRoot
+  // runs it and falls back to evalNum when a guard fails (no side effects before that).
+  bool evalNumRoot(int32_t node, Num& out);
+  int32_t flatCompile(int32_t node);
+  int32_t flatEmit(int32_t node, bool& isIntConst, Num& constVal);
+  bool flatRun(int32_t prog, double& out);
+  struct FlatOp {
+    uint8_t op;
+    uint8_t fn;
+    uint32_t dst, a, b;
+    int32_t x, y;
+  };
+  struct FlatProg {
+    uint32_t begin, end, result;
+  };
+  std::vector<int32_t> flatOf_;  // per node: -2 not tried, -1 not compilable, else program
+  std::vector<FlatProg> flatProgs_;
+  std::vector<FlatOp> flatCode_;
+  std::vector<double> flatRegs_;
   bool leafAny(const Value& x, Num& s, NumVec& v, int& kind);
   const Value& fieldRef(const Value& o, int32_t name, const Node& n, Value& tmp);
   Value evalGeneric(int32_t node);
