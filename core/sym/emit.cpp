@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/lang/parser.h"
 #include "core/sym/simplify.h"
 
 namespace acumen::sym {
@@ -258,101 +259,6 @@ class Emitter {
 
 // ---- printer
 
-int binPrec(BinOp op) {
-  switch (op) {
-    case BinOp::Or:
-      return 2;
-    case BinOp::And:
-      return 3;
-    case BinOp::BitOr:
-      return 4;
-    case BinOp::BitAnd:
-      return 5;
-    case BinOp::Eq:
-    case BinOp::Neq:
-      return 6;
-    case BinOp::Lt:
-    case BinOp::Gt:
-    case BinOp::Le:
-    case BinOp::Ge:
-      return 7;
-    case BinOp::Shl:
-    case BinOp::Shr:
-      return 8;
-    case BinOp::Add:
-    case BinOp::Sub:
-    case BinOp::EAdd:
-    case BinOp::ESub:
-      return 10;
-    case BinOp::Mul:
-    case BinOp::Div:
-    case BinOp::EMul:
-    case BinOp::EDiv:
-    case BinOp::Mod:
-      return 11;
-    case BinOp::Pow:
-    case BinOp::EPow:
-      return 12;
-    case BinOp::PlusMinus:
-      return 13;
-  }
-  return 16;
-}
-
-const char* binSpelling(BinOp op) {
-  switch (op) {
-    case BinOp::Or:
-      return "||";
-    case BinOp::And:
-      return "&&";
-    case BinOp::BitOr:
-      return "|";
-    case BinOp::BitAnd:
-      return "&";
-    case BinOp::Eq:
-      return "==";
-    case BinOp::Neq:
-      return "~=";
-    case BinOp::Lt:
-      return "<";
-    case BinOp::Gt:
-      return ">";
-    case BinOp::Le:
-      return "<=";
-    case BinOp::Ge:
-      return ">=";
-    case BinOp::Shl:
-      return "<<";
-    case BinOp::Shr:
-      return ">>";
-    case BinOp::Add:
-      return "+";
-    case BinOp::Sub:
-      return "-";
-    case BinOp::EAdd:
-      return ".+";
-    case BinOp::ESub:
-      return ".-";
-    case BinOp::Mul:
-      return "*";
-    case BinOp::Div:
-      return "/";
-    case BinOp::EMul:
-      return ".*";
-    case BinOp::EDiv:
-      return "./";
-    case BinOp::Mod:
-      return "%";
-    case BinOp::Pow:
-      return "^";
-    case BinOp::EPow:
-      return ".^";
-    case BinOp::PlusMinus:
-      return "+/-";
-  }
-  return "?";
-}
-
 bool negativeLiteral(const Expr& e) {
   return (e.kind == ExprKind::IntLit && e.ival < 0) ||
          (e.kind == ExprKind::FloatLit && (e.dval < 0 || (e.dval == 0 && std::signbit(e.dval))));
@@ -361,7 +267,7 @@ bool negativeLiteral(const Expr& e) {
 int prec(const Expr& e) {
   switch (e.kind) {
     case ExprKind::Binary:
-      return binPrec(e.op);
+      return binaryOpLevel(e.op);
     case ExprKind::Neg:
       return 14;
     case ExprKind::Field:
@@ -420,12 +326,12 @@ std::string print(const Expr& e) {
     case ExprKind::Neg:
       return "-" + operand(*e.args[0], 15);
     case ExprKind::Binary: {
-      int p = binPrec(e.op);
+      int p = binaryOpLevel(e.op);
       int leftNeed = p;
       // Unary minus binds tighter than ^ (QUIRK-3), so (-x)^2 prints with its parentheses
       // for the reader, although -x^2 would parse the same.
       if (e.op == BinOp::Pow || e.op == BinOp::EPow) leftNeed = 15;
-      return operand(*e.args[0], leftNeed) + " " + binSpelling(e.op) + " " +
+      return operand(*e.args[0], leftNeed) + " " + binOpSpelling(e.op) + " " +
              operand(*e.args[1], p + 1);
     }
     case ExprKind::Range: {
