@@ -1,6 +1,8 @@
 // Runs the real acumen-cli binary: exit codes and output of `check` and `pretty`.
 #include <gtest/gtest.h>
 
+#include "tests/cli/cli_support.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,31 +16,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr, in that order
-  std::string err;
-};
+using cli_test::Result;
+using cli_test::slurp;
 
-// One folder per process: CTest runs the cases of this file as parallel processes.
-const fs::path kTmp = fs::path(ACUMEN_BINARY_DIR) / "cli_check_test_tmp" / std::to_string(getpid());
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+const fs::path kTmp = cli_test::tmpDir("check");
 
 Result run(const std::string& args) {
-  fs::create_directories(kTmp);
-  fs::path out = kTmp / "stdout.txt", err = kTmp / "stderr.txt";
-  std::string cmd = std::string("'") + ACUMEN_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                    err.string() + "'";
-  int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return cli_test::runCli(kTmp, args);
 }
 
 fs::path write(const std::string& name, const std::string& text) {

@@ -1,6 +1,8 @@
 // Runs the real acumen-cli binary: `derive` prints the equations of implicit/lagrange (EXT).
 #include <gtest/gtest.h>
 
+#include "tests/cli/cli_support.h"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -12,29 +14,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using cli_test::Result;
 
-const fs::path kTmp = fs::path(ACUMEN_BINARY_DIR) / "cli_derive_test_tmp";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+const fs::path kTmp = cli_test::tmpDir("derive");
 
 Result run(const std::string& args) {
-  fs::create_directories(kTmp);
-  fs::path out = kTmp / "stdout.txt", err = kTmp / "stderr.txt";
-  std::string cmd = std::string("'") + ACUMEN_CLI + "' " + args + " >'" + out.string() + "' 2>'" +
-                    err.string() + "'";
-  int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return cli_test::runCli(kTmp, args);
 }
 
 std::string example(const char* name) {
