@@ -143,7 +143,9 @@ int main(int argc, char** argv) {
               formatDouble(simulation.time()).c_str());
   std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
   std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);
-  std::printf("  ratio: %.2f (CPU time), %.2f (wall time)\n", (c2 - c1) / (c1 - c0), engS / handS);
+  // CPU time is the figure to compare (the machine may be shared); issue 3's target is <= 5.
+  std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time)\n",
+              (c2 - c1) / (c1 - c0), engS / handS);
   std::printf("  final states bit-identical: %s\n",
               mismatches == 0 && timeSame && found == kBalls ? "yes" : "NO");
   return mismatches == 0 && timeSame && found == kBalls ? 0 : 1;

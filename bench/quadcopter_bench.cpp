@@ -268,7 +268,9 @@ int main(int argc, char** argv) {
               kEnd / 1e-4, hand.P[2]);
   std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
   std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);
-  std::printf("  ratio: %.2f (CPU time), %.2f (wall time)\n", (c2 - c1) / (c1 - c0), engS / handS);
+  // CPU time is the figure to compare (the machine may be shared); issue 3's target is <= 5.
+  std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time)\n",
+              (c2 - c1) / (c1 - c0), engS / handS);
   std::printf("  final states bit-identical: %s\n", bad == 0 ? "yes" : "NO");
   return bad == 0 ? 0 : 1;
 }

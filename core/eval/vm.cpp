@@ -174,7 +174,7 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       return;
     case StmtOp::If: {
       bool b;
-      if (evalCond(s.expr, b)) {
+      if (condFast(s.expr, b)) {
         exec(b ? s.body : s.elseBody, ph);
         return;
       }
@@ -781,6 +781,45 @@ inline bool arithNum(BinOp op, const Machine::Num& a, const Machine::Num& b, Mac
     }                                                                                      \
   } while (0)
 
+// The hottest condition shape, an order comparison of two leaves (fields of self, constants)
+// holding numbers, without a guard recorder: evaluated here without a call. Anything else
+// goes to evalCond.
+inline bool Machine::condFast(int32_t ni, bool& out) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  if (n.op == NodeOp::Binary && !guards) {
+    const Node& ln = m_->nodes[static_cast<size_t>(n.a)];
+    const Node& rn = m_->nodes[static_cast<size_t>(n.b)];
+    const Value* a = ln.op == NodeOp::SelfSlot
+                         ? &store.slots[selfBase_ + static_cast<uint32_t>(ln.a)]
+                     : ln.op == NodeOp::Const ? &m_->constants[static_cast<size_t>(ln.a)]
+                                              : nullptr;
+    const Value* b = rn.op == NodeOp::SelfSlot
+                         ? &store.slots[selfBase_ + static_cast<uint32_t>(rn.a)]
+                     : rn.op == NodeOp::Const ? &m_->constants[static_cast<size_t>(rn.a)]
+                                              : nullptr;
+    if (a && b && a->isNumber() && b->isNumber()) {
+      double x = a->asDouble(), y = b->asDouble();  // int32 values are exact in double
+      switch (static_cast<BinOp>(n.aux)) {
+        case BinOp::Lt:
+          out = x < y;
+          return true;
+        case BinOp::Gt:
+          out = x > y;
+          return true;
+        case BinOp::Le:
+          out = x <= y;
+          return true;
+        case BinOp::Ge:
+          out = x >= y;
+          return true;
+        default:
+          break;
+      }
+    }
+  }
+  return evalCond(ni, out);
+}
+
 bool Machine::evalCond(int32_t ni, bool& out) {
   const Node& n = m_->nodes[static_cast<size_t>(ni)];
   switch (n.op) {
@@ -807,12 +846,12 @@ bool Machine::evalCond(int32_t ni, bool& out) {
       if (!(n.flags & kNodeCond)) return false;
       size_t mark = guards ? guards->size() : 0;
       bool a;
-      if (!evalCond(n.a, a)) return false;
+      if (!condFast(n.a, a)) return false;
       if (a == (n.op == NodeOp::Or)) {
         out = a;
         return true;
       }
-      if (!evalCond(n.b, out)) {
+      if (!condFast(n.b, out)) {
         if (guards) guards->resize(mark);
         return false;
       }
@@ -921,6 +960,10 @@ enum FlatCode : uint8_t {
 }
 
 bool Machine::evalNumRoot(int32_t ni, Num& out) {
+  const Node& n = m_->nodes[static_cast<size_t>(ni)];
+  if (n.op == NodeOp::Const) return toNum(m_->constants[static_cast<size_t>(n.a)], out);
+  if (n.op == NodeOp::SelfSlot)
+    return toNum(store.slots[selfBase_ + static_cast<uint32_t>(n.a)], out);
   if (guards) return evalNum(ni, out);  // guard atoms are recorded by the tree walk only
   if (flatOf_.size() != m_->nodes.size()) flatOf_.assign(m_->nodes.size(), -2);
   int32_t p = flatOf_[static_cast<size_t>(ni)];

@@ -131,6 +131,7 @@ class Machine {
   // the node generically, which also produces the right error message.
   bool evalNum(int32_t node, Num& out);
   bool evalCond(int32_t node, bool& out);
+  bool condFast(int32_t node, bool& out);  // leaf comparisons inline, else evalCond
   // Nodes flagged kNodeVec: a number (returns 1, in s) or a numeric vector (returns 2, in v),
   // computed exactly as builtins.cpp does, without allocating; 0 (no side effect) otherwise.
   int evalAny(int32_t node, Num& s, NumVec& v);
