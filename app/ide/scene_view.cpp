@@ -86,7 +86,9 @@ QImage SceneCanvas::draw(const scene::Scene& s, QSize size, std::string* error) 
                    osg::Matrixd::translate(right * m_panX + up * m_panY + back * m_dolly);
   m_user->setMatrix(m);
   const render::Image& img = m_renderer->render(m_user, s.camera);
-  QImage out(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
+  // RGBX: the frame is opaque; blended translucent shapes leave alpha < 1 in the buffer,
+  // which must not let stale widget contents show through.
+  QImage out(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBX8888);
   return out.copy();
 }
 
