@@ -26,13 +26,30 @@ struct Name {
 };
 
 enum class BinOp : uint8_t {
-  Or, And, BitOr, BitAnd,
-  Eq, Neq, Lt, Gt, Le, Ge,
-  Shl, Shr,
-  Add, Sub, EAdd, ESub,       // + - .+ .-
-  Mul, Div, EMul, EDiv, Mod,  // * / .* ./ %
-  Pow, EPow,                  // ^ .^
-  PlusMinus,                  // +/-
+  Or,
+  And,
+  BitOr,
+  BitAnd,
+  Eq,
+  Neq,
+  Lt,
+  Gt,
+  Le,
+  Ge,
+  Shl,
+  Shr,
+  Add,
+  Sub,
+  EAdd,
+  ESub,  // + - .+ .-
+  Mul,
+  Div,
+  EMul,
+  EDiv,
+  Mod,  // * / .* ./ %
+  Pow,
+  EPow,       // ^ .^
+  PlusMinus,  // +/-
 };
 const char* binOpSpelling(BinOp op);
 
@@ -133,7 +150,7 @@ struct PrivateInit {
   Name name;
   SourceRange range;  // of the whole "name := value"
   SourceRange nameRange;
-  ExprPtr value;      // may be a Create expression
+  ExprPtr value;  // may be a Create expression
 };
 
 struct ClassDecl {

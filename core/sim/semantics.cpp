@@ -6,9 +6,9 @@
 
 #include "core/sim/engine.h"
 
-#include "core/sim/semantics_rk4.h"
-#include "core/sim/semantics_dopri45.h"
 #include "core/sim/semantics_bdf.h"
+#include "core/sim/semantics_dopri45.h"
+#include "core/sim/semantics_rk4.h"
 
 namespace acumen::sim {
 
