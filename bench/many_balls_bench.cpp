@@ -10,8 +10,7 @@
 #include <ctime>
 #include <vector>
 
-#include "core/sim/model.h"
-#include "core/sim/simulation.h"
+#include "bench/bench_support.h"
 
 using namespace acumen;
 
@@ -74,17 +73,6 @@ static Hand handLoop() {
   return s;
 }
 
-// CPU time of this thread: the machine may be shared, so wall time alone is noisy.
-static double cpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-static bool same(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
 int main(int argc, char** argv) {
   if (argc > 1) kBalls = std::atoi(argv[1]);
   if (argc > 2) kEnd = std::atof(argv[2]);
@@ -95,29 +83,12 @@ int main(int argc, char** argv) {
   char text[1024];
   std::snprintf(text, sizeof text, kModel, kEnd, kBalls - 1);
   SourceFile file("many_balls.acm", text);
-  Diagnostics diags;
-  auto model = compile(file, diags);
-  if (!model) {
-    std::fprintf(stderr, "%s", renderDiagnostics(file, diags.all()).c_str());
-    return 1;
-  }
-  using Clock = std::chrono::steady_clock;
-  auto t0 = Clock::now();
-  double c0 = cpuSeconds();
-  Hand hand = handLoop();
-  auto t1 = Clock::now();
-  double c1 = cpuSeconds();
+  auto model = bench::compileModel(file);
+  if (!model) return 1;
+  Hand hand;
   sim::Simulation simulation(*model, sim::registry().defaultSemantics());
-  sim::RunStatus st = simulation.run();
-  auto t2 = Clock::now();
-  double c2 = cpuSeconds();
-  if (st != sim::RunStatus::Finished) {
-    std::fprintf(stderr, "engine run failed: %s\n",
-                 simulation.error() ? simulation.error()->message.c_str() : "?");
-    return 1;
-  }
-  double handS = std::chrono::duration<double>(t1 - t0).count();
-  double engS = std::chrono::duration<double>(t2 - t1).count();
+  bench::Times times;
+  if (!bench::runSideBySide([&] { hand = handLoop(); }, simulation, times)) return 1;
   // Compare final states bit for bit.
   const Store& store = simulation.state().store();
   const ClassInfo& ball = model->classes[static_cast<size_t>(model->classIndex("Ball"))];
@@ -133,19 +104,15 @@ int main(int argc, char** argv) {
     if (store.objects[o].cls != model->classIndex("Ball")) continue;
     int i = store.objects[o].id.back() - 1;  // #0.(i+1)
     ++found;
-    if (!same(store.slot(o, sx).asDouble(), hand.x[i]) ||
-        !same(store.slot(o, sxd).asDouble(), hand.xd[i]) ||
-        !same(store.slot(o, sxdd).asDouble(), hand.xdd[i]))
+    if (!bench::same(store.slot(o, sx).asDouble(), hand.x[i]) ||
+        !bench::same(store.slot(o, sxd).asDouble(), hand.xd[i]) ||
+        !bench::same(store.slot(o, sxdd).asDouble(), hand.xdd[i]))
       ++mismatches;
   }
-  bool timeSame = same(simulation.time(), hand.time);
+  bool timeSame = bench::same(simulation.time(), hand.time);
   std::printf("many balls: %d balls, h = 0.001, %g s, final time %s\n", found, kEnd,
               formatDouble(simulation.time()).c_str());
-  std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
-  std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);
-  // CPU time is the figure to compare (the machine may be shared); issue 3's target is <= 5.
-  std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time)\n",
-              (c2 - c1) / (c1 - c0), engS / handS);
+  bench::printTimes(times);
   std::printf("  final states bit-identical: %s\n",
               mismatches == 0 && timeSame && found == kBalls ? "yes" : "NO");
   return mismatches == 0 && timeSame && found == kBalls ? 0 : 1;

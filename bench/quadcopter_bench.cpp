@@ -11,8 +11,7 @@
 #include <ctime>
 #include <string>
 
-#include "core/sim/model.h"
-#include "core/sim/simulation.h"
+#include "bench/bench_support.h"
 
 using namespace acumen;
 
@@ -190,16 +189,6 @@ static Hand handLoop() {
   return s;
 }
 
-static double cpuSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-static bool same(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
 int main(int argc, char** argv) {
   if (argc > 1) kEnd = std::atof(argv[1]);
   if (!(kEnd > 0)) {
@@ -209,27 +198,12 @@ int main(int argc, char** argv) {
   static char text[8192];
   std::snprintf(text, sizeof text, kModel, kEnd);
   SourceFile file("quadcopter_bench.acm", text);
-  Diagnostics diags;
-  auto model = compile(file, diags);
-  if (!model) {
-    std::fprintf(stderr, "%s", renderDiagnostics(file, diags.all()).c_str());
-    return 1;
-  }
-  using Clock = std::chrono::steady_clock;
-  auto t0 = Clock::now();
-  double c0 = cpuSeconds();
-  Hand hand = handLoop();
-  auto t1 = Clock::now();
-  double c1 = cpuSeconds();
+  auto model = bench::compileModel(file);
+  if (!model) return 1;
+  Hand hand;
   sim::Simulation simulation(*model, sim::registry().defaultSemantics());
-  sim::RunStatus st = simulation.run();
-  auto t2 = Clock::now();
-  double c2 = cpuSeconds();
-  if (st != sim::RunStatus::Finished) {
-    std::fprintf(stderr, "engine run failed: %s\n",
-                 simulation.error() ? simulation.error()->message.c_str() : "?");
-    return 1;
-  }
+  bench::Times times;
+  if (!bench::runSideBySide([&] { hand = handLoop(); }, simulation, times)) return 1;
   const Store& store = simulation.state().store();
   uint32_t quad = 2;  // #0.1
   const ClassInfo& qc = model->classes[static_cast<size_t>(store.objects[quad].cls)];
@@ -243,7 +217,7 @@ int main(int argc, char** argv) {
   };
   int bad = 0;
   auto check = [&](const char* what, double engine, double handV) {
-    if (!same(engine, handV)) {
+    if (!bench::same(engine, handV)) {
       ++bad;
       std::printf("  MISMATCH %s: engine %.17g, hand %.17g\n", what, engine, handV);
     }
@@ -262,15 +236,9 @@ int main(int argc, char** argv) {
   check("w1", f("w1"), hand.w1);
   check("T", f("T"), hand.T);
   check("time", simulation.time(), hand.time);
-  double handS = std::chrono::duration<double>(t1 - t0).count();
-  double engS = std::chrono::duration<double>(t2 - t1).count();
   std::printf("quadcopter + PID hover: h = 1e-4, %g s (%.0f steps), final height %.6f\n", kEnd,
               kEnd / 1e-4, hand.P[2]);
-  std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", handS, c1 - c0);
-  std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", engS, c2 - c1);
-  // CPU time is the figure to compare (the machine may be shared); issue 3's target is <= 5.
-  std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time)\n",
-              (c2 - c1) / (c1 - c0), engS / handS);
+  bench::printTimes(times);
   std::printf("  final states bit-identical: %s\n", bad == 0 ? "yes" : "NO");
   return bad == 0 ? 0 : 1;
 }
