@@ -15,7 +15,9 @@ endfunction()
 
 acumen_core_part(acumen_support support Threads::Threads)
 acumen_core_part(acumen_lang lang acumen_support)
-acumen_core_part(acumen_sym sym acumen_lang)
+# sym folds constants with the engine's built-ins (eval), so the two form a cycle of static
+# libraries, which CMake links correctly.
+acumen_core_part(acumen_sym sym acumen_lang acumen_eval)
 acumen_core_part(acumen_eval eval acumen_lang acumen_sym Eigen3::Eigen)
 acumen_core_part(acumen_sim sim acumen_eval nlohmann_json::nlohmann_json acumen_sundials)
 acumen_core_part(acumen_scene scene acumen_sim acumen_eval)

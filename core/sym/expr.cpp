@@ -1,6 +1,8 @@
 // The operator table (evaluation and derivative rule side by side) and the hash-consed graph.
 #include "core/sym/expr.h"
 
+#include "core/eval/builtins.h"
+
 #include <array>
 #include <bit>
 #include <charconv>
@@ -111,8 +113,10 @@ NodeId dToDegrees(G& g, NodeId, const NodeId* da) {
   return g.mul(c(g, 180.0 / std::numbers::pi), da[0]);
 }
 
+// Constant folding must give the engine's bits, so the functions whose formula is ours (not
+// the C library's) are evaluated by the engine's own built-ins.
 double signum(double x) {
-  return x > 0 ? 1.0 : x < 0 ? -1.0 : x;
+  return mathDouble(Builtin::Signum, x);
 }
 
 // One row per Op, in enum order.
@@ -144,9 +148,9 @@ const std::array<OpInfo, static_cast<size_t>(Op::Count)> kOps = {{
     {"cbrt", 1, true, [](const double* x) { return std::cbrt(x[0]); }, dCbrt},
     {"abs", 1, true, [](const double* x) { return std::fabs(x[0]); }, dAbs},
     {"signum", 1, true, [](const double* x) { return signum(x[0]); }, nullptr},
-    {"toRadians", 1, true, [](const double* x) { return x[0] * (std::numbers::pi / 180.0); },
+    {"toRadians", 1, true, [](const double* x) { return mathDouble(Builtin::ToRadians, x[0]); },
      dToRadians},
-    {"toDegrees", 1, true, [](const double* x) { return x[0] * (180.0 / std::numbers::pi); },
+    {"toDegrees", 1, true, [](const double* x) { return mathDouble(Builtin::ToDegrees, x[0]); },
      dToDegrees},
 }};
 
