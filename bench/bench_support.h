@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <optional>
@@ -52,6 +53,8 @@ bool runSideBySide(HandLoop&& hand, sim::Simulation& simulation, Times& times) {
   times.engineWall = std::chrono::duration<double>(t2 - t1).count();
   times.handCpu = c1 - c0;
   times.engineCpu = c2 - c1;
+  if (std::getenv("ACUMEN_KERNEL_STATS"))
+    std::fprintf(stderr, "%s", simulation.state().machine.kernelReport().c_str());
   if (status != sim::RunStatus::Finished) {
     std::fprintf(stderr, "engine run failed: %s\n",
                  simulation.error() ? simulation.error()->message.c_str() : "?");

@@ -16,6 +16,8 @@
 
 namespace acumen {
 
+enum class Phase : uint8_t { Discrete, Continuous };
+
 // Expression nodes. Operands are indices into CompiledModel::nodes (a, b, c) or into
 // CompiledModel::argPool (argBegin .. argBegin + argCount).
 enum class NodeOp : uint8_t {

@@ -77,6 +77,16 @@ class Value {
     u_.d = v;
   }
 
+  // The elements of a vector that no other value shares, for an update in place (a kernel's
+  // commit); nullptr otherwise.
+  ValueVec* uniqueElems() {
+    if (kind_ != ValueKind::Vector || !heap_ || heap_.use_count() != 1) return nullptr;
+    return const_cast<ValueVec*>(static_cast<const ValueVec*>(heap_.get()));
+  }
+
+  // Replaces the number of a value known to hold a Double (no heap data to release).
+  void overwriteDouble(double v) { u_.d = v; }
+
   ValueKind kind() const { return kind_; }
   bool isInt() const { return kind_ == ValueKind::Int; }
   bool isDouble() const { return kind_ == ValueKind::Double; }
@@ -87,6 +97,7 @@ class Value {
   bool isList() const { return kind_ == ValueKind::List; }
   bool isObject() const { return kind_ == ValueKind::ObjRef; }
 
+  double rawDouble() const { return u_.d; }  // the bits of a Double (undefined for others)
   int32_t asInt() const { return u_.i; }
   double asDouble() const { return kind_ == ValueKind::Int ? static_cast<double>(u_.i) : u_.d; }
   bool asBool() const { return u_.b; }

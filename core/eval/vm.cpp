@@ -117,7 +117,25 @@ void Machine::traverse(Phase ph) {
         stack.pop_back();
         continue;
       }
-      uint32_t c = kids[top.second++];
+      uint32_t c = kids[top.second];
+      if (kids.size() - top.second > 1) {
+        // Childless siblings of one class run as the lanes of one kernel batch; their bodies
+        // touch only their own fields, so running them side by side changes nothing.
+        const SiblingRuns& sr = siblingRuns(top.first);
+        uint32_t len = sr.runLen[top.second];
+        if (len > 1) {
+          KernelSlot* ks = kernelFor(store.objects[c].cls, ph, c);
+          if (ks && ks->k.batchable()) {
+            uint32_t n = std::min(len, kKernelLanes), at = top.second;
+            top.second += n;
+            visits_ += n;
+            checkCancel();
+            runKernel(*ks, &kids[at], &sr.bases[at], n);
+            continue;
+          }
+        }
+      }
+      ++top.second;
       runBody(c, ph);
       if (!store.objects[c].children.empty()) stack.push_back({c, 0});
     }
@@ -126,8 +144,35 @@ void Machine::traverse(Phase ph) {
   }
 }
 
+const Machine::SiblingRuns& Machine::siblingRuns(uint32_t parent) {
+  SiblingRuns& sr = runs_[parent];
+  if (sr.version == store.structureVersion) return sr;
+  const auto& kids = store.objects[parent].children;
+  size_t n = kids.size();
+  sr.runLen.assign(n, 1);
+  sr.bases.resize(n);
+  for (size_t j = n; j-- > 0;) {
+    const ObjectRec& r = store.objects[kids[j]];
+    sr.bases[j] = r.base;
+    if (j + 1 < n && r.children.empty()) {
+      const ObjectRec& q = store.objects[kids[j + 1]];
+      if (q.children.empty() && q.cls == r.cls) sr.runLen[j] = sr.runLen[j + 1] + 1;
+    }
+  }
+  sr.version = store.structureVersion;
+  return sr;
+}
+
 void Machine::runBody(uint32_t obj, Phase ph) {
   if ((++visits_ & 1023) == 0) checkCancel();
+  if (KernelSlot* ks = kernelFor(store.objects[obj].cls, ph, obj)) {
+    runKernel(*ks, &obj, nullptr, 1);
+    return;
+  }
+  runBodyGeneric(obj, ph);
+}
+
+void Machine::runBodyGeneric(uint32_t obj, Phase ph) {
   const ObjectRec& r = store.objects[obj];
   const ClassInfo& c = m_->classes[static_cast<size_t>(r.cls)];
   if (c.isSimulator) return;

@@ -8,14 +8,14 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "core/eval/kernel.h"
 #include "core/eval/program.h"
 #include "core/eval/store.h"
 
 namespace acumen {
-
-enum class Phase : uint8_t { Discrete, Continuous };
 
 // How the statements behave; the semantics of spec 8 and 9 differ only in these switches.
 struct ExecConfig {
@@ -64,6 +64,7 @@ class Machine {
   const std::atomic<bool>* cancel = nullptr;
   std::vector<GuardSample>* guards = nullptr;
   std::vector<bool> pinned;  // per absolute slot: discrete writes ignored (CLI overrides)
+  bool useKernels = true;    // run class bodies as kernels where they compile (kernel.h)
 
   // Builds #0.0 and Main and runs Main's private section (7.3).
   void initialStore();
@@ -121,6 +122,49 @@ class Machine {
   static constexpr int kMaxCreateDepth = 1000;
 
   void runBody(uint32_t obj, Phase ph);
+  void runBodyGeneric(uint32_t obj, Phase ph);
+
+  // Kernels (kernel.h, vm_kernel.cpp): per class and variant (discrete, continuous,
+  // continuous without integration), compiled on first use.
+  struct KernelSlot {
+    enum : uint8_t { Untried, Ready, Off } state = Untried;
+    Kernel k;
+    std::vector<double> regs;  // regCount * lanes, constants filled in
+    uint32_t lanes = 0;        // the stride regs was laid out for
+    uint64_t lanesRun = 0, lanesFailed = 0;
+  };
+
+ public:
+  // Per class and variant: lanes run by kernels and lanes that fell back (tests, profiling).
+  std::string kernelReport() const;
+
+ private:
+  std::vector<KernelSlot> kernels_;
+  std::vector<bool> contDynNames_;
+  std::vector<uint32_t> kAbs_, kObj_;  // per lane and location: absolute slot, object
+  std::vector<uint32_t> kBaseObj_;     // per lane and base
+  std::vector<std::pair<uint32_t, uint32_t>> kPend_;  // (lane, pend) in execution order
+  uint8_t kFailed_[kKernelLanes] = {};
+  bool kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n);
+  bool kernelCommitSelf(const Kernel& k, const double* R, const uint32_t* bases, uint32_t n);
+  bool loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride, uint32_t lane,
+               const Value& v);
+  KernelSlot* kernelFor(int32_t cls, Phase ph, uint32_t sample);
+  void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n);
+  // Per parent: for each child, the length of the run of childless siblings of its class
+  // starting there, and each child's first slot; rebuilt when the tree changes.
+  struct SiblingRuns {
+    uint64_t version = ~uint64_t{0};
+    std::vector<uint32_t> runLen, bases;
+  };
+  std::unordered_map<uint32_t, SiblingRuns> runs_;
+  const SiblingRuns& siblingRuns(uint32_t parent);
+  void sortPending(uint32_t n);
+  bool kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32_t lane, uint32_t obj);
+  template <bool Single, bool Exact>
+  bool kernelCode(const Kernel& k, double* R, uint32_t n);
+  bool kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane);
+  void kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane, size_t& next);
   void exec(const std::vector<CStmt>& ss, Phase ph);
   void execStmt(const CStmt& s, Phase ph);
   void execAssign(const CStmt& s, Phase ph);

@@ -1,0 +1,717 @@
+// Kernel compilation: a phase body (CStmt/Node trees) to masked register code (kernel.h).
+#include "core/eval/kernel.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <tuple>
+
+#include "core/eval/builtins.h"
+
+namespace acumen {
+
+namespace {
+
+// One element of a compiled value: a register, or an integer constant (kept as an integer,
+// because integer arithmetic wraps and a stored integer stays an integer).
+struct Elem {
+  uint32_t reg = 0;
+  bool isInt = false;
+  int32_t i = 0;
+};
+
+struct KVal {
+  enum Kind : uint8_t { Bad, Num, Bool, Vec, Str } kind = Bad;
+  std::vector<Elem> e;  // Num/Bool/Str: one; Vec: the elements
+  int8_t constBool = -1;
+  int32_t strIndex = -1;  // Str constant: index into Kernel::strings
+};
+
+struct Unsupported {};
+
+class KernelCompiler {
+ public:
+  KernelCompiler(const CompiledModel& m, int32_t cls, Phase ph, bool skip, const Store& st,
+                 uint32_t sample, const std::vector<bool>& cdn)
+      : m_(m), c_(m.classes[static_cast<size_t>(cls)]), st_(st), sample_(sample), cdn_(cdn) {
+    k_.cls = cls;
+    k_.phase = ph;
+    k_.skipIntegration = skip;
+  }
+
+  std::optional<Kernel> run() {
+    try {
+      const auto& body = c_.phaseBody[0][k_.phase == Phase::Continuous];
+      stmts(body, kAlways);
+      if (k_.phase == Phase::Continuous && !k_.skipIntegration) integrations();
+      finish();
+    } catch (Unsupported&) {
+      return std::nullopt;
+    }
+    return std::move(k_);
+  }
+
+ private:
+  const CompiledModel& m_;
+  const ClassInfo& c_;
+  const Store& st_;
+  uint32_t sample_;
+  const std::vector<bool>& cdn_;
+  Kernel k_;
+  std::map<uint64_t, uint32_t> consts_;
+  std::map<std::tuple<int, int, uint32_t, uint32_t, uint32_t>, uint32_t> cse_;
+  std::vector<std::vector<uint32_t>> cur_;  // per loc: current value (continuous phase)
+  std::vector<uint32_t> dirty_;             // per loc: kNever / kAlways / mask register
+  static constexpr uint32_t kNever = 0xfffffffeu;
+  // An if or case body: its code is skipped when no lane takes it. Inside, values are computed
+  // for every lane but only the masked lanes can have effects; the fields it writes are merged
+  // (select by mask) after its end, so nothing computed inside is used when it was skipped.
+  struct Saved {
+    uint32_t loc;
+    std::vector<uint32_t> cur;
+    uint32_t dirty;
+  };
+  struct BlockCtx {
+    uint32_t mask;
+    std::vector<Saved> saved;
+    std::map<std::tuple<int, int, uint32_t, uint32_t, uint32_t>, uint32_t> cse;
+  };
+  std::vector<BlockCtx> blocks_;
+
+  void openBlock(uint32_t mask) {
+    blocks_.push_back({mask, {}, cse_});
+    effect(KOp::Block, mask);
+  }
+  void noteModified(uint32_t li) {
+    for (BlockCtx& b : blocks_) {
+      bool seen = false;
+      for (const Saved& sv : b.saved) seen = seen || sv.loc == li;
+      if (!seen) b.saved.push_back({li, cur_[li], dirty_[li]});
+    }
+  }
+  uint32_t dirtyReg(uint32_t d) { return d == kAlways ? konst(1.0) : d == kNever ? konst(0.0) : d; }
+  void closeBlock() {
+    effect(KOp::EndBlock, 0);
+    BlockCtx b = std::move(blocks_.back());
+    blocks_.pop_back();
+    cse_ = std::move(b.cse);
+    for (Saved& sv : b.saved) {
+      std::vector<uint32_t> old = sv.cur;
+      if (old.empty())
+        for (const Elem& e : initial(sv.loc).e) old.push_back(e.reg);
+      std::vector<uint32_t> now = cur_[sv.loc];
+      if (old.size() != now.size()) unsupported();
+      for (size_t i = 0; i < now.size(); ++i) now[i] = emit(KOp::Select, now[i], old[i], b.mask);
+      cur_[sv.loc] = now;
+      if (sv.dirty != kAlways)
+        dirty_[sv.loc] = emit(KOp::Select, dirtyReg(dirty_[sv.loc]), dirtyReg(sv.dirty), b.mask);
+      for (BlockCtx& outer : blocks_) (void)outer;  // outer blocks noted it at the write
+    }
+  }
+
+  [[noreturn]] static void unsupported() { throw Unsupported{}; }
+  const Node& node(int32_t i) const { return m_.nodes[static_cast<size_t>(i)]; }
+  bool continuous() const { return k_.phase == Phase::Continuous; }
+
+  uint32_t newReg() { return k_.regCount++; }
+  uint32_t konst(double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    auto it = consts_.find(bits);
+    if (it != consts_.end()) return it->second;
+    uint32_t r = newReg();
+    k_.constRegs.push_back(v);
+    k_.constRegIndex.push_back(r);
+    consts_[bits] = r;
+    return r;
+  }
+  uint32_t emit(KOp op, uint32_t a, uint32_t b = 0, uint32_t c = 0, uint8_t fn = 0) {
+    auto key = std::make_tuple(static_cast<int>(op), static_cast<int>(fn), a, b, c);
+    auto it = cse_.find(key);
+    if (it != cse_.end()) return it->second;
+    uint32_t d = newReg();
+    k_.code.push_back({op, fn, d, a, b, c});
+    cse_[key] = d;
+    return d;
+  }
+  void effect(KOp op, uint32_t a, uint32_t b = 0, uint32_t c = 0) {
+    k_.code.push_back({op, 0, 0, a, b, c});
+  }
+  uint32_t reg(const Elem& e) { return e.isInt ? konst(static_cast<double>(e.i)) : e.reg; }
+  uint32_t strId(const std::string& s) {
+    for (size_t i = 0; i < k_.strings.size(); ++i)
+      if (k_.strings[i] == s) return static_cast<uint32_t>(i);
+    k_.strings.push_back(s);
+    return static_cast<uint32_t>(k_.strings.size() - 1);
+  }
+  uint32_t maskAnd(uint32_t mask, uint32_t cond) {
+    return mask == kAlways ? cond : emit(KOp::And, mask, cond);
+  }
+
+  // --- locations ---------------------------------------------------------------------------
+
+  const Value* sampleValue(const KLoc& l) const {
+    if (l.slot >= 0) return &st_.slot(sample_, l.slot);
+    const Value& ref = st_.slot(sample_, k_.bases[static_cast<size_t>(l.base)].slot);
+    if (!ref.isObject() || ref.objectIndex() >= st_.objects.size()) return nullptr;
+    const ObjectRec& r = st_.objects[ref.objectIndex()];
+    if (!r.alive) return nullptr;
+    int32_t s = m_.classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(l.name)];
+    return s >= 0 ? &st_.slots[r.base + static_cast<uint32_t>(s)] : nullptr;
+  }
+
+  uint32_t locSelf(int32_t slot) {
+    for (size_t i = 0; i < k_.locs.size(); ++i)
+      if (k_.locs[i].slot == slot) return static_cast<uint32_t>(i);
+    KLoc l;
+    l.slot = slot;
+    const Name& n = c_.fields[static_cast<size_t>(slot)];
+    l.name = m_.nameId(n);
+    l.stamp = l.name >= 0 && cdn_[static_cast<size_t>(l.name)];
+    return addLoc(l);
+  }
+  uint32_t locDyn(int32_t baseNode, int32_t name, bool access) {
+    const Node& b = node(baseNode);
+    if (b.op != NodeOp::SelfSlot) unsupported();
+    int32_t bi = -1;
+    for (size_t i = 0; i < k_.bases.size(); ++i)
+      if (k_.bases[i].slot == b.a) bi = static_cast<int32_t>(i);
+    if (bi < 0) {
+      k_.bases.push_back({b.a, false});
+      bi = static_cast<int32_t>(k_.bases.size() - 1);
+    }
+    k_.bases[static_cast<size_t>(bi)].access |= access;
+    for (size_t i = 0; i < k_.locs.size(); ++i)
+      if (k_.locs[i].base == bi && k_.locs[i].name == name) return static_cast<uint32_t>(i);
+    KLoc l;
+    l.base = bi;
+    l.name = name;
+    l.stamp = true;
+    return addLoc(l);
+  }
+  uint32_t addLoc(const KLoc& l) {
+    k_.locs.push_back(l);
+    cur_.emplace_back();
+    dirty_.push_back(kNever);
+    return static_cast<uint32_t>(k_.locs.size() - 1);
+  }
+
+  // The value at the start of the body, loaded (and guarded) by the prologue.
+  KVal initial(uint32_t li) {
+    KLoc& l = k_.locs[li];
+    if (!l.loaded) {
+      const Value* v = sampleValue(l);
+      if (!v) unsupported();
+      if (v->isNumber()) {
+        l.shape = KShape::Num;
+        l.width = 1;
+      } else if (v->isVector() && v->size() >= 1 && v->size() <= 64) {
+        for (const Value& e : v->elems())
+          if (!e.isNumber()) unsupported();
+        l.shape = KShape::Vec;
+        l.width = static_cast<uint32_t>(v->size());
+      } else if (v->isString()) {
+        l.shape = KShape::Str;
+        l.width = 1;
+        strId(v->str());
+      } else {
+        unsupported();
+      }
+      if (!cur_[li].empty() && cur_[li].size() != l.width) unsupported();
+      l.init = k_.regCount;
+      k_.regCount += l.width;
+      l.loaded = true;
+    }
+    KVal r;
+    r.kind = l.shape == KShape::Num ? KVal::Num : l.shape == KShape::Vec ? KVal::Vec : KVal::Str;
+    for (uint32_t i = 0; i < l.width; ++i) r.e.push_back({l.init + i, false, 0});
+    return r;
+  }
+  KVal current(uint32_t li) {
+    if (!continuous() || cur_[li].empty()) return initial(li);
+    const KLoc& l = k_.locs[li];
+    KVal r;
+    r.kind = l.shape == KShape::Num ? KVal::Num : KVal::Vec;
+    for (uint32_t reg : cur_[li]) r.e.push_back({reg, false, 0});
+    return r;
+  }
+
+  // A continuous write (8.5: immediate, with the conflict check of a second write).
+  void write(uint32_t li, const KVal& v, uint32_t mask) {
+    if (v.kind != KVal::Num && v.kind != KVal::Vec) unsupported();
+    for (const Elem& e : v.e)
+      if (e.isInt) unsupported();  // an integer stored; the tree walk keeps those
+    KLoc& l = k_.locs[li];
+    if (l.integrated) unsupported();
+    KShape shape = v.kind == KVal::Num ? KShape::Num : KShape::Vec;
+    uint32_t width = static_cast<uint32_t>(v.e.size());
+    if (l.loaded || !cur_[li].empty()) {
+      if (l.shape != shape || l.width != width) unsupported();
+    } else {
+      l.shape = shape;
+      l.width = width;
+    }
+    std::vector<uint32_t> regs;
+    for (const Elem& e : v.e) regs.push_back(e.reg);
+    if (dirty_[li] != kNever) {  // a second write: the values must agree (8.5)
+      std::vector<uint32_t> old;
+      for (const Elem& e : current(li).e) old.push_back(e.reg);
+      uint32_t both = dirty_[li] == kAlways ? mask
+                      : mask == kAlways     ? dirty_[li]
+                                            : emit(KOp::And, mask, dirty_[li]);
+      for (size_t i = 0; i < regs.size(); ++i) effect(KOp::FailNe, old[i], regs[i], both);
+    }
+    noteModified(li);
+    cur_[li] = regs;
+    if (mask == kAlways || dirty_[li] == kAlways)
+      dirty_[li] = kAlways;
+    else
+      dirty_[li] = dirty_[li] == kNever ? mask : emit(KOp::Or, dirty_[li], mask);
+    k_.locs[li].written = true;
+  }
+
+  void pend(uint32_t li, const KVal& v, uint32_t mask, SourceRange range, int32_t constNode) {
+    KPend p;
+    p.loc = li;
+    p.range = range;
+    if (constNode >= 0) {  // any constant (a string, a boolean ...), stored as it is
+      const Value& cv = m_.constants[static_cast<size_t>(node(constNode).a)];
+      p.kind = cv.kind();
+      p.constant = node(constNode).a;
+      if (cv.isString()) strId(cv.str());  // the field may be loaded as one of our strings
+    } else if (v.kind == KVal::Num || v.kind == KVal::Vec || v.kind == KVal::Bool) {
+      p.kind = v.kind == KVal::Num   ? ValueKind::Double
+               : v.kind == KVal::Vec ? ValueKind::Vector
+                                     : ValueKind::Bool;
+      for (const Elem& e : v.e) {
+        p.regs.push_back(e.reg);
+        p.isInt.push_back(e.isInt);
+        p.ints.push_back(e.i);
+      }
+    } else {
+      unsupported();
+    }
+    k_.pends.push_back(std::move(p));
+    effect(KOp::Pend, static_cast<uint32_t>(k_.pends.size() - 1), 0, mask);
+  }
+
+  // --- expressions -------------------------------------------------------------------------
+
+  static KVal num(uint32_t reg) { return {KVal::Num, {{reg, false, 0}}, -1, -1}; }
+  KVal boolean(uint32_t reg) { return {KVal::Bool, {{reg, false, 0}}, -1, -1}; }
+  KVal boolConst(bool b) { return {KVal::Bool, {{konst(b ? 1.0 : 0.0), false, 0}}, b, -1}; }
+
+  KVal fromConst(const Value& v) {
+    KVal r;
+    if (v.isInt()) return {KVal::Num, {{0, true, v.asInt()}}, -1, -1};
+    if (v.isDouble()) return num(konst(v.asDouble()));
+    if (v.isBool()) return boolConst(v.asBool());
+    if (v.isString()) {
+      uint32_t id = strId(v.str());
+      return {
+          KVal::Str, {{konst(static_cast<double>(id)), false, 0}}, -1, static_cast<int32_t>(id)};
+    }
+    if (v.isVector() && v.size() >= 1 && v.size() <= 64) {
+      r.kind = KVal::Vec;
+      for (const Value& e : v.elems()) {
+        if (e.isInt())
+          r.e.push_back({0, true, e.asInt()});
+        else if (e.isDouble())
+          r.e.push_back({konst(e.asDouble()), false, 0});
+        else
+          unsupported();
+      }
+      return r;
+    }
+    unsupported();
+  }
+
+  KVal expr(int32_t ni) {
+    const Node& n = node(ni);
+    switch (n.op) {
+      case NodeOp::Const:
+        return fromConst(m_.constants[static_cast<size_t>(n.a)]);
+      case NodeOp::SelfSlot:
+        return current(locSelf(n.a));
+      case NodeOp::FieldDyn:
+        return current(locDyn(n.b, n.a, true));
+      case NodeOp::Neg:
+        return negate(expr(n.a));
+      case NodeOp::Binary:
+        return binary(static_cast<BinOp>(n.aux), expr(n.a), expr(n.b));
+      case NodeOp::And:
+      case NodeOp::Or: {
+        // Both sides are computed: neither can fail or have an effect here (a guard that
+        // would fail only makes the lane fall back to the tree walk).
+        KVal a = expr(n.a), b = expr(n.b);
+        if (a.kind != KVal::Bool || b.kind != KVal::Bool) unsupported();
+        bool isAnd = n.op == NodeOp::And;
+        if (a.constBool >= 0) return (a.constBool != 0) == isAnd ? b : a;
+        return boolean(emit(isAnd ? KOp::And : KOp::Or, a.e[0].reg, b.e[0].reg));
+      }
+      case NodeOp::Call:
+        return call(n);
+      case NodeOp::Vector: {
+        KVal r;
+        r.kind = KVal::Vec;
+        if (n.argCount < 1 || n.argCount > 64) unsupported();
+        for (uint32_t i = 0; i < n.argCount; ++i) {
+          KVal e = expr(m_.argPool[n.argBegin + i]);
+          if (e.kind != KVal::Num) unsupported();
+          r.e.push_back(e.e[0]);
+        }
+        return r;
+      }
+      default:
+        unsupported();
+    }
+  }
+
+  KVal foldInts(const Value& v) {
+    if (v.isInt()) return {KVal::Num, {{0, true, v.asInt()}}, -1, -1};
+    if (v.isDouble()) return num(konst(v.asDouble()));
+    if (v.isBool()) return boolConst(v.asBool());
+    unsupported();
+  }
+
+  KVal negate(const KVal& a) {
+    if (a.kind == KVal::Num) {
+      if (a.e[0].isInt) return foldInts(acumen::negate(Value::integer(a.e[0].i)));
+      return num(emit(KOp::Neg, a.e[0].reg));
+    }
+    if (a.kind == KVal::Vec) {  // element-wise, always doubles (FIX-9)
+      KVal r;
+      r.kind = KVal::Vec;
+      for (const Elem& e : a.e) r.e.push_back({emit(KOp::Neg, reg(e)), false, 0});
+      return r;
+    }
+    unsupported();
+  }
+
+  static bool arith(BinOp op) {
+    return op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul || op == BinOp::Div;
+  }
+  static KOp arithOp(BinOp op) {
+    switch (op) {
+      case BinOp::Add:
+        return KOp::Add;
+      case BinOp::Sub:
+        return KOp::Sub;
+      case BinOp::Mul:
+        return KOp::Mul;
+      default:
+        return KOp::Div;
+    }
+  }
+
+  KVal binary(BinOp op, const KVal& a, const KVal& b) {
+    if (a.kind == KVal::Num && b.kind == KVal::Num) return scalarBinary(op, a.e[0], b.e[0]);
+    if (a.kind == KVal::Str || b.kind == KVal::Str) return stringCompare(op, a, b);
+    if (a.kind == KVal::Vec || b.kind == KVal::Vec) {
+      if ((a.kind != KVal::Vec && a.kind != KVal::Num) ||
+          (b.kind != KVal::Vec && b.kind != KVal::Num) || !arith(op))
+        unsupported();
+      KOp o = arithOp(op);
+      KVal r;
+      r.kind = KVal::Vec;
+      if (a.kind == KVal::Vec && b.kind == KVal::Vec) {  // only + and - (6.6)
+        if (op != BinOp::Add && op != BinOp::Sub) unsupported();
+        size_t n = std::min(a.e.size(), b.e.size());
+        for (size_t i = 0; i < n; ++i) r.e.push_back({emit(o, reg(a.e[i]), reg(b.e[i])), false, 0});
+      } else if (a.kind == KVal::Vec) {
+        for (const Elem& e : a.e) r.e.push_back({emit(o, reg(e), reg(b.e[0])), false, 0});
+      } else {
+        for (const Elem& e : b.e) r.e.push_back({emit(o, reg(a.e[0]), reg(e)), false, 0});
+      }
+      return r;
+    }
+    unsupported();
+  }
+
+  KVal scalarBinary(BinOp op, const Elem& a, const Elem& b) {
+    if (a.isInt && b.isInt) {
+      try {
+        return foldInts(binaryOp(op, Value::integer(a.i), Value::integer(b.i)));
+      } catch (EvalError&) {
+        unsupported();
+      }
+    }
+    uint32_t x = reg(a), y = reg(b);
+    switch (op) {
+      case BinOp::Add:
+      case BinOp::Sub:
+      case BinOp::Mul:
+      case BinOp::Div:
+        return num(emit(arithOp(op), x, y));
+      case BinOp::Pow:
+        return num(emit(KOp::Pow, x, y));
+      case BinOp::Lt:
+        return boolean(emit(KOp::Lt, x, y));
+      case BinOp::Gt:
+        return boolean(emit(KOp::Gt, x, y));
+      case BinOp::Le:
+        return boolean(emit(KOp::Le, x, y));
+      case BinOp::Ge:
+        return boolean(emit(KOp::Ge, x, y));
+      case BinOp::Eq:
+      case BinOp::Neq:
+        // Kind-sensitive (QUIRK-7): an integer is never equal to a double.
+        if (a.isInt != b.isInt) return boolConst(op == BinOp::Neq);
+        return boolean(emit(op == BinOp::Eq ? KOp::Eq : KOp::Ne, x, y));
+      default:
+        unsupported();
+    }
+  }
+
+  KVal stringCompare(BinOp op, const KVal& a, const KVal& b) {
+    if (a.kind != KVal::Str || b.kind != KVal::Str) unsupported();
+    if (op != BinOp::Eq && op != BinOp::Neq) unsupported();
+    return boolean(emit(op == BinOp::Eq ? KOp::Eq : KOp::Ne, a.e[0].reg, b.e[0].reg));
+  }
+
+  KVal call(const Node& n) {
+    auto f = static_cast<Builtin>(n.aux);
+    if (static_cast<int>(n.argCount) != builtinArity(f)) unsupported();
+    std::vector<KVal> args;
+    for (uint32_t i = 0; i < n.argCount; ++i) args.push_back(expr(m_.argPool[n.argBegin + i]));
+    if (f == Builtin::Not) {
+      if (args[0].kind != KVal::Bool) unsupported();
+      if (args[0].constBool >= 0) return boolConst(args[0].constBool == 0);
+      return boolean(emit(KOp::Not, args[0].e[0].reg));
+    }
+    if (f == Builtin::Dot) {  // as builtins.cpp: s = 0.0; s = s + u_i * v_i
+      if (args[0].kind != KVal::Vec || args[1].kind != KVal::Vec) unsupported();
+      uint32_t acc = konst(0.0);
+      size_t len = std::min(args[0].e.size(), args[1].e.size());
+      for (size_t i = 0; i < len; ++i)
+        acc = emit(KOp::Add, acc, emit(KOp::Mul, reg(args[0].e[i]), reg(args[1].e[i])));
+      return num(acc);
+    }
+    if (f == Builtin::Cross || f == Builtin::Norm || f == Builtin::Length || f == Builtin::Xor ||
+        f == Builtin::Round)
+      unsupported();
+    for (const KVal& a : args)
+      if (a.kind != KVal::Num) unsupported();
+    bool allInt = true;
+    for (const KVal& a : args) allInt = allInt && a.e[0].isInt;
+    if (allInt) {
+      std::vector<Value> vs;
+      for (const KVal& a : args) vs.push_back(Value::integer(a.e[0].i));
+      try {
+        return foldInts(callBuiltin(f, vs.data(), vs.size()));
+      } catch (EvalError&) {
+        unsupported();
+      }
+    }
+    if (f == Builtin::Atan2) return num(emit(KOp::Atan2, reg(args[0].e[0]), reg(args[1].e[0])));
+    if (args[0].e[0].isInt) unsupported();  // abs/signum ... of an integer: the tree walk
+    if (f == Builtin::Abs) return num(emit(KOp::Abs, args[0].e[0].reg));
+    return num(emit(KOp::Math1, args[0].e[0].reg, 0, 0, static_cast<uint8_t>(f)));
+  }
+
+  uint32_t cond(int32_t ni, uint32_t mask, bool& known, bool& value) {
+    KVal c = expr(ni);
+    if (c.kind != KVal::Bool) unsupported();  // the tree walk reports "not a boolean"
+    known = c.constBool >= 0;
+    value = c.constBool == 1;
+    (void)mask;
+    return c.e[0].reg;
+  }
+
+  // --- statements --------------------------------------------------------------------------
+
+  void stmts(const std::vector<CStmt>& ss, uint32_t mask) {
+    for (const CStmt& s : ss) stmt(s, mask);
+  }
+  void block(const std::vector<CStmt>& ss, uint32_t mask) {
+    openBlock(mask);
+    stmts(ss, mask);
+    closeBlock();
+  }
+
+  void stmt(const CStmt& s, uint32_t mask) {
+    switch (s.op) {
+      case StmtOp::AssignSelf:
+      case StmtOp::AssignDyn: {
+        bool discrete = s.assign == AssignKind::Discrete;
+        if (discrete != !continuous()) return;  // (phase bodies hold only this phase's kind)
+        if (s.assign == AssignKind::EqI) unsupported();
+        uint32_t li =
+            s.op == StmtOp::AssignSelf ? locSelf(s.slot) : locDyn(s.obj, s.name, discrete);
+        const Node& en = node(s.expr);
+        if (discrete) {
+          KVal v = en.op == NodeOp::Const ? KVal{} : expr(s.expr);
+          pend(li, v, mask, s.range, en.op == NodeOp::Const ? s.expr : -1);
+        } else {
+          write(li, expr(s.expr), mask);
+        }
+        return;
+      }
+      case StmtOp::If: {
+        bool known, value;
+        uint32_t c = cond(s.expr, mask, known, value);
+        if (known) {
+          stmts(value ? s.body : s.elseBody, mask);
+          return;
+        }
+        if (!s.body.empty()) block(s.body, maskAnd(mask, c));
+        if (!s.elseBody.empty()) block(s.elseBody, maskAnd(mask, emit(KOp::Not, c)));
+        return;
+      }
+      case StmtOp::Switch: {
+        KVal v = expr(s.expr);
+        uint32_t none = mask == kAlways ? konst(1.0) : mask;  // lanes no case matched yet
+        for (size_t i = 0; i < s.cases.size(); ++i) {
+          KVal label = fromConst(m_.constants[static_cast<size_t>(s.caseLabels[i])]);
+          // A label of another kind never matches (5.2); the tree walk compares the same way.
+          KVal eq = (v.kind == KVal::Str) != (label.kind == KVal::Str)
+                        ? boolConst(false)
+                        : binary(BinOp::Eq, v, label);
+          if (eq.kind != KVal::Bool) unsupported();
+          if (eq.constBool == 0) continue;
+          uint32_t take = emit(KOp::And, none, eq.e[0].reg);
+          if (!s.cases[i].empty()) block(s.cases[i], take);
+          none = emit(KOp::And, none, emit(KOp::Not, eq.e[0].reg));
+        }
+        effect(KOp::FailIf, none);
+        return;
+      }
+      default:
+        unsupported();
+    }
+  }
+
+  // The appended integration of 4.4: x := x + x'*h, in order, each reading the values so far.
+  void integrations() {
+    for (const Integration& in : c_.integrations) {
+      uint32_t t = locSelf(in.target), s = locSelf(in.source);
+      if (k_.locs[t].written) unsupported();  // an equation and an integration: the tree walk
+      KVal cv = current(t), ev = current(s);
+      if (cv.kind != ev.kind || cv.e.size() != ev.e.size() ||
+          (cv.kind != KVal::Num && cv.kind != KVal::Vec))
+        unsupported();
+      if (k_.hReg < 0) k_.hReg = static_cast<int32_t>(newReg());
+      std::vector<uint32_t> out;
+      for (size_t i = 0; i < cv.e.size(); ++i) {
+        uint32_t y = newReg();
+        k_.code.push_back(
+            {KOp::Integrate, 0, y, reg(cv.e[i]), reg(ev.e[i]), static_cast<uint32_t>(k_.hReg)});
+        out.push_back(y);
+      }
+      cur_[t] = out;
+      dirty_[t] = kAlways;
+      k_.locs[t].integrated = true;
+    }
+  }
+
+  // Final values, then dead-code removal (conditions of empty branches, unused products).
+  void finish() {
+    for (size_t i = 0; i < k_.locs.size(); ++i) {
+      KLoc& l = k_.locs[i];
+      if (!l.written && !l.integrated) continue;
+      l.final = cur_[i];
+      l.dirty = dirty_[i];
+      if (l.integrated && l.slot < 0) unsupported();
+    }
+    std::vector<bool> live(k_.regCount, false);
+    for (const KLoc& l : k_.locs) {
+      for (uint32_t r : l.final) live[r] = true;
+      if ((l.written || l.integrated) && l.dirty != kAlways) live[l.dirty] = true;
+    }
+    for (const KPend& p : k_.pends)
+      for (uint32_t r : p.regs) live[r] = true;
+    std::vector<KInstr> kept;
+    for (size_t i = k_.code.size(); i-- > 0;) {
+      const KInstr& in = k_.code[i];
+      bool isEffect = in.op == KOp::FailNe || in.op == KOp::FailNonFinite || in.op == KOp::FailIf ||
+                      in.op == KOp::Pend || in.op == KOp::Integrate || in.op == KOp::Block ||
+                      in.op == KOp::EndBlock;
+      if (!isEffect && !live[in.d]) continue;
+      kept.push_back(in);
+      auto use = [&](uint32_t r) {
+        if (r != kAlways && r < live.size()) live[r] = true;
+      };
+      switch (in.op) {
+        case KOp::Pend:
+          use(in.c);
+          break;
+        case KOp::Block:
+          use(in.a);
+          break;
+        case KOp::EndBlock:
+          break;
+        case KOp::Integrate:
+          use(in.a);
+          use(in.b);
+          use(in.c);
+          break;
+        case KOp::Neg:
+        case KOp::Abs:
+        case KOp::Math1:
+        case KOp::Not:
+        case KOp::FailNonFinite:
+        case KOp::FailIf:
+          use(in.a);
+          break;
+        case KOp::Select:
+        case KOp::FailNe:
+          use(in.a);
+          use(in.b);
+          use(in.c);
+          break;
+        default:
+          use(in.a);
+          use(in.b);
+      }
+    }
+    k_.code.assign(kept.rbegin(), kept.rend());
+    std::vector<size_t> open;  // each Block jumps to its EndBlock
+    for (size_t i = 0; i < k_.code.size(); ++i) {
+      if (k_.code[i].op == KOp::Block) open.push_back(i);
+      if (k_.code[i].op == KOp::EndBlock) {
+        k_.code[open.back()].b = static_cast<uint32_t>(i);
+        open.pop_back();
+      }
+    }
+  }
+};
+
+}  // namespace
+
+std::optional<Kernel> compileKernel(const CompiledModel& m, int32_t cls, Phase ph,
+                                    bool skipIntegration, const Store& store, uint32_t sample,
+                                    const std::vector<bool>& contDynNames) {
+  const ClassInfo& c = m.classes[static_cast<size_t>(cls)];
+  if (c.isSimulator) return std::nullopt;
+  return KernelCompiler(m, cls, ph, skipIntegration, store, sample, contDynNames).run();
+}
+
+std::string disassembleKernel(const CompiledModel& m, const Kernel& k) {
+  static const char* names[] = {
+      "add",     "sub",   "mul",       "div",   "pow",      "neg",     "abs",
+      "math",    "atan2", "lt",        "gt",    "le",       "ge",      "eq",
+      "ne",      "and",   "or",        "not",   "select",   "fail-ne", "fail-nonfinite",
+      "fail-if", "pend",  "integrate", "block", "end-block"};
+  const ClassInfo& c = m.classes[static_cast<size_t>(k.cls)];
+  std::string out = "kernel " + c.name +
+                    (k.phase == Phase::Discrete ? " discrete" : " continuous") +
+                    (k.skipIntegration ? " (no integration)" : "") + "\n";
+  for (size_t i = 0; i < k.constRegs.size(); ++i)
+    out += "  r" + std::to_string(k.constRegIndex[i]) + " = " + formatDouble(k.constRegs[i]) + "\n";
+  for (const KLoc& l : k.locs) {
+    std::string name = l.name >= 0 ? m.nameStrings[static_cast<size_t>(l.name)] : "?";
+    if (l.base >= 0)
+      name = c.fields[static_cast<size_t>(k.bases[static_cast<size_t>(l.base)].slot)].str() + "." +
+             name;
+    out += "  loc " + name + (l.loaded ? " load r" + std::to_string(l.init) : "") +
+           (l.width > 1 ? " x" + std::to_string(l.width) : "") + (l.written ? " written" : "") +
+           (l.integrated ? " integrated" : "") + "\n";
+  }
+  for (const KInstr& in : k.code)
+    out += "  " + std::string(names[static_cast<int>(in.op)]) + " r" + std::to_string(in.d) +
+           ", r" + std::to_string(in.a) + ", r" + std::to_string(in.b) + ", r" +
+           std::to_string(in.c) + "\n";
+  return out;
+}
+
+}  // namespace acumen

@@ -1,0 +1,130 @@
+// Kernels: one class's whole phase body compiled to straight-line register code over doubles,
+// for the Traditional semantics' hot loop (ARCHITECTURE.md, "built for speed").
+//
+// A kernel is compiled on first use from the phase body (program.h) and the shapes of one
+// object's fields at that moment (type feedback: a number, a vector of n numbers, a string).
+// Control flow becomes masks (an `if` computes both branches' values and selects), so the code
+// has no branches and runs over many objects at once: registers hold one double per lane, and
+// sibling objects of one class without children run as lanes of one batch.
+//
+// A kernel never changes what a run computes. Every field it reads is guarded (a double, a
+// vector of doubles of the compiled length, one of the kernel's strings); writes are kept in
+// registers and committed only at the end; anything the kernel cannot do exactly as the tree
+// walk does (an error, a conflict, NaN reaching a state variable, an integer field) makes the
+// lane fail before it has any effect, and the interpreter then runs that object as before. The
+// results are bit-identical because every operation is the one builtins.cpp performs, in the
+// same order (integer constants folded with binaryOp itself).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/eval/program.h"
+#include "core/eval/store.h"
+
+namespace acumen {
+
+enum class KOp : uint8_t {
+  Add,
+  Sub,
+  Mul,
+  Div,
+  Pow,
+  Neg,
+  Abs,
+  Math1,
+  Atan2,  // doubles, as builtins.cpp
+  Lt,
+  Gt,
+  Le,
+  Ge,
+  Eq,
+  Ne,  // 1.0 / 0.0
+  And,
+  Or,
+  Not,            // on 1.0 / 0.0
+  Select,         // d = c ? a : b
+  FailNe,         // lane fails where c && !(a == b) (a conflicting second write)
+  FailNonFinite,  // lane fails where a is NaN or infinite (the NaN policy, for the message)
+  FailIf,         // lane fails where a (a switch without a matching case)
+  Pend,           // discrete assignment pends[a] where mask c
+  Integrate,      // d = a + b*h (h in register c), the lane failing where d is not finite
+  Block,          // when no lane has mask a, jump to the EndBlock at instruction b
+  EndBlock,
+};
+
+struct KInstr {
+  KOp op;
+  uint8_t fn = 0;  // Builtin for Math1
+  uint32_t d = 0, a = 0, b = 0, c = 0;
+};
+
+// What a field holds, as far as a kernel is concerned.
+enum class KShape : uint8_t { Num, Vec, Str };
+
+// A field the kernel reads or writes: a slot of self, or field `name` of the object held in
+// self's slot `base`.
+struct KLoc {
+  int32_t slot = -1;  // self slot; -1 for a field of another object
+  int32_t base = -1;  // index into Kernel::bases
+  int32_t name = -1;  // interned name (both kinds, for stamps and messages)
+  KShape shape = KShape::Num;
+  uint32_t width = 1;           // elements of a vector
+  uint32_t init = 0;            // first register of the loaded value (width registers)
+  bool loaded = false;          // read (or selected) somewhere: loaded and guarded first
+  bool written = false;         // continuous equation writes it (committed, stamped)
+  bool integrated = false;      // the appended integration writes it (committed, no stamp)
+  bool stamp = false;           // someone else may write it in the same traversal
+  std::vector<uint32_t> final;  // registers holding the value at the end
+  uint32_t dirty = 0;           // register: written on this lane (kAlways: on every lane)
+};
+
+// A discrete assignment: loc := value.
+struct KPend {
+  uint32_t loc;
+  ValueKind kind;              // Int / Double / Bool / Vector / String
+  std::vector<uint32_t> regs;  // element registers
+  std::vector<int8_t> isInt;   // per element: an integer constant (value in `ints`)
+  std::vector<int32_t> ints;
+  int32_t constant = -1;  // a string constant: CompiledModel::constants index
+  SourceRange range;
+};
+
+struct KBase {
+  int32_t slot;         // self slot holding the object
+  bool access = false;  // read or written discretely: must be self's child (7.7)
+};
+
+struct Kernel {
+  int32_t cls = -1;
+  Phase phase = Phase::Continuous;
+  bool skipIntegration = false;
+  std::vector<KInstr> code;
+  std::vector<KLoc> locs;
+  std::vector<KBase> bases;
+  std::vector<KPend> pends;
+  std::vector<double> constRegs;  // constant values, in registers constRegIndex
+  std::vector<uint32_t> constRegIndex;
+  std::vector<std::string> strings;  // Str registers hold an index into this
+  uint32_t regCount = 0;
+  int32_t hReg = -1;  // register of simulator.timeStep (integrations)
+  uint32_t recompiles = 0;
+  bool batchable() const { return bases.empty(); }
+};
+
+inline constexpr uint32_t kAlways = 0xffffffffu;  // KLoc::dirty: written on every lane
+inline constexpr uint32_t kKernelLanes = 64;
+
+// Compiles class `cls`'s body for `ph`, with field shapes taken from object `sample`; nullopt
+// when the body uses anything the kernel does not do (the interpreter then runs it).
+// `contDynNames[name]`: a continuous assignment somewhere writes `o.name` for another object.
+std::optional<Kernel> compileKernel(const CompiledModel& m, int32_t cls, Phase ph,
+                                    bool skipIntegration, const Store& store, uint32_t sample,
+                                    const std::vector<bool>& contDynNames);
+
+// A readable listing (tests and debugging).
+std::string disassembleKernel(const CompiledModel& m, const Kernel& k);
+
+}  // namespace acumen

@@ -1,0 +1,431 @@
+// Running kernels (kernel.h): the prologue that resolves and guards a lane's fields, the
+// register code over all lanes, and the commit (continuous) or replay of the pending
+// assignments (discrete) in traversal order. A lane that fails anywhere is run by the tree walk
+// instead, at its place in the order, so the run is the one the interpreter alone makes.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/eval/vm.h"
+
+namespace acumen {
+
+namespace {
+
+// Names that some continuous assignment writes as a field of another object (`o.x = e`). A
+// field with any other name is written, in a continuous traversal, by its own object only, so
+// a kernel needs no conflict stamps for it.
+void collectContDynNames(const CompiledModel& m, const std::vector<CStmt>& ss,
+                         std::vector<bool>& out) {
+  for (const CStmt& s : ss) {
+    if (s.op == StmtOp::AssignDyn && s.assign != AssignKind::Discrete && s.name >= 0)
+      out[static_cast<size_t>(s.name)] = true;
+    collectContDynNames(m, s.body, out);
+    collectContDynNames(m, s.elseBody, out);
+    for (const auto& c : s.cases) collectContDynNames(m, c, out);
+  }
+}
+
+}  // namespace
+
+Machine::KernelSlot* Machine::kernelFor(int32_t cls, Phase ph, uint32_t sample) {
+  if (!useKernels || guards || config.body2012 || config.immediateDiscrete ||
+      config.deferContinuous)
+    return nullptr;
+  if (kernels_.empty()) {
+    kernels_.resize(m_->classes.size() * 3);
+    contDynNames_.assign(m_->names.size(), false);
+    for (const ClassInfo& c : m_->classes) collectContDynNames(*m_, c.body, contDynNames_);
+  }
+  bool skip = ph == Phase::Continuous && config.skipIntegration;
+  size_t variant = ph == Phase::Discrete ? 0 : skip ? 2 : 1;
+  KernelSlot& ks = kernels_[static_cast<size_t>(cls) * 3 + variant];
+  if (ks.state == KernelSlot::Ready) return &ks;
+  if (ks.state == KernelSlot::Off) return nullptr;
+  std::optional<Kernel> k = compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_);
+  if (!k) {
+    ks.state = KernelSlot::Off;
+    return nullptr;
+  }
+  ks.k = std::move(*k);
+  if (std::getenv("ACUMEN_KERNEL_DUMP")) std::fputs(disassembleKernel(*m_, ks.k).c_str(), stderr);
+  ks.state = KernelSlot::Ready;
+  ks.lanes = 0;
+  return &ks;
+}
+
+bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32_t lane,
+                             uint32_t obj) {
+  const uint32_t sbase = store.objects[obj].base;
+  const size_t nb = k.bases.size(), nl = k.locs.size();
+  uint32_t* bobj = kBaseObj_.data() + lane * nb;
+  for (size_t b = 0; b < nb; ++b) {
+    const Value& ref = store.slots[sbase + static_cast<uint32_t>(k.bases[b].slot)];
+    if (!ref.isObject()) return false;
+    uint32_t o = ref.objectIndex();
+    if (o >= store.objects.size() || o == obj) return false;
+    const ObjectRec& r = store.objects[o];
+    if (!r.alive || (k.bases[b].access && r.parent != obj)) return false;
+    for (size_t j = 0; j < b; ++j)
+      if (bobj[j] == o) return false;  // two names for one object: writes could alias
+    bobj[b] = o;
+  }
+  uint32_t* abs = kAbs_.data() + lane * nl;
+  uint32_t* objs = kObj_.data() + lane * nl;
+  for (size_t li = 0; li < nl; ++li) {
+    const KLoc& l = k.locs[li];
+    uint32_t o = obj, a;
+    if (l.slot >= 0) {
+      a = sbase + static_cast<uint32_t>(l.slot);
+    } else {
+      o = bobj[l.base];
+      const ObjectRec& r = store.objects[o];
+      // Writing the simulator's fields in a continuous step would change the time step the
+      // integration reads; the tree walk does that in its order.
+      if (l.written && o == Store::kSimulator) return false;
+      int32_t s = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(l.name)];
+      if (s < 0) return false;
+      a = r.base + static_cast<uint32_t>(s);
+    }
+    abs[li] = a;
+    objs[li] = o;
+    if (l.loaded && !loadLoc(k, l, R, stride, lane, store.slots[a])) return false;
+  }
+  return true;
+}
+
+bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride, uint32_t lane,
+                      const Value& v) {
+  double* dst = R + static_cast<size_t>(l.init) * stride + lane;
+  switch (l.shape) {
+    case KShape::Num:
+      if (!v.isDouble()) return false;
+      *dst = v.asDouble();
+      return true;
+    case KShape::Vec: {
+      if (!v.isVector()) return false;
+      const ValueVec& es = v.elems();
+      if (es.size() != l.width) return false;
+      for (uint32_t e = 0; e < l.width; ++e) {
+        if (!es[e].isDouble()) return false;
+        dst[static_cast<size_t>(e) * stride] = es[e].asDouble();
+      }
+      return true;
+    }
+    case KShape::Str: {
+      if (!v.isString()) return false;
+      const std::string& s = v.str();
+      size_t id = 0;
+      while (id < k.strings.size() && k.strings[id] != s) ++id;
+      if (id == k.strings.size()) return false;
+      *dst = static_cast<double>(id);
+      return true;
+    }
+  }
+  return false;
+}
+
+// The fast path of a batch whose locations are all self numbers: loaded column by column
+// (one location across all lanes), with one flag for the whole batch. False when any lane
+// needs the exact path (a guard failed, or a location is a vector or a string).
+bool Machine::kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n) {
+  uint32_t bad = 0;
+  for (const KLoc& l : k.locs) {
+    if (!l.loaded) continue;
+    if (l.shape != KShape::Num) return false;
+    double* __restrict dst = R + static_cast<size_t>(l.init) * kKernelLanes;
+    const Value* __restrict slots = store.slots.data() + l.slot;
+    for (uint32_t i = 0; i < n; ++i) {
+      const Value& v = slots[bases[i]];
+      bad |= static_cast<uint32_t>(v.kind()) ^ static_cast<uint32_t>(ValueKind::Double);
+      dst[i] = v.rawDouble();
+    }
+  }
+  return bad == 0;
+}
+
+// Commits every lane at once when none of them fell back (the common case): the lanes are
+// independent, so the order of their commits does not matter.
+bool Machine::kernelCommitSelf(const Kernel& k, const double* R, const uint32_t* bases,
+                               uint32_t n) {
+  for (const KLoc& l : k.locs)  // stamped or vector fields: the per-lane commit
+    if ((l.written || l.integrated) && (l.stamp || l.shape != KShape::Num)) return false;
+  for (const KLoc& l : k.locs) {
+    if (!(l.written || l.integrated)) continue;
+    const double* src = R + static_cast<size_t>(l.final[0]) * kKernelLanes;
+    const double* dirty =
+        l.dirty == kAlways ? nullptr : R + static_cast<size_t>(l.dirty) * kKernelLanes;
+    const uint32_t slot = static_cast<uint32_t>(l.slot);
+    Value* __restrict slots = store.slots.data() + slot;
+    if (!dirty && l.loaded)  // the prologue saw a Double here, on every lane
+      for (uint32_t i = 0; i < n; ++i) slots[bases[i]].overwriteDouble(src[i]);
+    else if (!dirty)
+      for (uint32_t i = 0; i < n; ++i) slots[bases[i]].setReal(src[i]);
+    else
+      for (uint32_t i = 0; i < n; ++i)
+        if (dirty[i] != 0.0) slots[bases[i]].setReal(src[i]);
+  }
+  return true;
+}
+
+// Exact: a failure flag per lane (kFailed_); otherwise one flag for all lanes, returned.
+// Arithmetic runs over the lanes rounded up to a multiple of 4 (the registers have room and
+// the extra lanes are never read), which lets the compiler vectorise it.
+template <bool Single, bool Exact>
+bool Machine::kernelCode(const Kernel& k, double* R, uint32_t lanes) {
+  const uint32_t N = Single ? 1 : lanes;
+  const uint32_t N4 = Single ? 1 : (lanes + 3) & ~3u;
+  const size_t S = Single ? 1 : kKernelLanes;
+#define ACUMEN_LANES(stmt)            \
+  for (uint32_t i = 0; i < N4; ++i) { \
+    stmt;                             \
+  }                                   \
+  break
+#define ACUMEN_FAIL(cond)                            \
+  if constexpr (Exact) {                             \
+    for (uint32_t i = 0; i < N; ++i) F[i] |= (cond); \
+  } else {                                           \
+    for (uint32_t i = 0; i < N; ++i) bad |= (cond);  \
+  }                                                  \
+  break
+  uint8_t* __restrict F = kFailed_;
+  bool bad = false;
+  // Registers are written once (SSA), so a destination never overlaps its operands.
+  const KInstr* code = k.code.data();
+  const size_t count = k.code.size();
+  for (size_t pc = 0; pc < count; ++pc) {
+    const KInstr& in = code[pc];
+    double* __restrict D = R + in.d * S;
+    const double* __restrict A = R + in.a * S;
+    const double* __restrict B = R + in.b * S;
+    const double* __restrict C = in.c == kAlways ? nullptr : R + in.c * S;
+    switch (in.op) {
+      case KOp::Add:
+        ACUMEN_LANES(D[i] = A[i] + B[i]);
+      case KOp::Sub:
+        ACUMEN_LANES(D[i] = A[i] - B[i]);
+      case KOp::Mul:
+        ACUMEN_LANES(D[i] = A[i] * B[i]);
+      case KOp::Div:
+        ACUMEN_LANES(D[i] = A[i] / B[i]);
+      case KOp::Pow:  // x*x is the correctly rounded square, as in builtins.cpp
+        ACUMEN_LANES(D[i] = B[i] == 2.0 ? A[i] * A[i] : std::pow(A[i], B[i]));
+      case KOp::Neg:
+        ACUMEN_LANES(D[i] = -A[i]);
+      case KOp::Abs:
+        ACUMEN_LANES(D[i] = std::fabs(A[i]));
+      case KOp::Math1:
+        ACUMEN_LANES(D[i] = mathDouble(static_cast<Builtin>(in.fn), A[i]));
+      case KOp::Atan2:
+        ACUMEN_LANES(D[i] = std::atan2(A[i], B[i]));
+      case KOp::Lt:
+        ACUMEN_LANES(D[i] = A[i] < B[i] ? 1.0 : 0.0);
+      case KOp::Gt:
+        ACUMEN_LANES(D[i] = A[i] > B[i] ? 1.0 : 0.0);
+      case KOp::Le:
+        ACUMEN_LANES(D[i] = A[i] <= B[i] ? 1.0 : 0.0);
+      case KOp::Ge:
+        ACUMEN_LANES(D[i] = A[i] >= B[i] ? 1.0 : 0.0);
+      case KOp::Eq:
+        ACUMEN_LANES(D[i] = A[i] == B[i] ? 1.0 : 0.0);
+      case KOp::Ne:
+        ACUMEN_LANES(D[i] = A[i] == B[i] ? 0.0 : 1.0);
+      // Booleans are exactly 0.0 or 1.0, so these are exact (and branch-free).
+      case KOp::And:
+        ACUMEN_LANES(D[i] = A[i] * B[i]);
+      case KOp::Or:
+        ACUMEN_LANES(D[i] = std::max(A[i], B[i]));
+      case KOp::Not:
+        ACUMEN_LANES(D[i] = 1.0 - A[i]);
+      case KOp::Select:
+        ACUMEN_LANES(D[i] = C[i] != 0.0 ? A[i] : B[i]);
+      case KOp::FailNe:
+        ACUMEN_FAIL((!C || C[i] != 0.0) && !(A[i] == B[i]));
+      case KOp::FailNonFinite:
+        ACUMEN_FAIL(!std::isfinite(A[i]));
+      case KOp::FailIf:
+        ACUMEN_FAIL(A[i] != 0.0);
+      case KOp::Pend:
+        for (uint32_t i = 0; i < N; ++i)
+          if (!C || C[i] != 0.0) kPend_.push_back({i, in.a});
+        break;
+      case KOp::Integrate: {  // p = e*h; x + p: the two rounded operations of 8.5
+        const double h = C[0];
+        for (uint32_t i = 0; i < N4; ++i) D[i] = A[i] + B[i] * h;
+        ACUMEN_FAIL(!(D[i] - D[i] == 0.0));  // NaN or infinite (x - x is 0 for finite x only)
+      }
+      case KOp::Block: {
+        bool taken = false;
+        for (uint32_t i = 0; i < N; ++i) taken |= A[i] != 0.0;
+        if (!taken) pc = in.b;
+        break;
+      }
+      case KOp::EndBlock:
+        break;
+    }
+  }
+#undef ACUMEN_LANES
+#undef ACUMEN_FAIL
+  return bad;
+}
+
+bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane) {
+  const size_t nl = k.locs.size();
+  const uint32_t* abs = kAbs_.data() + lane * nl;
+  auto dirty = [&](const KLoc& l) {
+    return l.dirty == kAlways || R[static_cast<size_t>(l.dirty) * stride + lane] != 0.0;
+  };
+  // A field another object wrote earlier in this traversal: the tree walk's conflict check
+  // (or its integration's bookkeeping) decides; nothing is written before this test.
+  for (size_t li = 0; li < nl; ++li) {
+    const KLoc& l = k.locs[li];
+    if (l.stamp && (l.written || l.integrated) && dirty(l) && eStamp_[abs[li]] == eEpoch_)
+      return false;
+  }
+  for (size_t li = 0; li < nl; ++li) {
+    const KLoc& l = k.locs[li];
+    if (!(l.written || l.integrated) || !dirty(l)) continue;
+    Value& v = store.slots[abs[li]];
+    if (l.shape == KShape::Num) {
+      v.setReal(R[static_cast<size_t>(l.final[0]) * stride + lane]);
+    } else {
+      ValueVec* es = v.uniqueElems();
+      if (es && es->size() == l.width) {
+        for (uint32_t e = 0; e < l.width; ++e)
+          (*es)[e].setReal(R[static_cast<size_t>(l.final[e]) * stride + lane]);
+      } else {
+        ValueVec out(l.width);
+        for (uint32_t e = 0; e < l.width; ++e)
+          out[e] = Value::real(R[static_cast<size_t>(l.final[e]) * stride + lane]);
+        v = Value::vector(std::move(out));
+      }
+    }
+    if (l.written && l.stamp) eStamp_[abs[li]] = eEpoch_;
+  }
+  return true;
+}
+
+void Machine::kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane,
+                           size_t& next) {
+  const size_t nl = k.locs.size();
+  for (; next < kPend_.size() && kPend_[next].first == lane; ++next) {
+    const KPend& p = k.pends[kPend_[next].second];
+    auto at = [&](size_t e) { return R[static_cast<size_t>(p.regs[e]) * stride + lane]; };
+    Value v;
+    if (p.constant >= 0) {
+      v = m_->constants[static_cast<size_t>(p.constant)];
+    } else if (p.kind == ValueKind::Bool) {
+      v = Value::boolean(at(0) != 0.0);
+    } else if (p.kind == ValueKind::Double) {
+      v = p.isInt[0] ? Value::integer(p.ints[0]) : Value::real(at(0));
+    } else {
+      ValueVec es(p.regs.size());
+      for (size_t e = 0; e < es.size(); ++e)
+        es[e] = p.isInt[e] ? Value::integer(p.ints[e]) : Value::real(at(e));
+      v = Value::vector(std::move(es));
+    }
+    uint32_t o = kObj_[lane * nl + p.loc];
+    int32_t slot = static_cast<int32_t>(kAbs_[lane * nl + p.loc] - store.objects[o].base);
+    discreteWrite(o, slot, std::move(v), p.range);
+  }
+}
+
+// Pending assignments are recorded instruction by instruction; replay wants them lane by lane,
+// each lane's in program order (a stable sort; usually they are in order already).
+void Machine::sortPending(uint32_t n) {
+  auto byLane = [](const auto& a, const auto& b) { return a.first < b.first; };
+  if (n > 1 && kPend_.size() > 1 && !std::is_sorted(kPend_.begin(), kPend_.end(), byLane))
+    std::stable_sort(kPend_.begin(), kPend_.end(), byLane);
+}
+
+void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n) {
+  const Kernel& k = ks.k;
+  const uint32_t stride = n == 1 ? 1 : kKernelLanes;
+  if (ks.lanes != stride) {
+    ks.regs.assign(static_cast<size_t>(k.regCount) * stride, 0.0);
+    for (size_t c = 0; c < k.constRegs.size(); ++c)
+      for (uint32_t i = 0; i < stride; ++i)
+        ks.regs[static_cast<size_t>(k.constRegIndex[c]) * stride + i] = k.constRegs[c];
+    ks.lanes = stride;
+  }
+  double* R = ks.regs.data();
+  const size_t nl = k.locs.size(), nb = k.bases.size();
+  if (kAbs_.size() < kKernelLanes * nl) {
+    kAbs_.resize(kKernelLanes * nl);
+    kObj_.resize(kKernelLanes * nl);
+  }
+  if (kBaseObj_.size() < kKernelLanes * nb) kBaseObj_.resize(kKernelLanes * nb);
+  ks.lanesRun += n;
+  bool hOk = true;
+  if (k.hReg >= 0) {
+    const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
+    hOk = hv.isDouble();
+    for (uint32_t i = 0; hOk && i < n; ++i)
+      R[static_cast<size_t>(k.hReg) * stride + i] = hv.asDouble();
+  }
+  // The fast path: a batch of self-only lanes where nothing fails (the common case).
+  if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n)) {
+    kPend_.clear();
+    if (!kernelCode<false, false>(k, R, n)) {
+      if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, bases, n)) return;
+      if (k.phase == Phase::Discrete) {
+        if (kPend_.empty()) return;
+        const size_t nl = k.locs.size();
+        for (const auto& [lane, p] : kPend_) {  // the assigned lanes' targets, then replay
+          uint32_t li = k.pends[p].loc;
+          kAbs_[lane * nl + li] = bases[lane] + static_cast<uint32_t>(k.locs[li].slot);
+          kObj_[lane * nl + li] = objs[lane];
+        }
+        sortPending(n);
+        size_t next = 0;
+        for (uint32_t i = 0; i < n; ++i) kernelReplay(k, R, kKernelLanes, i, next);
+        return;
+      }
+    }
+  }
+  // The exact path: a failure flag per lane, lanes committed (or run by the tree walk) in order.
+  for (uint32_t i = 0; i < n; ++i) kFailed_[i] = !hOk || !kernelPrologue(k, R, stride, i, objs[i]);
+  bool any = false;
+  for (uint32_t i = 0; i < n; ++i) any = any || !kFailed_[i];
+  kPend_.clear();
+  if (any) {
+    if (n == 1)
+      kernelCode<true, true>(k, R, 1);
+    else
+      kernelCode<false, true>(k, R, n);
+  }
+  sortPending(n);
+  size_t next = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (!kFailed_[i]) {
+      if (k.phase == Phase::Discrete) {
+        kernelReplay(k, R, stride, i, next);
+        continue;
+      }
+      if (kernelCommit(k, R, stride, i)) continue;
+    }
+    while (next < kPend_.size() && kPend_[next].first == i) ++next;
+    ++ks.lanesFailed;
+    runBodyGeneric(objs[i], k.phase);
+  }
+}
+
+std::string Machine::kernelReport() const {
+  std::string out;
+  static const char* variants[] = {"discrete", "continuous", "derivatives"};
+  for (size_t i = 0; i < kernels_.size(); ++i) {
+    const KernelSlot& ks = kernels_[i];
+    if (ks.state == KernelSlot::Untried) continue;
+    out += m_->classes[i / 3].name + " " + variants[i % 3] + ": ";
+    if (ks.state == KernelSlot::Off) {
+      out += "not compiled\n";
+      continue;
+    }
+    out += std::to_string(ks.lanesRun) + " lanes, " + std::to_string(ks.lanesFailed) +
+           " run by the interpreter\n";
+  }
+  return out;
+}
+
+}  // namespace acumen
