@@ -613,6 +613,11 @@ class KernelCompiler {
       l.dirty = dirty_[i];
       if (l.integrated && l.slot < 0) unsupported();
     }
+    for (size_t i = 0; i < k_.locs.size(); ++i) {
+      if (k_.locs[i].loaded) k_.loadList.push_back(static_cast<uint32_t>(i));
+      if (k_.locs[i].written || k_.locs[i].integrated)
+        k_.storeList.push_back(static_cast<uint32_t>(i));
+    }
     std::vector<bool> live(k_.regCount, false);
     for (const KLoc& l : k_.locs) {
       for (uint32_t r : l.final) live[r] = true;

@@ -109,8 +109,8 @@ struct Kernel {
   std::vector<uint32_t> constRegIndex;
   std::vector<std::string> strings;  // Str registers hold an index into this
   uint32_t regCount = 0;
-  int32_t hReg = -1;  // register of simulator.timeStep (integrations)
-  uint32_t recompiles = 0;
+  int32_t hReg = -1;                          // register of simulator.timeStep (integrations)
+  std::vector<uint32_t> loadList, storeList;  // locations loaded; written or integrated
   bool batchable() const { return bases.empty(); }
 };
 

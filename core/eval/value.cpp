@@ -20,34 +20,59 @@ const char* resultTypeSpelling(ResultType r) {
   return "@Discrete";
 }
 
+namespace {
+struct StringBox : HeapBox {
+  explicit StringBox(std::string x) : s(std::move(x)) {}
+  std::string s;
+};
+struct VectorBox : HeapBox {
+  explicit VectorBox(ValueVec x) : v(std::move(x)) {}
+  ValueVec v;
+};
+}  // namespace
+
 Value Value::string(std::string s) {
   Value x(ValueKind::String);
-  x.heap_ = std::make_shared<const std::string>(std::move(s));
+  x.u_.h = new StringBox(std::move(s));
   return x;
 }
 
 Value Value::vector(ValueVec elems) {
   Value x(ValueKind::Vector);
-  x.heap_ = std::make_shared<const ValueVec>(std::move(elems));
+  x.u_.h = new VectorBox(std::move(elems));
   return x;
 }
 
 Value Value::list(ValueVec objrefs) {
   Value x(ValueKind::List);
-  x.heap_ = std::make_shared<const ValueVec>(std::move(objrefs));
+  x.u_.h = new VectorBox(std::move(objrefs));
   return x;
+}
+
+void Value::destroy() {
+  if (kind_ == ValueKind::String)
+    delete static_cast<const StringBox*>(u_.h);
+  else
+    delete static_cast<const VectorBox*>(u_.h);
+  kind_ = ValueKind::Int;
+  u_.i = 0;
 }
 
 const std::string& Value::str() const {
   static const std::string empty;
-  if (kind_ != ValueKind::String || !heap_) return empty;
-  return *static_cast<const std::string*>(heap_.get());
+  if (kind_ != ValueKind::String) return empty;
+  return static_cast<const StringBox*>(u_.h)->s;
 }
 
 const ValueVec& Value::elems() const {
   static const ValueVec empty;
-  if ((kind_ != ValueKind::Vector && kind_ != ValueKind::List) || !heap_) return empty;
-  return *static_cast<const ValueVec*>(heap_.get());
+  if (kind_ != ValueKind::Vector && kind_ != ValueKind::List) return empty;
+  return static_cast<const VectorBox*>(u_.h)->v;
+}
+
+ValueVec* Value::uniqueElems() {
+  if (kind_ != ValueKind::Vector || u_.h->refs.load(std::memory_order_acquire) != 1) return nullptr;
+  return &const_cast<VectorBox*>(static_cast<const VectorBox*>(u_.h))->v;
 }
 
 namespace {

@@ -1,8 +1,11 @@
 // Run-time values (spec section 5). Immutable; copying a Value is cheap (scalars inline,
-// strings and vectors shared). Object references are store indices; their printed id
+// strings and vectors shared through an intrusive reference count, so a Value is 16 bytes:
+// the object store keeps every field in one array of them, and the hot loops read it). Object
+// references are store indices; their printed id
 // (#0.1) comes from the object store.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -30,9 +33,38 @@ const char* resultTypeSpelling(ResultType r);  // "@Discrete" ...
 class Value;
 using ValueVec = std::vector<Value>;
 
+// A string or a vector shared by values (value.cpp).
+struct HeapBox {
+  mutable std::atomic<uint32_t> refs{1};
+};
+
 class Value {
  public:
   Value() : kind_(ValueKind::Int) { u_.i = 0; }
+  Value(const Value& o) : kind_(o.kind_), u_(o.u_) { retain(); }
+  Value(Value&& o) noexcept : kind_(o.kind_), u_(o.u_) {
+    o.kind_ = ValueKind::Int;
+    o.u_.i = 0;
+  }
+  Value& operator=(const Value& o) {
+    o.retain();  // first: o may be owned by what this value releases
+    release();
+    kind_ = o.kind_;
+    u_ = o.u_;
+    return *this;
+  }
+  Value& operator=(Value&& o) noexcept {
+    if (this == &o) return *this;
+    ValueKind k = o.kind_;
+    auto u = o.u_;
+    o.kind_ = ValueKind::Int;
+    o.u_.i = 0;
+    release();
+    kind_ = k;
+    u_ = u;
+    return *this;
+  }
+  ~Value() { release(); }
 
   static Value integer(int32_t v) {
     Value x(ValueKind::Int);
@@ -72,17 +104,14 @@ class Value {
 
   // Overwrites the value with a double in place (cheap when it holds no heap data).
   void setReal(double v) {
-    if (heap_) heap_.reset();
+    release();
     kind_ = ValueKind::Double;
     u_.d = v;
   }
 
   // The elements of a vector that no other value shares, for an update in place (a kernel's
   // commit); nullptr otherwise.
-  ValueVec* uniqueElems() {
-    if (kind_ != ValueKind::Vector || !heap_ || heap_.use_count() != 1) return nullptr;
-    return const_cast<ValueVec*>(static_cast<const ValueVec*>(heap_.get()));
-  }
+  ValueVec* uniqueElems();
 
   // Replaces the number of a value known to hold a Double (no heap data to release).
   void overwriteDouble(double v) { u_.d = v; }
@@ -115,6 +144,16 @@ class Value {
 
  private:
   explicit Value(ValueKind k) : kind_(k) { u_.i = 0; }
+  static bool onHeap(ValueKind k) {
+    return k == ValueKind::String || k == ValueKind::Vector || k == ValueKind::List;
+  }
+  void retain() const {
+    if (onHeap(kind_)) u_.h->refs.fetch_add(1, std::memory_order_relaxed);
+  }
+  void release() {
+    if (onHeap(kind_) && u_.h->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) destroy();
+  }
+  void destroy();  // the last reference to a heap box went away
   ValueKind kind_;
   union {
     int32_t i;
@@ -123,9 +162,11 @@ class Value {
     uint32_t o;
     const std::string* cls;
     ResultType r;
+    const HeapBox* h;  // String: a StringBox, Vector and List: a VectorBox (value.cpp)
   } u_;
-  std::shared_ptr<const void> heap_;  // std::string or ValueVec
 };
+
+static_assert(sizeof(Value) == 16, "the store's slots and the kernels' loads assume 16 bytes");
 
 // Java's Double.toString formatting (spec 11.9, 12.4): 0.01, 1.0E-4, 10.009999999999831.
 std::string formatDouble(double d);

@@ -132,6 +132,21 @@ class Machine {
     std::vector<double> regs;  // regCount * lanes, constants filled in
     uint32_t lanes = 0;        // the stride regs was laid out for
     uint64_t lanesRun = 0, lanesFailed = 0;
+    // The last single object's resolved fields, valid while the tree and its references
+    // are unchanged.
+    uint32_t cacheObj = kNoObject;
+    uint64_t cacheVersion = 0;
+    std::vector<uint32_t> cacheBases, cacheAbs, cacheObjs;
+    // The code with its register addresses resolved, for single objects (regs of stride 1).
+    struct Bound {
+      const void* label;
+      double* d;
+      const double* a;
+      const double* b;
+      const double* c;
+      uintptr_t aux;  // Builtin, pend index, or the Bound index a Block jumps to
+    };
+    std::vector<Bound> bound;
   };
 
  public:
@@ -161,6 +176,8 @@ class Machine {
   const SiblingRuns& siblingRuns(uint32_t parent);
   void sortPending(uint32_t n);
   bool kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32_t lane, uint32_t obj);
+  bool kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj);
+  bool kernelCode1(KernelSlot& ks);  // one object, direct-threaded; true when the lane failed
   template <bool Single, bool Exact>
   bool kernelCode(const Kernel& k, double* R, uint32_t n);
   bool kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane);

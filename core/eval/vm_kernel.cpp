@@ -95,6 +95,42 @@ bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32
   return true;
 }
 
+// One object (not a batch): the resolution of its fields is kept between runs.
+bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj) {
+  const Kernel& k = ks.k;
+  const size_t nl = k.locs.size(), nb = k.bases.size();
+  const uint32_t sbase = store.objects[obj].base;
+  bool fresh = ks.cacheObj == obj && ks.cacheVersion == store.structureVersion;
+  for (size_t b = 0; fresh && b < nb; ++b) {
+    const Value& ref = store.slots[sbase + static_cast<uint32_t>(k.bases[b].slot)];
+    fresh = ref.isObject() && ref.objectIndex() == ks.cacheBases[b];
+  }
+  if (!fresh) {
+    ks.cacheObj = kNoObject;
+    if (!kernelPrologue(k, R, 1, 0, obj)) return false;
+    ks.cacheObj = obj;
+    ks.cacheVersion = store.structureVersion;
+    ks.cacheBases.assign(kBaseObj_.begin(), kBaseObj_.begin() + static_cast<ptrdiff_t>(nb));
+    ks.cacheAbs.assign(kAbs_.begin(), kAbs_.begin() + static_cast<ptrdiff_t>(nl));
+    ks.cacheObjs.assign(kObj_.begin(), kObj_.begin() + static_cast<ptrdiff_t>(nl));
+    return true;
+  }
+  std::copy(ks.cacheAbs.begin(), ks.cacheAbs.end(), kAbs_.begin());
+  std::copy(ks.cacheObjs.begin(), ks.cacheObjs.end(), kObj_.begin());
+  const Value* slots = store.slots.data();
+  for (uint32_t li : k.loadList) {
+    const KLoc& l = k.locs[li];
+    const Value& v = slots[ks.cacheAbs[li]];
+    if (l.shape == KShape::Num) {
+      if (!v.isDouble()) return false;
+      R[l.init] = v.rawDouble();
+    } else if (!loadLoc(k, l, R, 1, 0, v)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride, uint32_t lane,
                       const Value& v) {
   double* dst = R + static_cast<size_t>(l.init) * stride + lane;
@@ -278,22 +314,27 @@ bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, ui
   };
   // A field another object wrote earlier in this traversal: the tree walk's conflict check
   // (or its integration's bookkeeping) decides; nothing is written before this test.
-  for (size_t li = 0; li < nl; ++li) {
+  for (uint32_t li : k.storeList) {
     const KLoc& l = k.locs[li];
-    if (l.stamp && (l.written || l.integrated) && dirty(l) && eStamp_[abs[li]] == eEpoch_)
-      return false;
+    if (l.stamp && dirty(l) && eStamp_[abs[li]] == eEpoch_) return false;
   }
-  for (size_t li = 0; li < nl; ++li) {
+  for (uint32_t li : k.storeList) {
     const KLoc& l = k.locs[li];
-    if (!(l.written || l.integrated) || !dirty(l)) continue;
+    if (!dirty(l)) continue;
     Value& v = store.slots[abs[li]];
     if (l.shape == KShape::Num) {
-      v.setReal(R[static_cast<size_t>(l.final[0]) * stride + lane]);
+      if (l.loaded)  // the prologue saw a Double here
+        v.overwriteDouble(R[static_cast<size_t>(l.final[0]) * stride + lane]);
+      else
+        v.setReal(R[static_cast<size_t>(l.final[0]) * stride + lane]);
     } else {
       ValueVec* es = v.uniqueElems();
-      if (es && es->size() == l.width) {
+      if (es && es->size() == l.width) {  // a Double in every element when loaded
         for (uint32_t e = 0; e < l.width; ++e)
-          (*es)[e].setReal(R[static_cast<size_t>(l.final[e]) * stride + lane]);
+          if (l.loaded)
+            (*es)[e].overwriteDouble(R[static_cast<size_t>(l.final[e]) * stride + lane]);
+          else
+            (*es)[e].setReal(R[static_cast<size_t>(l.final[e]) * stride + lane]);
       } else {
         ValueVec out(l.width);
         for (uint32_t e = 0; e < l.width; ++e)
@@ -331,6 +372,123 @@ void Machine::kernelReplay(const Kernel& k, const double* R, uint32_t stride, ui
   }
 }
 
+// The single-object interpreter: the same operations as kernelCode on one lane, dispatched
+// by computed goto over instructions whose register addresses were resolved once. A model
+// with one big object (a quadcopter, a robot arm) spends its time here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"  // computed goto (GCC and Clang)
+bool Machine::kernelCode1(KernelSlot& ks) {
+  using Bound = KernelSlot::Bound;
+  static const void* const labels[] = {
+      &&Add,    &&Sub,   &&Mul,       &&Div,   &&Pow,      &&Neg,    &&Abs,
+      &&Math1,  &&Atan2, &&Lt,        &&Gt,    &&Le,       &&Ge,     &&Eq,
+      &&Ne,     &&And,   &&Or,        &&Not,   &&Select,   &&FailNe, &&FailNonFinite,
+      &&FailIf, &&Pend,  &&Integrate, &&Block, &&EndBlock, &&End};
+  static_assert(sizeof(labels) / sizeof(labels[0]) == static_cast<size_t>(KOp::EndBlock) + 2);
+  if (ks.bound.empty()) {
+    double* R = ks.regs.data();
+    const Kernel& k = ks.k;
+    for (const KInstr& in : k.code) {
+      Bound b{labels[static_cast<size_t>(in.op)],   R + in.d, R + in.a, R + in.b,
+              in.c == kAlways ? nullptr : R + in.c, 0};
+      if (in.op == KOp::Math1) b.aux = in.fn;
+      if (in.op == KOp::Pend) b.aux = in.a;
+      if (in.op == KOp::Block) b.aux = in.b;
+      ks.bound.push_back(b);
+    }
+    ks.bound.push_back({&&End, nullptr, nullptr, nullptr, nullptr, 0});
+  }
+  const Bound* const base = ks.bound.data();
+  const Bound* ip = base;
+  bool bad = false;
+#define ACUMEN_NEXT goto*(++ip)->label
+  goto * ip->label;
+Add:
+  *ip->d = *ip->a + *ip->b;
+  ACUMEN_NEXT;
+Sub:
+  *ip->d = *ip->a - *ip->b;
+  ACUMEN_NEXT;
+Mul:
+  *ip->d = *ip->a * *ip->b;
+  ACUMEN_NEXT;
+Div:
+  *ip->d = *ip->a / *ip->b;
+  ACUMEN_NEXT;
+Pow:  // x*x is the correctly rounded square, as in builtins.cpp
+  *ip->d = *ip->b == 2.0 ? *ip->a * *ip->a : std::pow(*ip->a, *ip->b);
+  ACUMEN_NEXT;
+Neg:
+  *ip->d = -*ip->a;
+  ACUMEN_NEXT;
+Abs:
+  *ip->d = std::fabs(*ip->a);
+  ACUMEN_NEXT;
+Math1:
+  *ip->d = mathDouble(static_cast<Builtin>(ip->aux), *ip->a);
+  ACUMEN_NEXT;
+Atan2:
+  *ip->d = std::atan2(*ip->a, *ip->b);
+  ACUMEN_NEXT;
+Lt:
+  *ip->d = *ip->a < *ip->b ? 1.0 : 0.0;
+  ACUMEN_NEXT;
+Gt:
+  *ip->d = *ip->a > *ip->b ? 1.0 : 0.0;
+  ACUMEN_NEXT;
+Le:
+  *ip->d = *ip->a <= *ip->b ? 1.0 : 0.0;
+  ACUMEN_NEXT;
+Ge:
+  *ip->d = *ip->a >= *ip->b ? 1.0 : 0.0;
+  ACUMEN_NEXT;
+Eq:
+  *ip->d = *ip->a == *ip->b ? 1.0 : 0.0;
+  ACUMEN_NEXT;
+Ne:
+  *ip->d = *ip->a == *ip->b ? 0.0 : 1.0;
+  ACUMEN_NEXT;
+And:
+  *ip->d = *ip->a * *ip->b;
+  ACUMEN_NEXT;
+Or:
+  *ip->d = std::max(*ip->a, *ip->b);
+  ACUMEN_NEXT;
+Not:
+  *ip->d = 1.0 - *ip->a;
+  ACUMEN_NEXT;
+Select:
+  *ip->d = *ip->c != 0.0 ? *ip->a : *ip->b;
+  ACUMEN_NEXT;
+FailNe:
+  bad |= (!ip->c || *ip->c != 0.0) && !(*ip->a == *ip->b);
+  ACUMEN_NEXT;
+FailNonFinite:
+  bad |= !std::isfinite(*ip->a);
+  ACUMEN_NEXT;
+FailIf:
+  bad |= *ip->a != 0.0;
+  ACUMEN_NEXT;
+Pend:
+  if (!ip->c || *ip->c != 0.0) kPend_.push_back({0, static_cast<uint32_t>(ip->aux)});
+  ACUMEN_NEXT;
+Integrate : {  // p = e*h; x + p: the two rounded operations of 8.5
+  double y = *ip->a + *ip->b * *ip->c;
+  *ip->d = y;
+  bad |= !(y - y == 0.0);
+  ACUMEN_NEXT;
+}
+Block:
+  if (*ip->a == 0.0) ip = base + ip->aux;  // to the EndBlock
+  ACUMEN_NEXT;
+EndBlock:
+  ACUMEN_NEXT;
+End:
+#undef ACUMEN_NEXT
+  return bad;
+}
+#pragma GCC diagnostic pop
+
 // Pending assignments are recorded instruction by instruction; replay wants them lane by lane,
 // each lane's in program order (a stable sort; usually they are in order already).
 void Machine::sortPending(uint32_t n) {
@@ -348,6 +506,7 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
       for (uint32_t i = 0; i < stride; ++i)
         ks.regs[static_cast<size_t>(k.constRegIndex[c]) * stride + i] = k.constRegs[c];
     ks.lanes = stride;
+    ks.bound.clear();
   }
   double* R = ks.regs.data();
   const size_t nl = k.locs.size(), nb = k.bases.size();
@@ -371,7 +530,6 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
       if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, bases, n)) return;
       if (k.phase == Phase::Discrete) {
         if (kPend_.empty()) return;
-        const size_t nl = k.locs.size();
         for (const auto& [lane, p] : kPend_) {  // the assigned lanes' targets, then replay
           uint32_t li = k.pends[p].loc;
           kAbs_[lane * nl + li] = bases[lane] + static_cast<uint32_t>(k.locs[li].slot);
@@ -385,13 +543,17 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
     }
   }
   // The exact path: a failure flag per lane, lanes committed (or run by the tree walk) in order.
-  for (uint32_t i = 0; i < n; ++i) kFailed_[i] = !hOk || !kernelPrologue(k, R, stride, i, objs[i]);
+  if (n == 1)
+    kFailed_[0] = !hOk || !kernelPrologue1(ks, R, objs[0]);
+  else
+    for (uint32_t i = 0; i < n; ++i)
+      kFailed_[i] = !hOk || !kernelPrologue(k, R, stride, i, objs[i]);
   bool any = false;
   for (uint32_t i = 0; i < n; ++i) any = any || !kFailed_[i];
   kPend_.clear();
   if (any) {
     if (n == 1)
-      kernelCode<true, true>(k, R, 1);
+      kFailed_[0] |= kernelCode1(ks);
     else
       kernelCode<false, true>(k, R, n);
   }
