@@ -1,0 +1,801 @@
+// Kernels (core/eval/kernel.h): a differential harness that runs every model twice, with
+// kernels (the default) and with Machine::useKernels = false, under the traditional semantics
+// and under rk4 and dopri45 (derivative traversals without integration), and compares the
+// whole trace (every row, every field, doubles by bit pattern), the final store and the error
+// (message, range, time, object, field). Plus: kernels are really used (kernelReport), and the
+// discrete fixed point across lanes where some lanes assign and others do not.
+#include <bit>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <regex>
+#include <sstream>
+
+#include "tests/core/sim_helpers.h"
+
+using namespace acumen;
+using namespace acumen::testing;
+
+namespace {
+
+const char* const kSemantics[] = {"traditional", "rk4", "dopri45"};
+
+std::unique_ptr<Run> runWith(const std::string& text, const std::string& semantics, bool kernels,
+                             sim::SimulationOptions opts = {}) {
+  auto r = start(text, semantics, opts);
+  if (!r->sim) return r;
+  r->sim->state().machine.useKernels = kernels;
+  r->status = r->sim->run();
+  return r;
+}
+
+std::string show(const Value& v) {
+  std::string s = formatValue(v);
+  s += " (";
+  s += valueKindName(v.kind());
+  if (v.isDouble()) {
+    std::ostringstream o;
+    o << std::hex << std::bit_cast<uint64_t>(v.rawDouble());
+    s += " 0x" + o.str();
+  }
+  return s + ")";
+}
+
+// Same kind, same value, doubles by bit pattern, recursively.
+bool sameValue(const Value& a, const Value& b) {
+  if (a.kind() != b.kind()) return false;
+  switch (a.kind()) {
+    case ValueKind::Int:
+      return a.asInt() == b.asInt();
+    case ValueKind::Double:
+      return std::bit_cast<uint64_t>(a.rawDouble()) == std::bit_cast<uint64_t>(b.rawDouble());
+    case ValueKind::Bool:
+      return a.asBool() == b.asBool();
+    case ValueKind::String:
+      return a.str() == b.str();
+    case ValueKind::Vector:
+    case ValueKind::List: {
+      const ValueVec &x = a.elems(), &y = b.elems();
+      if (x.size() != y.size()) return false;
+      for (size_t i = 0; i < x.size(); ++i)
+        if (!sameValue(x[i], y[i])) return false;
+      return true;
+    }
+    case ValueKind::ObjRef:
+      return a.objectIndex() == b.objectIndex();
+    default:
+      return formatValue(a) == formatValue(b);
+  }
+}
+
+bool sameBitsD(double a, double b) {
+  return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
+}
+
+// The first difference between run `k` (kernels) and run `t` (tree walk only), or "".
+std::string firstDifference(const Run& k, const Run& t) {
+  std::ostringstream o;
+  if (k.status != t.status) {
+    o << "status " << static_cast<int>(k.status) << " vs " << static_cast<int>(t.status)
+      << "; errors: [" << k.errorText() << "] vs [" << t.errorText() << "]";
+    return o.str();
+  }
+  const Diagnostic* dk = k.sim->error();
+  const Diagnostic* dt = t.sim->error();
+  if ((dk == nullptr) != (dt == nullptr)) return "error present in only one run";
+  if (dk) {
+    if (dk->message != dt->message)
+      return "error message [" + dk->message + "] vs [" + dt->message + "]";
+    if (dk->range.begin != dt->range.begin || dk->range.end != dt->range.end) {
+      o << "error range " << dk->range.begin << ".." << dk->range.end << " vs " << dt->range.begin
+        << ".." << dt->range.end;
+      return o.str();
+    }
+    if (dk->kind != dt->kind) return "error kind differs";
+    const RuntimeError &ek = k.sim->errorInfo(), &et = t.sim->errorInfo();
+    if (ek.message != et.message || ek.object != et.object || ek.field != et.field)
+      return "errorInfo differs: [" + ek.message + "|" + ek.field + "] vs [" + et.message + "|" +
+             et.field + "]";
+    if (!sameBitsD(k.sim->state().errorTime, t.sim->state().errorTime)) return "errorTime differs";
+  }
+  if (k.sim->stepCount() != t.sim->stepCount()) {
+    o << "stepCount " << k.sim->stepCount() << " vs " << t.sim->stepCount();
+    return o.str();
+  }
+  if (k.sim->rowCount() != t.sim->rowCount()) {
+    o << "rowCount " << k.sim->rowCount() << " vs " << t.sim->rowCount();
+    return o.str();
+  }
+  if (!sameBitsD(k.time(), t.time()))
+    return "final time " + formatDouble(k.time()) + " vs " + formatDouble(t.time());
+
+  // The trace.
+  const sim::Trace &a = k.trace, &b = t.trace;
+  if (a.rowCount() != b.rowCount()) {
+    o << "trace rows " << a.rowCount() << " vs " << b.rowCount();
+    return o.str();
+  }
+  for (size_t r = 0; r < a.rowCount(); ++r) {
+    if (!sameBitsD(a.time(r), b.time(r)) || a.resultType(r) != b.resultType(r)) {
+      o << "row " << r << ": time " << formatDouble(a.time(r)) << " "
+        << resultTypeSpelling(a.resultType(r)) << " vs " << formatDouble(b.time(r)) << " "
+        << resultTypeSpelling(b.resultType(r));
+      return o.str();
+    }
+  }
+  if (a.columnCount() != b.columnCount()) {
+    o << "trace columns " << a.columnCount() << " vs " << b.columnCount();
+    return o.str();
+  }
+  for (size_t c = 0; c < a.columnCount(); ++c) {
+    const sim::Trace::Column &ca = a.column(c), &cb = b.column(c);
+    if (ca.header != cb.header || ca.firstRow != cb.firstRow ||
+        ca.values.size() != cb.values.size()) {
+      o << "column " << c << ": " << ca.header << " from " << ca.firstRow << " x"
+        << ca.values.size() << " vs " << cb.header << " from " << cb.firstRow << " x"
+        << cb.values.size();
+      return o.str();
+    }
+    for (size_t r = 0; r < ca.values.size(); ++r)
+      if (!sameValue(ca.values[r], cb.values[r])) {
+        o << "row " << ca.firstRow + r << " (time " << formatDouble(a.time(ca.firstRow + r)) << ") "
+          << ca.header << ": " << show(ca.values[r]) << " vs " << show(cb.values[r]);
+        return o.str();
+      }
+  }
+  if (a.objects().size() != b.objects().size()) return "trace objects differ";
+  for (size_t i = 0; i < a.objects().size(); ++i) {
+    const auto &x = a.objects()[i], &y = b.objects()[i];
+    if (x.id != y.id || x.className != y.className || x.firstRow != y.firstRow ||
+        x.endRow != y.endRow)
+      return "trace object " + x.id + " vs " + y.id;
+  }
+
+  // The final store.
+  const Store &sa = k.sim->state().store(), &sb = t.sim->state().store();
+  if (sa.objects.size() != sb.objects.size() || sa.slots.size() != sb.slots.size())
+    return "store sizes differ";
+  for (size_t i = 0; i < sa.objects.size(); ++i) {
+    const ObjectRec &x = sa.objects[i], &y = sb.objects[i];
+    if (x.idText != y.idText || x.cls != y.cls || x.alive != y.alive || x.parent != y.parent ||
+        x.base != y.base || x.children != y.children)
+      return "store object " + x.idText + " vs " + y.idText;
+  }
+  for (size_t s = 0; s < sa.slots.size(); ++s)
+    if (!sameValue(sa.slots[s], sb.slots[s])) {
+      o << "final store slot " << s << ": " << show(sa.slots[s]) << " vs " << show(sb.slots[s]);
+      return o.str();
+    }
+  return "";
+}
+
+struct Pair {
+  std::unique_ptr<Run> kernels, tree;
+};
+
+// Runs `text` with and without kernels under `semantics`, expects identical outcomes.
+Pair expectSame(const std::string& text, const std::string& semantics,
+                sim::SimulationOptions opts = {}) {
+  Pair p;
+  p.kernels = runWith(text, semantics, true, opts);
+  p.tree = runWith(text, semantics, false, opts);
+  if (!p.kernels->sim || !p.tree->sim) {
+    ADD_FAILURE() << "did not compile";
+    return p;
+  }
+  std::string diff = firstDifference(*p.kernels, *p.tree);
+  EXPECT_EQ(diff, "") << "semantics " << semantics << "\n"
+                      << "kernels:\n"
+                      << p.kernels->sim->state().machine.kernelReport() << "model:\n"
+                      << text;
+  return p;
+}
+
+// Under all three semantics; every run must finish normally and produce rows.
+void expectSameEverywhere(const std::string& text, size_t minRows = 10) {
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    if (!p.kernels->sim) return;
+    EXPECT_EQ(p.kernels->status, sim::RunStatus::Finished)
+        << s << ": " << p.kernels->errorText() << "\n"
+        << text;
+    EXPECT_GE(p.kernels->trace.rowCount(), minRows) << s;
+    if (std::getenv("KT_REPORT"))
+      std::fprintf(stderr, "%s:\n%s", s, p.kernels->sim->state().machine.kernelReport().c_str());
+  }
+}
+
+struct Lanes {
+  bool found = false, compiled = false;
+  uint64_t run = 0, failed = 0;
+};
+
+// "Ball discrete: 123 lanes, 4 run by the interpreter" / "Ball continuous: not compiled".
+Lanes lanesOf(const std::string& report, const std::string& cls, const std::string& variant) {
+  Lanes l;
+  std::istringstream in(report);
+  std::string line;
+  const std::string head = cls + " " + variant + ": ";
+  while (std::getline(in, line)) {
+    if (line.rfind(head, 0) != 0) continue;
+    l.found = true;
+    std::smatch m;
+    static const std::regex re(R"((\d+) lanes, (\d+) run by the interpreter)");
+    if (std::regex_search(line, m, re)) {
+      l.compiled = true;
+      l.run = std::stoull(m[1]);
+      l.failed = std::stoull(m[2]);
+    }
+  }
+  return l;
+}
+
+std::string mainWith(const std::string& priv, const std::string& body, double endTime = 2,
+                     double timeStep = 0.01) {
+  return "class Main(simulator)\n  private done := false" + (priv.empty() ? "" : "; " + priv) +
+         " end\n  simulator.endTime := " + formatDouble(endTime) +
+         ";\n  simulator.timeStep := " + formatDouble(timeStep) + ";\n" + body + "\nend\n";
+}
+
+const std::string kBall =
+    "class Ball(x)\n"
+    "  private x' := 0; x'' := 0 end\n"
+    "  x'' = -9.81;\n"
+    "  if x < 0 && x' < 0  x' := -0.9*x'  end\n"
+    "end\n";
+
+std::string ballsModel(int n, double endTime = 2) {
+  return mainWith("",
+                  "  if not(done)  for i = 1:" + std::to_string(n) +
+                      "  create Ball(0.5 + i*0.037)  end;  done := true  end",
+                  endTime) +
+         kBall;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// 1. The differential harness over many kinds of bodies.
+
+TEST(KernelDifferential, ManyBouncingBalls) {
+  expectSameEverywhere(ballsModel(40));
+}
+
+TEST(KernelDifferential, IfElseContinuousSameField) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:12  create A(i*0.11)  end;  done := true  end") +
+      "class A(x)\n"
+      "  private x' := 0; y := 0; k := 1.5 end\n"
+      "  if x < 1  x' = k; y = x*2  else  x' = 0.5*k; y = -x  end;\n"
+      "  if x > 1.2  k := k*0.5;  x := 0.0  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, IfElseWritingIntAndDouble) {
+  // One branch writes an integer constant, the other a double: the field's kind follows.
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:8  create A(i*0.1)  end;  done := true  end") +
+      "class A(x)\n"
+      "  private x' := 0.0; y := 0.0 end\n"
+      "  if x < 0.9  x' = 1; y = 2  else  x' = 0.25; y = 0.5  end;\n"
+      "  if x > 1.5  x := 0  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, NestedIfs) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 0:9  create N(i*0.1)  end;  done := true  end") +
+      "class N(x)\n"
+      "  private x' := 0.0; y := 0.0; z := 0.0 end\n"
+      "  if x < 0.5\n"
+      "    if x < 0.25  x' = 1.0; y = 1.5  else  x' = 0.75; y = 2.5; z = x  end\n"
+      "  else\n"
+      "    if x > 0.8  x' = 0.25; y = 3.5  else  x' = 0.5; y = -1.0  end;\n"
+      "    z = -x\n"
+      "  end;\n"
+      "  if x > 1.3  x := 0.0  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, StringModeSwitch) {
+  expectSameEverywhere(
+      mainWith("",
+               "  if not(done)  for i = 1:16  create Ball(0.3 + i*0.05, \"Fly\")  end;  "
+               "done := true  end") +
+      "class Ball(x, mode)\n"
+      "  private x' := 0; x'' := 0; bounces := 0.0 end\n"
+      "  switch mode\n"
+      "    case \"Fly\"\n"
+      "      x'' = -9.81;\n"
+      "      if x < 0 && x' < 0  mode := \"Bounce\"  end\n"
+      "    case \"Bounce\"\n"
+      "      x'' = -9.81;\n"
+      "      x' := -0.8*x';\n"
+      "      bounces := bounces + 1.0;\n"
+      "      mode := \"Fly\"\n"
+      "  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, NumericSwitch) {
+  // An integer mode (the kernel guards against Int fields) and a double mode.
+  expectSameEverywhere(
+      mainWith(
+          "", "  if not(done)  for i = 1:10  create S(i*0.03, 0.0, 0.5)  end;  done := true  end") +
+      "class S(x, s, d)\n"
+      "  private x' := 0.0; y := 0.0; z := 0.0 end\n"
+      "  switch s\n"
+      "    case 0.0  x' = 1.0; y = x;  if x > 0.3  s := 1.0  end\n"
+      "    case 1.0  x' = -1.0; y = -x;  if x < 0.1  s := 2.0  end\n"
+      "    case 2.0  x' = 0.5; y = x*x;  if x > 0.4  s := 0.0  end\n"
+      "  end;\n"
+      "  switch d\n"
+      "    case 0.5  z = y + 1.0;  if x > 0.35  d := 1.5  end\n"
+      "    case 1.5  z = y - 1.0;  if x < 0.15  d := 0.5  end\n"
+      "  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, Vectors) {
+  expectSameEverywhere(
+      mainWith("",
+               "  if not(done)  for i = 1:6  create Body([0.1*i, 0.0, 0.5 + 0.2*i])  end;  "
+               "done := true  end") +
+      "class Body(P)\n"
+      "  private P' := [0, 0, 0]; P'' := [0, 0, 0]; g := 9.81; e := 0.0;\n"
+      "    k := [1.0, 0.5, 0.25] end\n"
+      "  P'' = -g*[0,0,1] + 0.1*k - 0.2*P';\n"
+      "  e = dot(P', P')/2 + g*dot(P, [0,0,1]) + norm(P);\n"
+      "  if dot(P, [0,0,1]) < 0 && dot(P', [0,0,1]) < 0\n"
+      "    P' := [dot(P', [1,0,0]), dot(P', [0,1,0]), -0.7*dot(P', [0,0,1])]\n"
+      "  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, VectorIntegration) {
+  expectSameEverywhere(
+      mainWith("",
+               "  if not(done)  for i = 1:6  create Body([0.1*i, 0.0, 0.5 + 0.2*i])  end;  "
+               "done := true  end") +
+      "class Body(P)\n"
+      "  private P' := [0.0, 0.0, 0.0]; P'' := [0.0, 0.0, 0.0]; g := 9.81; e := 0.0 end\n"
+      "  P'' = -g*[0,0,1] + [0.1, 0.05, 0.0] - 0.2*P';\n"
+      "  e = dot(P', P')/2 + g*dot(P, [0,0,1]);\n"
+      "  if dot(P, [0,0,1]) < 0 && dot(P', [0,0,1]) < 0\n"
+      "    P' := [dot(P', [1,0,0]), dot(P', [0,1,0]), -0.7*dot(P', [0,0,1])]\n"
+      "  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, ParentWritesChildFields) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:4  create Ctl(0.2*i)  end;  done := true  end") +
+      "class Quad(P)\n"
+      "  private P' := [0.0, 0.0, 0.0]; P'' := [0.0, 0.0, 0.0]; w1 := 0.0; m := 0.5 end\n"
+      "  P'' = [0, 0, w1^2*0.001/m - 9.81]\n"
+      "end\n"
+      "class Ctl(z0)\n"
+      "  private quad := create Quad([0.0, 0.0, z0]); w := 0.0; z := 0.0; i := 0.0; "
+      "i' := 0.0 end\n"
+      "  z = dot(quad.P, [0,0,1]);\n"
+      "  i' = 1.5 - z;\n"
+      "  w = 70 + 10*(1.5 - z) + 2*i - 5*dot(quad.P', [0,0,1]);\n"
+      "  quad.w1 = w;\n"
+      "  if z > 1.4  quad.m := 0.6  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, MathFunctionsAndPowers) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:7  create F(i*0.13)  end;  done := true  end") +
+      "class F(x)\n"
+      "  private x' := 0.0; a := 0.0; b := 0.0; c := 0.0; d := 0.0; e := 0.0 end\n"
+      "  x' = 1.0;\n"
+      "  a = sqrt(x + 1) + sin(x)*cos(2*x);\n"
+      "  b = atan2(x - 0.5, 0.3) + abs(x - 1) + abs(-2.5);\n"
+      "  c = x^2 + (x - 0.2)^3 + 2^x + x^0.5 + (-x)^3 + (-x)^2;\n"
+      "  d = sqrt(x)*sqrt(x) - x + atan2(-x, -1.0) + abs(sin(x*7));\n"
+      "  e = (x + 1)^(-1) + 10^(-3)*x\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, IntegerConstantsMixedWithDoubles) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:5  create C(i*0.2)  end;  done := true  end") +
+      "class C(x)\n"
+      "  private x' := 0.0; a := 0.0; b := 0.0; c := 0.0; d := 0.0; e := 0.0; f := 0.0 end\n"
+      "  x' = 1/2;\n"
+      "  a = 1/2;\n"
+      "  b = 2*3;\n"
+      "  c = -(1);\n"
+      "  d = 1 + 2.5;\n"
+      "  e = 2*3*x - (1) + (1 + 2.5)*x + 7/2*x + 3 - 4;\n"
+      "  f = 1/3 + x/3 + 2^3 + 2^(-1)\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, KindSensitiveEquality) {
+  // x takes exactly the double 1.0 (steps of 0.25): x == 1 is false (an Int), x == 1.0 is true.
+  std::string text =
+      mainWith("", "  if not(done)  for i = 1:4  create K(0.0)  end;  done := true  end", 2, 0.25) +
+      "class K(x)\n"
+      "  private x' := 0.0; r := 0.0; q := 0.0; s := 0.0; hits := 0.0; hitsD := 0.0 end\n"
+      "  x' = 1.0;\n"
+      "  if x == 1  r = 1.5  else  r = 2.5  end;\n"
+      "  if x == 1.0  s = 1.5  else  s = 2.5  end;\n"
+      "  if x ~= 1  q = r + 0.125  else  q = r  end;\n"
+      "  if x == 1 && hits == 0.0  hits := 1.0  end;\n"
+      "  if x == 1.0 && hitsD == 0.0  hitsD := 1.0  end\n"
+      "end\n";
+  expectSameEverywhere(text, 5);
+  auto r = runWith(text, "traditional", true);
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  EXPECT_TRUE(sameValue(r->field("#0.2", "hits"), Value::real(0.0)));
+  EXPECT_TRUE(sameValue(r->field("#0.2", "hitsD"), Value::real(1.0)));
+}
+
+TEST(KernelDifferential, IntegerFieldsBecomeDoubles) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:6  create I(i)  end;  done := true  end") +
+      "class I(x)\n"
+      "  private x' := 0; y := 0; n := 0.0 end\n"
+      "  x' = -0.5*x;\n"
+      "  y = x*0.5;\n"
+      "  if x < 0.5 && n < 0.5  x' := 0; n := 1.0  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, VectorLengthChanges) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:5  create V(i*0.1)  end;  done := true  end") +
+      "class V(x)\n"
+      "  private x' := 0.0; v := [0.5, 0.25]; w := 0.0; u := [0.0, 0.0]; "
+      "grown := 0.0 end\n"
+      "  x' = 1.0;\n"
+      "  w = dot(v, v) + norm(v) + x;\n"
+      "  u = v*x;\n"
+      "  if x > 0.8 && grown == 0.0  v := [1.0, 2.0, 3.0];  grown := 1.0  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, StringValueNotAmongKernelStrings) {
+  // Main sets each child's mode to a string the child's body never mentions: those lanes fall
+  // back (no error: the comparison is simply false).
+  expectSameEverywhere(
+      mainWith("a := create M(0.1); b := create M(0.2); c := create M(0.3)",
+               "  if simulator.time > 0.5 && not(done)  b.mode := \"elsewhere\";  done := true  "
+               "end") +
+      "class M(x)\n"
+      "  private x' := 0.0; mode := \"a\"; y := 0.0 end\n"
+      "  if mode == \"a\"  x' = 1.0; y = x  else  x' = -1.0; y = -x  end;\n"
+      "  if x > 1.2 && mode == \"a\"  mode := \"b\"  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, IntAndDoubleLanesInOneBatch) {
+  // Siblings of one class where some hold Int fields (falling back) and others doubles.
+  expectSameEverywhere(
+      mainWith("a := create K(0, 1); b := create K(0.5, 1.0); c := create K(1, 2); "
+               "d := create K(0.25, 0.5); e := create K(2, 0)",
+               "") +
+      "class K(x, v)\n"
+      "  private x' := 0; y := 0 end\n"
+      "  x' = v;\n"
+      "  y = x*v + 1;\n"
+      "  if x > 1.5 && v > 0  v := -v  end;\n"
+      "  if x < 0.2 && v < 0  v := 0.5  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, CreateAndTerminateMidRun) {
+  // The batches change as balls appear (Main creates more at t > 0.5) and disappear.
+  expectSameEverywhere(
+      mainWith(
+          "n := 0",
+          "  if not(done)  for i = 1:10  create Ball(0.3 + i*0.05)  end;  done := true  end;\n"
+          "  if simulator.time > 0.5 && n == 0  for i = 1:5  create Ball(0.2*i)  end;  n := 1  "
+          "end") +
+      "class Ball(x)\n"
+      "  private x' := 0; x'' := 0; b := 0.0 end\n"
+      "  x'' = -9.81;\n"
+      "  if x < 0 && x' < 0  x' := -0.7*x';  b := b + 1.0  end;\n"
+      "  if b > 2.5  terminate self  end\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, InterleavedClassesAndParents) {
+  // Balls interleaved with other classes and with an object that has a child: the runs of
+  // childless siblings of one class are broken up.
+  expectSameEverywhere(
+      mainWith("",
+               "  if not(done)\n"
+               "    create Ball(1.0); create Ball(1.1); create Spin(0.0); create Ball(1.2);\n"
+               "    create Holder(0.7); create Ball(1.3); create Ball(1.4); create Spin(1.0);\n"
+               "    done := true\n"
+               "  end") +
+      kBall +
+      "class Spin(a)\n"
+      "  private a' := 1.0; s := 0.0; c := 0.0 end\n"
+      "  s = sin(a); c = cos(a)\n"
+      "end\n"
+      "class Holder(h)\n"
+      "  private b := create Ball(h); y := 0.0 end\n"
+      "  y = b.x*2\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, SignedZerosAndBooleans) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 0:5  create Z(i*0.1 - 0.2)  end;  done := true  end") +
+      "class Z(x)\n"
+      "  private x' := 0.0; a := 0.0; b := 0.0; c := 0.0; d := 0.0; up := false end\n"
+      "  x' = 0.5;\n"
+      "  a = -(x*0.0);\n"
+      "  b = 0.0*-1.0 + x*0.0;\n"
+      "  c = abs(a) + -0.0;\n"
+      "  d = atan2(a, -1.0) + atan2(-0.0, b);\n"
+      "  up = x > 0.1 && not(x > 0.6) || x == 0.0\n"
+      "end\n");
+}
+
+TEST(KernelDifferential, SeveralStringsPending) {
+  expectSameEverywhere(
+      mainWith("",
+               "  if not(done)  for i = 1:8  create M(0.1*i, \"a\")  end;  "
+               "create M(0.0, \"c\");  done := true  end") +
+      "class M(x, mode)\n"
+      "  private x' := 0.0; y := 0.0 end\n"
+      "  switch mode\n"
+      "    case \"a\"  x' = 1.0;  y = x;  if x > 0.5  mode := \"b\"  end\n"
+      "    case \"b\"  x' = 0.5;  y = 2*x;  if x > 1.0  mode := \"c\"  end\n"
+      "    case \"c\"  x' = 0.25;  y = -x;  if x > 1.5  x := 0.0;  mode := \"a\"  end\n"
+      "  end\n"
+      "end\n");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Kernels are really used.
+
+TEST(KernelUse, ManyBallsRunAsKernels) {
+  const int balls = 40;
+  auto r = runWith(ballsModel(balls), "traditional", true);
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  std::string report = r->sim->state().machine.kernelReport();
+  SCOPED_TRACE(report);
+  Lanes d = lanesOf(report, "Ball", "discrete");
+  Lanes c = lanesOf(report, "Ball", "continuous");
+  ASSERT_TRUE(d.found);
+  ASSERT_TRUE(c.found);
+  ASSERT_TRUE(d.compiled);
+  ASSERT_TRUE(c.compiled);
+  // 200 continuous steps of 40 balls; the interpreter only runs the first steps, while
+  // x' and x'' are still integers.
+  EXPECT_GE(c.run, 150u * balls);
+  EXPECT_GE(d.run, 150u * balls);
+  EXPECT_LE(c.failed, 3u * balls);
+  EXPECT_LE(d.failed, 3u * balls);
+  EXPECT_GT(c.failed + d.failed, 0u);  // the integer start values did fall back
+
+  auto t = runWith(ballsModel(balls), "traditional", false);
+  EXPECT_EQ(t->sim->state().machine.kernelReport(), "");
+  EXPECT_EQ(firstDifference(*r, *t), "");
+}
+
+TEST(KernelUse, DerivativeKernelUnderRk4) {
+  auto r = runWith(ballsModel(10, 1), "rk4", true);
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  std::string report = r->sim->state().machine.kernelReport();
+  SCOPED_TRACE(report);
+  Lanes v = lanesOf(report, "Ball", "derivatives");
+  Lanes d = lanesOf(report, "Ball", "discrete");
+  EXPECT_TRUE(d.compiled && d.run > 0);
+  // The derivative traversal may be run with a guard recorder (kernels off), so only check
+  // what the report says when it is there.
+  if (v.found && v.compiled) EXPECT_GT(v.run, 0u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Errors found by the kernel's fallback are the interpreter's errors.
+
+namespace {
+
+void expectSameError(const std::string& text, const std::string& words) {
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    if (!p.kernels->sim) return;
+    // Event location of the solver semantics may avoid the error (it stops at the first
+    // crossing); the traditional semantics must report it. Both runs agree in any case.
+    if (std::string(s) == "traditional") {
+      EXPECT_EQ(p.kernels->status, sim::RunStatus::Error) << s << "\n" << text;
+      EXPECT_EQ(p.tree->status, sim::RunStatus::Error) << s;
+    }
+    if (std::getenv("KT_REPORT"))
+      std::fprintf(stderr, "%s: %s\n%s", s, p.kernels->errorText().c_str(),
+                   p.kernels->sim->state().machine.kernelReport().c_str());
+    const Diagnostic* a = p.kernels->sim->error();
+    const Diagnostic* b = p.tree->sim->error();
+    if (!a || !b) continue;
+    EXPECT_EQ(a->message, b->message) << s;
+    EXPECT_EQ(a->range.begin, b->range.begin) << s;
+    EXPECT_EQ(a->range.end, b->range.end) << s;
+    EXPECT_NE(a->message.find(words), std::string::npos) << s << ": " << a->message;
+  }
+}
+
+}  // namespace
+
+TEST(KernelErrors, RepeatedContinuousAssignment) {
+  expectSameError(
+      mainWith("", "  if not(done)  for i = 1:6  create E(i*0.1)  end;  done := true  end") +
+          "class E(x)\n"
+          "  private x' := 0.0; y := 0.0 end\n"
+          "  x' = 1.0;\n"
+          "  y = 1.0;\n"
+          "  if x > 0.55  y = 2.0  end\n"
+          "end\n",
+      "repeated continuous assignment to y");
+}
+
+TEST(KernelErrors, NoMatchingCase) {
+  expectSameError(
+      mainWith("", "  if not(done)  for i = 1:6  create S(i*0.1, 0.5)  end;  done := true  end") +
+          "class S(x, s)\n"
+          "  private x' := 0.0; y := 0.0 end\n"
+          "  x' = 1.0;\n"
+          "  switch s\n"
+          "    case 0.5  y = x;  if x > 0.75  s := 2.5  end\n"
+          "    case 1.5  y = -x\n"
+          "  end\n"
+          "end\n",
+      "no case matching 2.5");
+}
+
+TEST(KernelErrors, NoMatchingStringCase) {
+  expectSameError(
+      mainWith("a := create M(0.1); b := create M(0.2); c := create M(0.3)",
+               "  if simulator.time > 0.5 && not(done)  c.mode := \"zzz\";  done := true  end") +
+          "class M(x)\n"
+          "  private x' := 0.0; mode := \"a\"; y := 0.0 end\n"
+          "  x' = 1.0;\n"
+          "  switch mode\n"
+          "    case \"a\"  y = x\n"
+          "    case \"b\"  y = -x\n"
+          "  end\n"
+          "end\n",
+      "no case matching \"zzz\"");
+}
+
+TEST(KernelErrors, NaNReachesStateVariable) {
+  std::string text =
+      mainWith("", "  if not(done)  for i = 1:6  create Q(i*0.1)  end;  done := true  end") +
+      "class Q(x)\n"
+      "  private x' := 0.0; y := 0.0 end\n"
+      "  x' = sqrt(0.5 - x);\n"
+      "  y = x\n"
+      "end\n";
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    if (p.kernels->sim) EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+  }
+}
+
+TEST(KernelErrors, DivisionByZeroIntegrated) {
+  std::string text =
+      mainWith("", "  if not(done)  for i = 1:6  create Q(i*0.1)  end;  done := true  end") +
+      "class Q(x)\n"
+      "  private x' := 0.0; x'' := 0.0 end\n"
+      "  if x > 0.3  x'' = 1/0  else  x'' = 1.0  end;\n"
+      "  x' = x' + 0.0\n"
+      "end\n";
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    if (p.kernels->sim) EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+  }
+}
+
+TEST(KernelErrors, InfiniteDerivative) {
+  std::string text =
+      mainWith("", "  if not(done)  for i = 1:6  create Q(0.05*i)  end;  done := true  end") +
+      "class Q(x)\n"
+      "  private x' := 0.0; x'' := 0.0 end\n"
+      "  x'' = 1/(x - 0.3)\n"
+      "end\n";
+  for (const char* s : kSemantics) expectSame(text, s);
+}
+
+TEST(KernelErrors, RepeatedDiscreteAssignmentInSomeLanes) {
+  expectSameError(
+      mainWith("", "  if not(done)  for i = 1:8  create B(0.2 + i*0.1)  end;  done := true  end") +
+          "class B(x)\n"
+          "  private x' := 0.0; x'' := 0.0 end\n"
+          "  x'' = -9.81;\n"
+          "  if x < 0.5 && x' < 0  x' := 1.0  end;\n"
+          "  if x < 0.3 && x' < 0  x' := 2.0  end\n"
+          "end\n",
+      "repeated discrete assignment to x'");
+}
+
+TEST(KernelErrors, RepeatedDiscreteAssignmentSameValueIsFine) {
+  expectSameEverywhere(
+      mainWith("", "  if not(done)  for i = 1:8  create B(0.2 + i*0.1)  end;  done := true  end") +
+      "class B(x)\n"
+      "  private x' := 0.0; x'' := 0.0 end\n"
+      "  x'' = -9.81;\n"
+      "  if x < 0 && x' < 0  x' := 3.0  end;\n"
+      "  if x < 0.1 && x' < 0  x' := 3.0  end\n"
+      "end\n");
+}
+
+TEST(KernelErrors, FirstErrorInTraversalOrderWins) {
+  // Two lanes of one batch fail at the same step with different errors: the one met first in
+  // traversal order is reported, with its own object and field.
+  const std::string cls =
+      "class Q(x, c)\n"
+      "  private x' := 0.0; y := 0.0 end\n"
+      "  x' = 1.0;\n"
+      "  switch c\n"
+      "    case 1.0  y = x\n"
+      "    case 2.0  y = x;  x := 1.0;  x := 2.0\n"
+      "  end\n"
+      "end\n";
+  expectSameError(mainWith("a := create Q(0.0, 1.0); b := create Q(0.0, 2.0); "
+                           "c := create Q(0.5, 1.0); d := create Q(0.0, 3.0)",
+                           "") +
+                      cls,
+                  "repeated discrete assignment to x");
+  expectSameError(mainWith("a := create Q(0.0, 1.0); b := create Q(0.0, 3.0); "
+                           "c := create Q(0.5, 1.0); d := create Q(0.0, 2.0)",
+                           "") +
+                      cls,
+                  "no case matching 3.0");
+}
+
+TEST(KernelErrors, ErrorAfterKernelsRanForAWhile) {
+  // Runs many steps as kernels, then one lane conflicts; the other lanes are still fine.
+  expectSameError(
+      mainWith("", "  if not(done)  for i = 1:9  create B(i*0.1)  end;  done := true  end") +
+          "class B(x)\n"
+          "  private x' := 0.0; n := 0.0 end\n"
+          "  x' = 1.0;\n"
+          "  if x > 1.234  n := 1.0  end;\n"
+          "  if x > 1.3 && x < 1.32  n := 2.0  end\n"
+          "end\n",
+      "repeated discrete assignment to n");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. The discrete fixed point across lanes: some lanes assign, others do not, in one batch.
+
+TEST(KernelFixedPoint, HundredBallsAtDifferentHeights) {
+  std::string text =
+      mainWith("",
+               "  if not(done)  for i = 1:100  create Ball(0.05 + i*0.0173)  end;  "
+               "done := true  end",
+               1.5) +
+      "class Ball(x)\n"
+      "  private x' := 0.0; x'' := 0.0; n := 0; k := 0.0 end\n"
+      "  x'' = -9.81;\n"
+      "  if x < 0 && x' < 0  x' := -0.9*x';  n := n + 1  end;\n"
+      "  if n > k  k := k + 1  end\n"  // a second discrete step, only in lanes that bounced
+      "end\n";
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    if (!p.kernels->sim) return;
+    ASSERT_EQ(p.kernels->status, sim::RunStatus::Finished) << p.kernels->errorText();
+    EXPECT_EQ(p.kernels->sim->stepCount(), p.tree->sim->stepCount()) << s;
+    EXPECT_EQ(p.kernels->trace.rowCount(), p.tree->trace.rowCount()) << s;
+    size_t discreteRows = 0, discreteRowsT = 0;
+    for (size_t r = 0; r < p.kernels->trace.rowCount(); ++r)
+      discreteRows += p.kernels->trace.resultType(r) != ResultType::Continuous;
+    for (size_t r = 0; r < p.tree->trace.rowCount(); ++r)
+      discreteRowsT += p.tree->trace.resultType(r) != ResultType::Continuous;
+    EXPECT_EQ(discreteRows, discreteRowsT) << s;
+    if (std::string(s) == "traditional") {
+      // The balls bounce at different instants: many discrete rows.
+      EXPECT_GT(discreteRows, 50u);
+      Lanes d = lanesOf(p.kernels->sim->state().machine.kernelReport(), "Ball", "discrete");
+      EXPECT_TRUE(d.compiled);
+      EXPECT_GT(d.run, 100u * 100u);
+    }
+  }
+}
