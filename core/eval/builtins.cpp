@@ -278,6 +278,10 @@ const ValueVec& numVec(const char* f, const Value& v) {
 
 }  // namespace
 
+MathFn mathFunction(Builtin f) {
+  return mathFn(f);
+}
+
 double mathDouble(Builtin f, double x) {
   UnaryFn fn = mathFn(f);
   return fn ? fn(x) : std::nan("");

@@ -67,6 +67,9 @@ Value negate(const Value& a);
 Value callBuiltin(Builtin f, const Value* args, size_t n);
 // The one-argument math functions of 6.5 that return a double (not abs, round), on a double.
 double mathDouble(Builtin f, double x);
+// The same function as a pointer (kernels call it directly); nullptr for the others.
+using MathFn = double (*)(double);
+MathFn mathFunction(Builtin f);
 
 // a:b and a:s:b (6.7, FIX-10).
 Value rangeValue(const Value& a, const Value* step, const Value& b);

@@ -125,7 +125,21 @@ class KernelCompiler {
     consts_[bits] = r;
     return r;
   }
+  // Is register r the constant v (bit for bit)?
+  bool isConst(uint32_t r, double v) const {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    auto it = consts_.find(bits);
+    return it != consts_.end() && it->second == r;
+  }
   uint32_t emit(KOp op, uint32_t a, uint32_t b = 0, uint32_t c = 0, uint8_t fn = 0) {
+    // Identities that hold for every double, NaN, infinities and signed zeros included.
+    if (op == KOp::Mul && isConst(b, 1.0)) return a;
+    if (op == KOp::Mul && isConst(a, 1.0)) return b;
+    if (op == KOp::Div && isConst(b, 1.0)) return a;
+    if (op == KOp::Sub && isConst(b, 0.0)) return a;
+    if (op == KOp::Add && isConst(b, -0.0)) return a;
+    if (op == KOp::Add && isConst(a, -0.0)) return b;
     auto key = std::make_tuple(static_cast<int>(op), static_cast<int>(fn), a, b, c);
     auto it = cse_.find(key);
     if (it != cse_.end()) return it->second;
@@ -506,6 +520,7 @@ class KernelCompiler {
     if (f == Builtin::Atan2) return num(emit(KOp::Atan2, reg(args[0].e[0]), reg(args[1].e[0])));
     if (args[0].e[0].isInt) unsupported();  // abs/signum ... of an integer: the tree walk
     if (f == Builtin::Abs) return num(emit(KOp::Abs, args[0].e[0].reg));
+    if (!mathFunction(f)) unsupported();
     return num(emit(KOp::Math1, args[0].e[0].reg, 0, 0, static_cast<uint8_t>(f)));
   }
 

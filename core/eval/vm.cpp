@@ -166,7 +166,7 @@ const Machine::SiblingRuns& Machine::siblingRuns(uint32_t parent) {
 void Machine::runBody(uint32_t obj, Phase ph) {
   if ((++visits_ & 1023) == 0) checkCancel();
   if (KernelSlot* ks = kernelFor(store.objects[obj].cls, ph, obj)) {
-    runKernel(*ks, &obj, nullptr, 1);
+    if (!ks->k.code.empty() || !ks->k.locs.empty()) runKernel1(*ks, obj);  // else nothing to do
     return;
   }
   runBodyGeneric(obj, ph);

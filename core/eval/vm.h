@@ -137,6 +137,28 @@ class Machine {
     uint32_t cacheObj = kNoObject;
     uint64_t cacheVersion = 0;
     std::vector<uint32_t> cacheBases, cacheAbs, cacheObjs;
+    const Value* cacheSlots = nullptr;  // store.slots.data() the pointers below point into
+    struct Load1 {
+      const Value* src;
+      double* dst;
+      uint32_t loc;
+      KShape shape;
+    };
+    struct Store1 {
+      Value* dst;
+      const double* src;
+      const double* dirty;  // nullptr: written on every run
+      uint32_t abs, loc;
+      bool overwrite;  // a Double the prologue checked: only the number changes
+      bool stamp;      // an equation's write other objects' writes are checked against
+      bool vec;
+    };
+    std::vector<Load1> loads1;    // vectors and strings
+    std::vector<Store1> stores1;  // masked, fresh, vector or stamped stores
+    std::vector<std::pair<const Value*, double*>> numLoads1;    // the common case: a number
+    std::vector<std::pair<Value*, const double*>> overwrites1;  // a number, on every run
+    std::vector<std::pair<Value*, const double*>> fresh1;       // the same, not loaded
+    std::vector<uint32_t> stampChecks1;  // Store1 entries to check against the write stamps
     // The code with its register addresses resolved, for single objects (regs of stride 1).
     struct Bound {
       const void* label;
@@ -164,7 +186,23 @@ class Machine {
   bool kernelCommitSelf(const Kernel& k, const double* R, const uint32_t* bases, uint32_t n);
   bool loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride, uint32_t lane,
                const Value& v);
-  KernelSlot* kernelFor(int32_t cls, Phase ph, uint32_t sample);
+  // The kernel for class `cls` in this phase under the current configuration, compiled on
+  // first use with `sample`'s field shapes; nullptr when the tree walk must run it.
+  KernelSlot* kernelFor(int32_t cls, Phase ph, uint32_t sample) {
+    if (!useKernels || guards || config.body2012 || config.immediateDiscrete ||
+        config.deferContinuous)
+      return nullptr;
+    if (!kernels_.empty()) {
+      size_t variant = ph == Phase::Discrete ? 0 : config.skipIntegration ? 2 : 1;
+      KernelSlot& ks = kernels_[static_cast<size_t>(cls) * 3 + variant];
+      if (ks.state == KernelSlot::Ready) return &ks;
+      if (ks.state == KernelSlot::Off) return nullptr;
+    }
+    return kernelCompile(cls, ph, sample);
+  }
+  KernelSlot* kernelCompile(int32_t cls, Phase ph, uint32_t sample);
+  void runKernel1(KernelSlot& ks, uint32_t obj);
+  void runKernelFallback(KernelSlot& ks, uint32_t obj);
   void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n);
   // Per parent: for each child, the length of the run of childless siblings of its class
   // starting there, and each child's first slot; rebuilt when the tree changes.
@@ -177,11 +215,14 @@ class Machine {
   void sortPending(uint32_t n);
   bool kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32_t lane, uint32_t obj);
   bool kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj);
+  void bindSingle(KernelSlot& ks, double* R);
+  bool kernelCommit1(KernelSlot& ks);
   bool kernelCode1(KernelSlot& ks);  // one object, direct-threaded; true when the lane failed
   template <bool Single, bool Exact>
   bool kernelCode(const Kernel& k, double* R, uint32_t n);
   bool kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane);
-  void kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane, size_t& next);
+  void kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane, size_t& next,
+                    const uint32_t* abs, const uint32_t* objs);
   void exec(const std::vector<CStmt>& ss, Phase ph);
   void execStmt(const CStmt& s, Phase ph);
   void execAssign(const CStmt& s, Phase ph);

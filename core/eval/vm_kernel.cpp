@@ -3,6 +3,7 @@
 // assignments (discrete) in traversal order. A lane that fails anywhere is run by the tree walk
 // instead, at its place in the order, so the run is the one the interpreter alone makes.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -29,10 +30,7 @@ void collectContDynNames(const CompiledModel& m, const std::vector<CStmt>& ss,
 
 }  // namespace
 
-Machine::KernelSlot* Machine::kernelFor(int32_t cls, Phase ph, uint32_t sample) {
-  if (!useKernels || guards || config.body2012 || config.immediateDiscrete ||
-      config.deferContinuous)
-    return nullptr;
+Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t sample) {
   if (kernels_.empty()) {
     kernels_.resize(m_->classes.size() * 3);
     contDynNames_.assign(m_->names.size(), false);
@@ -95,12 +93,15 @@ bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32
   return true;
 }
 
-// One object (not a batch): the resolution of its fields is kept between runs.
+// One object (not a batch): the resolution of its fields is kept between runs, as pointers
+// into the store (valid while the tree, the object references and the slot array are
+// unchanged).
 bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj) {
   const Kernel& k = ks.k;
-  const size_t nl = k.locs.size(), nb = k.bases.size();
+  const size_t nb = k.bases.size();
   const uint32_t sbase = store.objects[obj].base;
-  bool fresh = ks.cacheObj == obj && ks.cacheVersion == store.structureVersion;
+  bool fresh = ks.cacheObj == obj && ks.cacheVersion == store.structureVersion &&
+               ks.cacheSlots == store.slots.data();
   for (size_t b = 0; fresh && b < nb; ++b) {
     const Value& ref = store.slots[sbase + static_cast<uint32_t>(k.bases[b].slot)];
     fresh = ref.isObject() && ref.objectIndex() == ks.cacheBases[b];
@@ -111,22 +112,86 @@ bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj) {
     ks.cacheObj = obj;
     ks.cacheVersion = store.structureVersion;
     ks.cacheBases.assign(kBaseObj_.begin(), kBaseObj_.begin() + static_cast<ptrdiff_t>(nb));
-    ks.cacheAbs.assign(kAbs_.begin(), kAbs_.begin() + static_cast<ptrdiff_t>(nl));
-    ks.cacheObjs.assign(kObj_.begin(), kObj_.begin() + static_cast<ptrdiff_t>(nl));
+    bindSingle(ks, R);
     return true;
   }
-  std::copy(ks.cacheAbs.begin(), ks.cacheAbs.end(), kAbs_.begin());
-  std::copy(ks.cacheObjs.begin(), ks.cacheObjs.end(), kObj_.begin());
-  const Value* slots = store.slots.data();
+  uint32_t bad = 0;
+  for (const auto& [src, dst] : ks.numLoads1) {
+    bad |= static_cast<uint32_t>(src->kind()) ^ static_cast<uint32_t>(ValueKind::Double);
+    *dst = src->rawDouble();
+  }
+  if (bad) return false;
+  for (const KernelSlot::Load1& l : ks.loads1)
+    if (!loadLoc(k, k.locs[l.loc], R, 1, 0, *l.src)) return false;
+  return true;
+}
+
+// After a full prologue of one object (kAbs_/kObj_ lane 0 resolved): the pointers for the
+// next runs.
+void Machine::bindSingle(KernelSlot& ks, double* R) {
+  const Kernel& k = ks.k;
+  const size_t nl = k.locs.size();
+  ks.cacheAbs.assign(kAbs_.begin(), kAbs_.begin() + static_cast<ptrdiff_t>(nl));
+  ks.cacheObjs.assign(kObj_.begin(), kObj_.begin() + static_cast<ptrdiff_t>(nl));
+  ks.cacheSlots = store.slots.data();
+  Value* slots = store.slots.data();
+  ks.loads1.clear();
+  ks.numLoads1.clear();
   for (uint32_t li : k.loadList) {
+    if (k.locs[li].shape == KShape::Num)
+      ks.numLoads1.push_back({slots + kAbs_[li], R + k.locs[li].init});
+    else
+      ks.loads1.push_back({slots + kAbs_[li], R + k.locs[li].init, li, k.locs[li].shape});
+  }
+  ks.stores1.clear();
+  ks.stampChecks1.clear();
+  ks.overwrites1.clear();
+  ks.fresh1.clear();
+  for (uint32_t li : k.storeList) {
     const KLoc& l = k.locs[li];
-    const Value& v = slots[ks.cacheAbs[li]];
-    if (l.shape == KShape::Num) {
-      if (!v.isDouble()) return false;
-      R[l.init] = v.rawDouble();
-    } else if (!loadLoc(k, l, R, 1, 0, v)) {
-      return false;
+    KernelSlot::Store1 st{slots + kAbs_[li],
+                          R + l.final[0],
+                          l.dirty == kAlways ? nullptr : R + l.dirty,
+                          kAbs_[li],
+                          li,
+                          l.loaded && l.shape == KShape::Num,
+                          l.written && l.stamp,
+                          l.shape != KShape::Num};
+    if (!st.dirty && !l.stamp && !st.vec) {
+      (st.overwrite ? ks.overwrites1 : ks.fresh1).push_back({st.dst, st.src});
+      continue;
     }
+    if (l.stamp) ks.stampChecks1.push_back(static_cast<uint32_t>(ks.stores1.size()));
+    ks.stores1.push_back(st);
+  }
+}
+
+bool Machine::kernelCommit1(KernelSlot& ks) {
+  for (uint32_t i : ks.stampChecks1) {
+    const KernelSlot::Store1& st = ks.stores1[i];
+    if ((!st.dirty || *st.dirty != 0.0) && eStamp_[st.abs] == eEpoch_) return false;
+  }
+  const double* R = ks.regs.data();
+  for (const auto& [dst, src] : ks.overwrites1) dst->overwriteDouble(*src);
+  for (const auto& [dst, src] : ks.fresh1) dst->setReal(*src);
+  for (const KernelSlot::Store1& st : ks.stores1) {
+    if (st.dirty && *st.dirty == 0.0) continue;
+    if (st.overwrite) {
+      st.dst->overwriteDouble(*st.src);
+    } else if (!st.vec) {
+      st.dst->setReal(*st.src);
+    } else {
+      const KLoc& l = ks.k.locs[st.loc];
+      ValueVec* es = st.dst->uniqueElems();
+      if (es && es->size() == l.width) {
+        for (uint32_t e = 0; e < l.width; ++e) (*es)[e].setReal(R[l.final[e]]);
+      } else {
+        ValueVec out(l.width);
+        for (uint32_t e = 0; e < l.width; ++e) out[e] = Value::real(R[l.final[e]]);
+        *st.dst = Value::vector(std::move(out));
+      }
+    }
+    if (st.stamp) eStamp_[st.abs] = eEpoch_;
   }
   return true;
 }
@@ -288,12 +353,24 @@ bool Machine::kernelCode(const Kernel& k, double* R, uint32_t lanes) {
         break;
       case KOp::Integrate: {  // p = e*h; x + p: the two rounded operations of 8.5
         const double h = C[0];
-        for (uint32_t i = 0; i < N4; ++i) D[i] = A[i] + B[i] * h;
-        ACUMEN_FAIL(!(D[i] - D[i] == 0.0));  // NaN or infinite (x - x is 0 for finite x only)
+        if constexpr (Exact) {
+          for (uint32_t i = 0; i < N4; ++i) D[i] = A[i] + B[i] * h;
+          ACUMEN_FAIL(!(D[i] - D[i] == 0.0));  // NaN or infinite: x - x is +0 for finite x only
+        } else {
+          // The same test as one integer OR over the lanes, which vectorises.
+          uint64_t acc = 0;
+          for (uint32_t i = 0; i < N; ++i) {
+            double y = A[i] + B[i] * h;
+            D[i] = y;
+            acc |= std::bit_cast<uint64_t>(y - y);
+          }
+          bad |= acc != 0;
+          break;
+        }
       }
-      case KOp::Block: {
-        bool taken = false;
-        for (uint32_t i = 0; i < N; ++i) taken |= A[i] != 0.0;
+      case KOp::Block: {  // masks are +0.0 or 1.0: any lane taken iff any bit is set
+        uint64_t taken = 0;
+        for (uint32_t i = 0; i < N; ++i) taken |= std::bit_cast<uint64_t>(A[i]);
         if (!taken) pc = in.b;
         break;
       }
@@ -348,8 +425,7 @@ bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, ui
 }
 
 void Machine::kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane,
-                           size_t& next) {
-  const size_t nl = k.locs.size();
+                           size_t& next, const uint32_t* abs, const uint32_t* objs) {
   for (; next < kPend_.size() && kPend_[next].first == lane; ++next) {
     const KPend& p = k.pends[kPend_[next].second];
     auto at = [&](size_t e) { return R[static_cast<size_t>(p.regs[e]) * stride + lane]; };
@@ -366,8 +442,8 @@ void Machine::kernelReplay(const Kernel& k, const double* R, uint32_t stride, ui
         es[e] = p.isInt[e] ? Value::integer(p.ints[e]) : Value::real(at(e));
       v = Value::vector(std::move(es));
     }
-    uint32_t o = kObj_[lane * nl + p.loc];
-    int32_t slot = static_cast<int32_t>(kAbs_[lane * nl + p.loc] - store.objects[o].base);
+    uint32_t o = objs[p.loc];
+    int32_t slot = static_cast<int32_t>(abs[p.loc] - store.objects[o].base);
     discreteWrite(o, slot, std::move(v), p.range);
   }
 }
@@ -391,7 +467,8 @@ bool Machine::kernelCode1(KernelSlot& ks) {
     for (const KInstr& in : k.code) {
       Bound b{labels[static_cast<size_t>(in.op)],   R + in.d, R + in.a, R + in.b,
               in.c == kAlways ? nullptr : R + in.c, 0};
-      if (in.op == KOp::Math1) b.aux = in.fn;
+      if (in.op == KOp::Math1)
+        b.aux = reinterpret_cast<uintptr_t>(mathFunction(static_cast<Builtin>(in.fn)));
       if (in.op == KOp::Pend) b.aux = in.a;
       if (in.op == KOp::Block) b.aux = in.b;
       ks.bound.push_back(b);
@@ -425,7 +502,7 @@ Abs:
   *ip->d = std::fabs(*ip->a);
   ACUMEN_NEXT;
 Math1:
-  *ip->d = mathDouble(static_cast<Builtin>(ip->aux), *ip->a);
+  *ip->d = reinterpret_cast<MathFn>(ip->aux)(*ip->a);  // mathDouble's function
   ACUMEN_NEXT;
 Atan2:
   *ip->d = std::atan2(*ip->a, *ip->b);
@@ -497,7 +574,46 @@ void Machine::sortPending(uint32_t n) {
     std::stable_sort(kPend_.begin(), kPend_.end(), byLane);
 }
 
+void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
+  const Kernel& k = ks.k;
+  if (ks.lanes != 1) {
+    ks.regs.assign(k.regCount, 0.0);
+    for (size_t c = 0; c < k.constRegs.size(); ++c) ks.regs[k.constRegIndex[c]] = k.constRegs[c];
+    ks.lanes = 1;
+    ks.bound.clear();
+    ks.cacheObj = kNoObject;
+  }
+  if (kAbs_.size() < kKernelLanes * k.locs.size()) {
+    kAbs_.resize(kKernelLanes * k.locs.size());
+    kObj_.resize(kKernelLanes * k.locs.size());
+  }
+  if (kBaseObj_.size() < kKernelLanes * k.bases.size())
+    kBaseObj_.resize(kKernelLanes * k.bases.size());
+  ++ks.lanesRun;
+  double* R = ks.regs.data();
+  if (k.hReg >= 0) {
+    const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
+    if (!hv.isDouble()) return runKernelFallback(ks, obj);
+    R[k.hReg] = hv.rawDouble();
+  }
+  if (!kernelPrologue1(ks, R, obj)) return runKernelFallback(ks, obj);
+  kPend_.clear();
+  if (kernelCode1(ks)) return runKernelFallback(ks, obj);
+  if (k.phase == Phase::Discrete) {
+    size_t next = 0;
+    kernelReplay(k, R, 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
+    return;
+  }
+  if (!kernelCommit1(ks)) runKernelFallback(ks, obj);
+}
+
+void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {
+  ++ks.lanesFailed;
+  runBodyGeneric(obj, ks.k.phase);
+}
+
 void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n) {
+  if (n == 1) return runKernel1(ks, objs[0]);
   const Kernel& k = ks.k;
   const uint32_t stride = n == 1 ? 1 : kKernelLanes;
   if (ks.lanes != stride) {
@@ -520,8 +636,7 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   if (k.hReg >= 0) {
     const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
     hOk = hv.isDouble();
-    for (uint32_t i = 0; hOk && i < n; ++i)
-      R[static_cast<size_t>(k.hReg) * stride + i] = hv.asDouble();
+    if (hOk) R[static_cast<size_t>(k.hReg) * stride] = hv.rawDouble();  // Integrate reads lane 0
   }
   // The fast path: a batch of self-only lanes where nothing fails (the common case).
   if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n)) {
@@ -537,7 +652,8 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
         }
         sortPending(n);
         size_t next = 0;
-        for (uint32_t i = 0; i < n; ++i) kernelReplay(k, R, kKernelLanes, i, next);
+        for (uint32_t i = 0; i < n; ++i)
+          kernelReplay(k, R, kKernelLanes, i, next, kAbs_.data() + i * nl, kObj_.data() + i * nl);
         return;
       }
     }
@@ -562,10 +678,13 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   for (uint32_t i = 0; i < n; ++i) {
     if (!kFailed_[i]) {
       if (k.phase == Phase::Discrete) {
-        kernelReplay(k, R, stride, i, next);
+        if (n == 1)
+          kernelReplay(k, R, stride, i, next, ks.cacheAbs.data(), ks.cacheObjs.data());
+        else
+          kernelReplay(k, R, stride, i, next, kAbs_.data() + i * nl, kObj_.data() + i * nl);
         continue;
       }
-      if (kernelCommit(k, R, stride, i)) continue;
+      if (n == 1 ? kernelCommit1(ks) : kernelCommit(k, R, stride, i)) continue;
     }
     while (next < kPend_.size() && kPend_[next].first == i) ++next;
     ++ks.lanesFailed;
