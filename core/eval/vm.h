@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -55,7 +56,10 @@ struct GuardSample {
 
 class Machine {
  public:
-  explicit Machine(const CompiledModel& m) : m_(&m) {}
+  // ACUMEN_NO_KERNELS=1 in the environment runs everything through the tree walk (for
+  // comparing results when a kernel is suspected).
+  explicit Machine(const CompiledModel& m)
+      : useKernels(!std::getenv("ACUMEN_NO_KERNELS")), m_(&m) {}
 
   const CompiledModel& model() const { return *m_; }
   Store store;

@@ -10,7 +10,20 @@ namespace acumen::sim {
 
 namespace {
 enum OutputMode { kWhenChanged, kAll, kFinalWhenChanged, kContinuousOnly, kLast };
+
+// The first assignment to field `name` of another object (`simulator.observes := ...`), for
+// the position of the end-of-run check of 8.12.
+const CStmt* findAssignment(const std::vector<CStmt>& ss, int32_t name) {
+  for (const CStmt& st : ss) {
+    if (st.op == StmtOp::AssignDyn && st.name == name) return &st;
+    for (const auto* sub : {&st.body, &st.elseBody})
+      if (const CStmt* f = findAssignment(*sub, name)) return f;
+    for (const auto& c : st.cases)
+      if (const CStmt* f = findAssignment(c, name)) return f;
+  }
+  return nullptr;
 }
+}  // namespace
 
 Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
                        SimulationOptions options)
@@ -121,6 +134,16 @@ RunStatus Simulation::finish() {
     RuntimeError e;
     e.message = "expected " + formatValue(ex) + " but observed " + formatValue(ob);
     e.object = Store::kSimulator;
+    for (const char* field : {"observes", "expects"}) {
+      int32_t id = model_.nameId(Name{field, 0});
+      const CStmt* at = nullptr;
+      for (const ClassInfo& c : model_.classes)
+        if (!at && id >= 0) at = findAssignment(c.body, id);
+      if (at) {
+        e.range = at->range;
+        break;
+      }
+    }
     setError(s, e);
     return end(RunStatus::Error);
   }
