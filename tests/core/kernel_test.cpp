@@ -591,7 +591,9 @@ TEST(KernelUse, DerivativeKernelUnderRk4) {
   EXPECT_TRUE(d.compiled && d.run > 0);
   // The derivative traversal may be run with a guard recorder (kernels off), so only check
   // what the report says when it is there.
-  if (v.found && v.compiled) EXPECT_GT(v.run, 0u);
+  if (v.found && v.compiled) {
+    EXPECT_GT(v.run, 0u);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -675,7 +677,9 @@ TEST(KernelErrors, NaNReachesStateVariable) {
       "end\n";
   for (const char* s : kSemantics) {
     Pair p = expectSame(text, s);
-    if (p.kernels->sim) EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+    if (p.kernels->sim) {
+      EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+    }
   }
 }
 
@@ -689,7 +693,9 @@ TEST(KernelErrors, DivisionByZeroIntegrated) {
       "end\n";
   for (const char* s : kSemantics) {
     Pair p = expectSame(text, s);
-    if (p.kernels->sim) EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+    if (p.kernels->sim) {
+      EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+    }
   }
 }
 
