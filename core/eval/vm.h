@@ -224,6 +224,8 @@ class Machine {
   bool kernelCode1(KernelSlot& ks);  // one object, direct-threaded; true when the lane failed
   template <bool Single, bool Exact>
   bool kernelCode(const Kernel& k, double* R, uint32_t n);
+  bool batchCodeFast(const Kernel& k, double* R, uint32_t n);
+  void batchCodeExact(const Kernel& k, double* R, uint32_t n);
   bool kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane);
   void kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane, size_t& next,
                     const uint32_t* abs, const uint32_t* objs);

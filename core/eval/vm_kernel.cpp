@@ -230,7 +230,8 @@ bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride
 // The fast path of a batch whose locations are all self numbers: loaded column by column
 // (one location across all lanes), with one flag for the whole batch. False when any lane
 // needs the exact path (a guard failed, or a location is a vector or a string).
-bool Machine::kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n) {
+__attribute__((target_clones("avx2", "default"))) bool Machine::kernelPrologueSelf(
+    const Kernel& k, double* R, const uint32_t* bases, uint32_t n) {
   uint32_t bad = 0;
   for (const KLoc& l : k.locs) {
     if (!l.loaded) continue;
@@ -274,7 +275,8 @@ bool Machine::kernelCommitSelf(const Kernel& k, const double* R, const uint32_t*
 // Arithmetic runs over the lanes rounded up to a multiple of 4 (the registers have room and
 // the extra lanes are never read), which lets the compiler vectorise it.
 template <bool Single, bool Exact>
-bool Machine::kernelCode(const Kernel& k, double* R, uint32_t lanes) {
+__attribute__((always_inline)) inline bool Machine::kernelCode(const Kernel& k, double* R,
+                                                               uint32_t lanes) {
   const uint32_t N = Single ? 1 : lanes;
   const uint32_t N4 = Single ? 1 : (lanes + 3) & ~3u;
   const size_t S = Single ? 1 : kKernelLanes;
@@ -381,6 +383,19 @@ bool Machine::kernelCode(const Kernel& k, double* R, uint32_t lanes) {
 #undef ACUMEN_LANES
 #undef ACUMEN_FAIL
   return bad;
+}
+
+// The batch loops compiled twice, for AVX2 and for the baseline, chosen when the program
+// starts (element-wise IEEE operations either way, so the same bits).
+__attribute__((target_clones("avx2", "default"))) bool Machine::batchCodeFast(const Kernel& k,
+                                                                              double* R,
+                                                                              uint32_t n) {
+  return kernelCode<false, false>(k, R, n);
+}
+__attribute__((target_clones("avx2", "default"))) void Machine::batchCodeExact(const Kernel& k,
+                                                                               double* R,
+                                                                               uint32_t n) {
+  kernelCode<false, true>(k, R, n);
 }
 
 bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane) {
@@ -641,7 +656,7 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   // The fast path: a batch of self-only lanes where nothing fails (the common case).
   if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n)) {
     kPend_.clear();
-    if (!kernelCode<false, false>(k, R, n)) {
+    if (!batchCodeFast(k, R, n)) {
       if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, bases, n)) return;
       if (k.phase == Phase::Discrete) {
         if (kPend_.empty()) return;
@@ -671,7 +686,7 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
     if (n == 1)
       kFailed_[0] |= kernelCode1(ks);
     else
-      kernelCode<false, true>(k, R, n);
+      batchCodeExact(k, R, n);
   }
   sortPending(n);
   size_t next = 0;
