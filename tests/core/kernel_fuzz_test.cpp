@@ -758,8 +758,9 @@ TEST(KernelFuzz, GeneratedModelsAgreeWithAndWithoutKernels) {
                models, compiled, errors, withLanes, extraRuns, mismatches);
   // Most generated models are valid Acumen, and kernels really ran in many of them.
   EXPECT_GE(compiled * 10, models * 9) << "too many generated models do not compile";
-  if (!std::getenv("ACUMEN_NO_KERNELS"))  // (observed: 185 of 300)
+  if (!std::getenv("ACUMEN_NO_KERNELS")) {  // (observed: 185 of 300)
     EXPECT_GE(withLanes * 5, compiled * 2) << "kernels ran lanes in too few models";
+  }
   // Both successful runs and run-time errors are well represented.
   EXPECT_GE(errors * 20, compiled) << "too few models end in a run-time error";
   EXPECT_GE((compiled - errors) * 2, compiled) << "too many models end in a run-time error";
