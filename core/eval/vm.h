@@ -187,7 +187,8 @@ class Machine {
   std::vector<std::pair<uint32_t, uint32_t>> kPend_;  // (lane, pend) in execution order
   uint8_t kFailed_[kKernelLanes] = {};
   bool kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n);
-  bool kernelCommitSelf(const Kernel& k, const double* R, const uint32_t* bases, uint32_t n);
+  bool kernelCommitSelf(const Kernel& k, const double* R, uint32_t n);
+  Value* kLanePtr_[kKernelLanes] = {};  // a batch's lanes: their first slot
   bool loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride, uint32_t lane,
                const Value& v);
   // The kernel for class `cls` in this phase under the current configuration, compiled on

@@ -232,15 +232,17 @@ bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride
 // needs the exact path (a guard failed, or a location is a vector or a string).
 __attribute__((target_clones("avx2", "default"))) bool Machine::kernelPrologueSelf(
     const Kernel& k, double* R, const uint32_t* bases, uint32_t n) {
-  uint32_t bad = 0;
+  Value* __restrict* lane = kLanePtr_;
+  for (uint32_t i = 0; i < n; ++i) lane[i] = store.slots.data() + bases[i];
+  uint8_t bad = 0;
   for (const KLoc& l : k.locs) {
     if (!l.loaded) continue;
     if (l.shape != KShape::Num) return false;
     double* __restrict dst = R + static_cast<size_t>(l.init) * kKernelLanes;
-    const Value* __restrict slots = store.slots.data() + l.slot;
+    const size_t slot = static_cast<size_t>(l.slot);
     for (uint32_t i = 0; i < n; ++i) {
-      const Value& v = slots[bases[i]];
-      bad |= static_cast<uint32_t>(v.kind()) ^ static_cast<uint32_t>(ValueKind::Double);
+      const Value& v = lane[i][slot];
+      bad |= static_cast<uint8_t>(v.kind()) ^ static_cast<uint8_t>(ValueKind::Double);
       dst[i] = v.rawDouble();
     }
   }
@@ -249,8 +251,7 @@ __attribute__((target_clones("avx2", "default"))) bool Machine::kernelPrologueSe
 
 // Commits every lane at once when none of them fell back (the common case): the lanes are
 // independent, so the order of their commits does not matter.
-bool Machine::kernelCommitSelf(const Kernel& k, const double* R, const uint32_t* bases,
-                               uint32_t n) {
+bool Machine::kernelCommitSelf(const Kernel& k, const double* R, uint32_t n) {
   for (const KLoc& l : k.locs)  // stamped or vector fields: the per-lane commit
     if ((l.written || l.integrated) && (l.stamp || l.shape != KShape::Num)) return false;
   for (const KLoc& l : k.locs) {
@@ -258,15 +259,15 @@ bool Machine::kernelCommitSelf(const Kernel& k, const double* R, const uint32_t*
     const double* src = R + static_cast<size_t>(l.final[0]) * kKernelLanes;
     const double* dirty =
         l.dirty == kAlways ? nullptr : R + static_cast<size_t>(l.dirty) * kKernelLanes;
-    const uint32_t slot = static_cast<uint32_t>(l.slot);
-    Value* __restrict slots = store.slots.data() + slot;
-    if (!dirty && l.loaded)  // the prologue saw a Double here, on every lane
-      for (uint32_t i = 0; i < n; ++i) slots[bases[i]].overwriteDouble(src[i]);
+    const size_t slot = static_cast<size_t>(l.slot);
+    Value* __restrict* lane = kLanePtr_;  // set by kernelPrologueSelf for this batch
+    if (!dirty && l.loaded)               // the prologue saw a Double here, on every lane
+      for (uint32_t i = 0; i < n; ++i) lane[i][slot].overwriteDouble(src[i]);
     else if (!dirty)
-      for (uint32_t i = 0; i < n; ++i) slots[bases[i]].setReal(src[i]);
+      for (uint32_t i = 0; i < n; ++i) lane[i][slot].setReal(src[i]);
     else
       for (uint32_t i = 0; i < n; ++i)
-        if (dirty[i] != 0.0) slots[bases[i]].setReal(src[i]);
+        if (dirty[i] != 0.0) lane[i][slot].setReal(src[i]);
   }
   return true;
 }
@@ -285,12 +286,14 @@ __attribute__((always_inline)) inline bool Machine::kernelCode(const Kernel& k, 
     stmt;                             \
   }                                   \
   break
-#define ACUMEN_FAIL(cond)                            \
-  if constexpr (Exact) {                             \
-    for (uint32_t i = 0; i < N; ++i) F[i] |= (cond); \
-  } else {                                           \
-    for (uint32_t i = 0; i < N; ++i) bad |= (cond);  \
-  }                                                  \
+#define ACUMEN_FAIL(cond)                                     \
+  if constexpr (Exact) {                                      \
+    for (uint32_t i = 0; i < N; ++i) F[i] |= (cond);          \
+  } else {                                                    \
+    uint32_t any = 0; /* an integer OR, which vectorises */   \
+    for (uint32_t i = 0; i < N; ++i) any |= (cond) ? 1u : 0u; \
+    bad |= any != 0;                                          \
+  }                                                           \
   break
   uint8_t* __restrict F = kFailed_;
   bool bad = false;
@@ -304,12 +307,17 @@ __attribute__((always_inline)) inline bool Machine::kernelCode(const Kernel& k, 
     const double* __restrict B = R + in.b * S;
     const double* __restrict C = in.c == kAlways ? nullptr : R + in.c * S;
     switch (in.op) {
+      // + and * are commutative for the compiler, which may swap their operands; the two
+      // orders differ only in which NaN comes out when both are NaN, so such a lane is left
+      // to the tree walk (FIX-14 compares bits: a NaN's sign is a change).
       case KOp::Add:
-        ACUMEN_LANES(D[i] = A[i] + B[i]);
+        for (uint32_t i = 0; i < N4; ++i) D[i] = A[i] + B[i];
+        ACUMEN_FAIL(A[i] != A[i] && B[i] != B[i]);
       case KOp::Sub:
         ACUMEN_LANES(D[i] = A[i] - B[i]);
       case KOp::Mul:
-        ACUMEN_LANES(D[i] = A[i] * B[i]);
+        for (uint32_t i = 0; i < N4; ++i) D[i] = A[i] * B[i];
+        ACUMEN_FAIL(A[i] != A[i] && B[i] != B[i]);
       case KOp::Div:
         ACUMEN_LANES(D[i] = A[i] / B[i]);
       case KOp::Pow:  // x*x is the correctly rounded square, as in builtins.cpp
@@ -495,15 +503,21 @@ bool Machine::kernelCode1(KernelSlot& ks) {
   bool bad = false;
 #define ACUMEN_NEXT goto*(++ip)->label
   goto * ip->label;
-Add:
-  *ip->d = *ip->a + *ip->b;
+Add : {  // both operands NaN: the tree walk decides which one comes out (see kernelCode)
+  double r = *ip->a + *ip->b;
+  *ip->d = r;
+  if (r != r) bad |= *ip->a != *ip->a && *ip->b != *ip->b;
   ACUMEN_NEXT;
+}
 Sub:
   *ip->d = *ip->a - *ip->b;
   ACUMEN_NEXT;
-Mul:
-  *ip->d = *ip->a * *ip->b;
+Mul : {
+  double r = *ip->a * *ip->b;
+  *ip->d = r;
+  if (r != r) bad |= *ip->a != *ip->a && *ip->b != *ip->b;
   ACUMEN_NEXT;
+}
 Div:
   *ip->d = *ip->a / *ip->b;
   ACUMEN_NEXT;
@@ -657,7 +671,7 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n)) {
     kPend_.clear();
     if (!batchCodeFast(k, R, n)) {
-      if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, bases, n)) return;
+      if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, n)) return;
       if (k.phase == Phase::Discrete) {
         if (kPend_.empty()) return;
         for (const auto& [lane, p] : kPend_) {  // the assigned lanes' targets, then replay

@@ -186,6 +186,16 @@ uint64_t kernelLanesDone(const std::string& report) {
   return done;
 }
 
+// Kernel lanes run, including those handed to the interpreter.
+uint64_t kernelLanesTried(const std::string& report) {
+  static const std::regex re(R"((\d+) lanes, (\d+) run by the interpreter)");
+  uint64_t tried = 0;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), re);
+       it != std::sregex_iterator(); ++it)
+    tried += std::stoull((*it)[1]);
+  return tried;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The generator.
 
@@ -640,7 +650,7 @@ size_t envSize(const char* name, size_t dflt) {
 struct Outcome {
   bool compiled = false;
   bool error = false;
-  uint64_t lanes = 0;
+  uint64_t lanes = 0, lanesTried = 0;
   std::string diff;
 };
 
@@ -654,6 +664,7 @@ Outcome check(const std::string& text, const std::string& semantics, uint32_t se
   out.diff = firstDifference(*k, *t);
   out.error = k->status == sim::RunStatus::Error;
   out.lanes = kernelLanesDone(k->sim->state().machine.kernelReport());
+  out.lanesTried = kernelLanesTried(k->sim->state().machine.kernelReport());
   EXPECT_EQ(out.diff, "") << "seed " << seed << ", semantics " << semantics
                           << ", kernels on vs off\nerror (kernels): " << k->errorText()
                           << "\nkernel report:\n"
@@ -670,9 +681,9 @@ Outcome check(const std::string& text, const std::string& semantics, uint32_t se
 }  // namespace
 
 // Seeds beyond the default range that found mismatches (found with KERNEL_FUZZ_MODELS=20000
-// KERNEL_FUZZ_FIRST=1000). All are NaN sign bits: in a batch of two or more lanes the kernel's
-// commutative Add and Mul (vectorised loops over lanes) return the NaN of the second operand
-// where the tree walk (and a single-object kernel) returns the first one's; the fixed point
+// KERNEL_FUZZ_FIRST=1000), fixed since. All were NaN sign bits: in a batch of two or more lanes the
+// kernel's commutative Add and Mul (vectorised loops over lanes) return the NaN of the second
+// operand where the tree walk (and a single-object kernel) returns the first one's; the fixed point
 // test compares doubles by bit pattern, so even the number of discrete steps differs
 // (seed 11633, traditional: stepCount 23 vs 18).
 TEST(KernelFuzz, SeedsThatFoundMismatches) {
@@ -687,8 +698,10 @@ TEST(KernelFuzz, SeedsThatFoundMismatches) {
 
 // The reduced form: y holds a NaN with a clear sign bit, -y the same NaN with the sign set.
 // `y + -y` and `y*(-y)` must give the first operand's NaN (0x7ff8...) in every lane, as the
-// tree walk does; `-y + y` the second's. One object (a single-object kernel) agrees; two or
-// more (a batch) did not.
+// tree walk does; `-y + y` the second's. One object (a single-object kernel) agreed; two or
+// more (a batch) did not. The fix: a kernel lane whose + or * has two NaN operands is left to
+// the tree walk (the compiler may swap a commutative operation's operands), so these lanes
+// run the kernel's code, fall back, and agree; `y - y` keeps its order and stays in the kernel.
 TEST(KernelFuzz, NaNOperandOrderInBatches) {
   for (const char* e : {"y + -y", "-y + y", "y*(-y)", "(-y)*y", "y - y", "(-y) - y"}) {
     const std::string text = std::string(
@@ -706,7 +719,11 @@ TEST(KernelFuzz, NaNOperandOrderInBatches) {
                              e + ";\n  b = " + e + "\nend\n";
     Outcome o = check(text, "traditional", 0);
     EXPECT_TRUE(o.compiled) << e;
-    EXPECT_GT(o.lanes, 0u) << e;
+    EXPECT_GT(o.lanesTried, 0u) << e;  // the kernels ran (and handed these lanes back)
+    const std::string ex = e;
+    if (ex == "y - y" || ex == "(-y) - y") {
+      EXPECT_GT(o.lanes, 0u) << e;  // a subtraction keeps its operand order: kernel lanes
+    }
   }
 }
 
