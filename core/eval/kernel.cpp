@@ -639,7 +639,8 @@ class KernelCompiler {
       if ((l.written || l.integrated) && l.dirty != kAlways) live[l.dirty] = true;
     }
     for (const KPend& p : k_.pends)
-      for (uint32_t r : p.regs) live[r] = true;
+      for (size_t e = 0; e < p.regs.size(); ++e)
+        if (!p.isInt[e]) live[p.regs[e]] = true;  // an integer constant has no register
     std::vector<KInstr> kept;
     for (size_t i = k_.code.size(); i-- > 0;) {
       const KInstr& in = k_.code[i];

@@ -687,7 +687,9 @@ Outcome check(const std::string& text, const std::string& semantics, uint32_t se
 // test compares doubles by bit pattern, so even the number of discrete steps differs
 // (seed 11633, traditional: stepCount 23 vs 18).
 TEST(KernelFuzz, SeedsThatFoundMismatches) {
-  for (uint32_t seed : {4312u, 7282u, 7546u, 7687u, 8653u, 11401u, 11633u}) {
+  // 24062: a discrete assignment of a folded integer constant in a kernel without registers
+  // (the dead-code pass indexed an empty register table: a crash).
+  for (uint32_t seed : {4312u, 7282u, 7546u, 7687u, 8653u, 11401u, 11633u, 24062u}) {
     const std::string text = ModelGen(seed).generate();
     Outcome o = check(text, "traditional", seed);
     ASSERT_TRUE(o.compiled) << seed;
