@@ -67,6 +67,8 @@ void Machine::checkCancel() {
 
 void Machine::initialStore() {
   store = Store{};
+  runs_.clear();  // a new store: the cached sibling runs and field addresses are stale
+  for (KernelSlot& ks : kernels_) ks.cacheObj = kNoObject;
   const ClassInfo& mainCls = m_->classes[static_cast<size_t>(m_->mainClass)];
   uint32_t mainObj = store.add(m_->mainClass, kNoObject, mainCls.fields.size(), {0});
   store.objects[mainObj].nextChild = 1;

@@ -60,6 +60,9 @@ class Machine {
   // comparing results when a kernel is suspected).
   explicit Machine(const CompiledModel& m)
       : useKernels(!std::getenv("ACUMEN_NO_KERNELS")), m_(&m) {}
+  // Kernels keep pointers into their own register files and into the store.
+  Machine(const Machine&) = delete;
+  Machine& operator=(const Machine&) = delete;
 
   const CompiledModel& model() const { return *m_; }
   Store store;
