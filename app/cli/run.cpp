@@ -34,6 +34,8 @@ constexpr const char* kRunHelp =
     "  --final-json          print the final store as one JSON document on standard output\n"
     "  --max-discrete-steps N  bound on discrete steps at one instant (default 100000, FIX-13)\n"
     "  --max-objects N       bound on live objects (default 1000000)\n"
+    "  --no-kernels          run every class body through the interpreter (the compiled kernels\n"
+    "                        give the same results bit for bit; for comparing, and timing)\n"
     "  --help                show this help\n"
     "\n"
     "Exit status: 0 the run reached its end time, 1 error in the model, 2 usage error,\n"
@@ -54,7 +56,7 @@ bool parseNumber(const std::string& s, double& out) {
 
 int runRun(const std::vector<std::string>& args) {
   std::string file, semanticsId = "traditional", tracePath, format = "csv";
-  bool finalJson = false;
+  bool finalJson = false, kernels = true;
   sim::SimulationOptions opts;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -85,6 +87,8 @@ int runRun(const std::vector<std::string>& args) {
         return usageError("run: --format must be csv or json");
     } else if (a == "--final-json") {
       finalJson = true;
+    } else if (a == "--no-kernels") {
+      kernels = false;
     } else if (a == "--max-discrete-steps" || a == "--max-objects") {
       double d;
       if (!value(v) || !parseNumber(v, d) || d < 1)
@@ -137,6 +141,7 @@ int runRun(const std::vector<std::string>& args) {
   }
 
   sim::Simulation simulation(*model, *semantics, opts);
+  if (!kernels) simulation.state().machine.useKernels = false;
   if (writer) simulation.addListener(writer.get());
   gInterrupted.store(false);
   simulation.setCancelFlag(&gInterrupted);

@@ -103,6 +103,18 @@ TEST(CliRun, CsvTraceAndOverrides) {
   EXPECT_EQ(times, (std::vector<std::string>{"0.0", "0.05", "0.1", "0.15000000000000002"}));
 }
 
+// --no-kernels runs the tree walk alone; the kernels must not change a bit of the trace.
+TEST(CliRun, NoKernelsGivesTheSameTrace) {
+  std::string f = write("ball4.acm", kBall);
+  std::string a = tmp("ball4a.csv"), b = tmp("ball4b.csv");
+  Result r1 = sh(kCli + " run " + f + " --trace " + a + " --end-time 1");
+  Result r2 = sh(kCli + " run " + f + " --trace " + b + " --end-time 1 --no-kernels");
+  ASSERT_EQ(r1.status, 0) << r1.out;
+  ASSERT_EQ(r2.status, 0) << r2.out;
+  EXPECT_GT(slurp(a).size(), 1000u);
+  EXPECT_EQ(slurp(a), slurp(b));
+}
+
 TEST(CliRun, JsonLinesTrace) {
   std::string f = write("ball3.acm", kBall);
   std::string out = tmp("ball3.jsonl");
