@@ -794,7 +794,7 @@ void MainWindow::onRunFinished() {
     if (m_stopRequested) m_console->log(tr("Stopped."));
     m_console->log(tr("Time to run simulation: %1s").arg(out.seconds, 0, 'f', 3));
   }
-  m_plot->refresh();
+  m_plot->runFinished();
   m_table->refresh();
   m_scene->refresh();
   // 10.9: a completed run with _3D data switches to the 3D tab and plays it.

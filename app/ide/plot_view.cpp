@@ -153,7 +153,52 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   });
 }
 
+void PlotView::runFinished() {
+  refresh();
+  if (!m_autoSample) return;
+  m_autoSample = false;
+  RunData::Reader r(m_runner->data());
+  const TraceAccess* t = r.get();
+  if (!t) return;
+  // Scalars of the model's objects in column order, those that change over the run first.
+  QList<int> cols = m_columnItems.keys();
+  std::sort(cols.begin(), cols.end());
+  std::vector<int> varying, constant;
+  for (int c : cols) {
+    const ColumnInfo& info = t->column(c);
+    if (info.simulator || info.element >= 0) continue;
+    double lo = qInf(), hi = -qInf();
+    for (int i = 0; i < m_rows; ++i) {
+      double v = t->number(i, c);
+      if (v == v) lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    (hi > lo ? varying : constant).push_back(c);
+  }
+  if (varying.empty()) return;  // nothing better than the first ones
+  std::vector<int> chosen(varying.begin(),
+                          varying.begin() + std::min<size_t>(varying.size(), kSampleColumns));
+  for (size_t i = 0; chosen.size() < static_cast<size_t>(kSampleColumns) && i < constant.size();
+       ++i)
+    chosen.push_back(constant[i]);
+  m_updatingChecks = true;
+  for (int c : cols) {
+    QStandardItem* leaf = m_columnItems[c];
+    bool on = std::find(chosen.begin(), chosen.end(), c) != chosen.end();
+    if ((leaf->checkState() == Qt::Checked) != on) {
+      leaf->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+      propagateUp(leaf);
+    }
+  }
+  m_updatingChecks = false;
+  m_readout->setText(tr("%1 variables: showing %2 that change; tick others in the tree")
+                         .arg(m_columnItems.size())
+                         .arg(std::min<size_t>(varying.size(), kSampleColumns)));
+  syncSeries(*t);
+  m_canvas->update();
+}
+
 void PlotView::clearAll() {
+  m_autoSample = false;
   m_updatingChecks = true;
   m_model->removeRows(0, m_model->rowCount());
   m_updatingChecks = false;
@@ -207,6 +252,7 @@ void PlotView::addColumns(const TraceAccess& t, int from, int to) {
   // With many columns (11.8 switched plotting off) start with a few scalars instead, so the
   // plot is never empty after a run; the tree offers the rest.
   int sample = 0;
+  if (!autoCheck && from == 0) m_autoSample = true;
   if (!autoCheck && from == 0)
     m_readout->setText(tr("%1 variables: showing the first %2 scalars; tick others in the tree")
                            .arg(plottable)
@@ -279,6 +325,7 @@ void PlotView::propagateUp(QStandardItem* item) {
 
 void PlotView::onItemChanged(QStandardItem* item) {
   if (m_updatingChecks) return;
+  m_autoSample = false;  // the user chose
   m_updatingChecks = true;
   Qt::CheckState st = item->checkState();
   if (item->rowCount() > 0) {

@@ -31,6 +31,9 @@ class PlotView : public QWidget {
 
   void reset();    // a new run: forget columns and cache
   void refresh();  // pick up new rows and columns
+  // The run ended: if the plot still shows the automatic sample of a model with many
+  // variables, show the first scalars that change instead of constants.
+  void runFinished();
   void setTimeCursor(double t);
 
   QStandardItemModel* variableModel() const { return m_model; }
@@ -68,6 +71,7 @@ class PlotView : public QWidget {
   int m_columns = 0;
   int m_rows = 0;
   bool m_updatingChecks = false;
+  bool m_autoSample = false;  // the checks are the automatic sample, untouched by the user
   QHash<QString, QStandardItem*> m_objectItems;
   QHash<QString, QStandardItem*> m_fieldItems;
   QHash<int, QStandardItem*> m_columnItems;

@@ -121,6 +121,33 @@ class MainWindowTest : public QObject {
     QVERIFY(w.console()->item(0)->text().startsWith(QStringLiteral("Time to run simulation:")));
   }
 
+  // With many variables (11.8) the plot starts with a sample; after the run the sample is the
+  // first scalars that change, not the constants that come first in name order.
+  void manyVariablesPlotTheOnesThatChange() {
+    QString text = QStringLiteral("class Main(simulator)\n  private ");
+    for (int i = 0; i < 20; ++i)
+      text += QStringLiteral("a%1 := %1; ").arg(i, 2, 10, QLatin1Char('0'));
+    text += QStringLiteral(
+        "x := 0; x' := 1; y := 0; y' := 2; z := 0 end\n"
+        "  simulator.endTime := 0.5;\n  z = x + y\nend\n");
+    QTemporaryDir tmp;
+    QString path = tmp.filePath(QStringLiteral("many.acm"));
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(text.toUtf8());
+    f.close();
+    MainWindow w;
+    w.show();
+    QVERIFY(w.loadFile(path));
+    QVERIFY(runAndWait(w));
+    QStringList names = w.plotView()->seriesNames();
+    QVERIFY2(names.contains(QStringLiteral("(#0 : Main).x")), qPrintable(names.join(", ")));
+    QVERIFY(names.contains(QStringLiteral("(#0 : Main).y")));
+    QVERIFY(names.contains(QStringLiteral("(#0 : Main).z")));
+    QCOMPARE(names.size(), 6);  // the three that change, then the first constants
+    QVERIFY(w.plotView()->readout()->text().contains(QStringLiteral("that change")));
+  }
+
   void everyExampleOpensAndRuns_data() {
     QTest::addColumn<QString>("path");
     for (const QString& p : examples()) QTest::newRow(qPrintable(QFileInfo(p).fileName())) << p;
