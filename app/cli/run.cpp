@@ -147,6 +147,8 @@ int runRun(const std::vector<std::string>& args) {
   simulation.setCancelFlag(&gInterrupted);
   auto previous = std::signal(SIGINT, onSigint);
   sim::RunStatus status = simulation.run();
+  if (std::getenv("ACUMEN_KERNEL_STATS"))  // which classes ran as kernels (core/eval/README.md)
+    std::cerr << simulation.state().machine.kernelReport();
   std::signal(SIGINT, previous);
 
   switch (status) {
