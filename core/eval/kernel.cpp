@@ -105,7 +105,6 @@ class KernelCompiler {
       cur_[sv.loc] = now;
       if (sv.dirty != kAlways)
         dirty_[sv.loc] = emit(KOp::Select, dirtyReg(dirty_[sv.loc]), dirtyReg(sv.dirty), b.mask);
-      for (BlockCtx& outer : blocks_) (void)outer;  // outer blocks noted it at the write
     }
   }
 
@@ -524,12 +523,11 @@ class KernelCompiler {
     return num(emit(KOp::Math1, args[0].e[0].reg, 0, 0, static_cast<uint8_t>(f)));
   }
 
-  uint32_t cond(int32_t ni, uint32_t mask, bool& known, bool& value) {
+  uint32_t cond(int32_t ni, bool& known, bool& value) {
     KVal c = expr(ni);
     if (c.kind != KVal::Bool) unsupported();  // the tree walk reports "not a boolean"
     known = c.constBool >= 0;
     value = c.constBool == 1;
-    (void)mask;
     return c.e[0].reg;
   }
 
@@ -564,7 +562,7 @@ class KernelCompiler {
       }
       case StmtOp::If: {
         bool known, value;
-        uint32_t c = cond(s.expr, mask, known, value);
+        uint32_t c = cond(s.expr, known, value);
         if (known) {
           stmts(value ? s.body : s.elseBody, mask);
           return;
@@ -644,9 +642,8 @@ class KernelCompiler {
     std::vector<KInstr> kept;
     for (size_t i = k_.code.size(); i-- > 0;) {
       const KInstr& in = k_.code[i];
-      bool isEffect = in.op == KOp::FailNe || in.op == KOp::FailNonFinite || in.op == KOp::FailIf ||
-                      in.op == KOp::Pend || in.op == KOp::Integrate || in.op == KOp::Block ||
-                      in.op == KOp::EndBlock;
+      bool isEffect = in.op == KOp::FailNe || in.op == KOp::FailIf || in.op == KOp::Pend ||
+                      in.op == KOp::Integrate || in.op == KOp::Block || in.op == KOp::EndBlock;
       if (!isEffect && !live[in.d]) continue;
       kept.push_back(in);
       auto use = [&](uint32_t r) {
@@ -670,7 +667,6 @@ class KernelCompiler {
         case KOp::Abs:
         case KOp::Math1:
         case KOp::Not:
-        case KOp::FailNonFinite:
         case KOp::FailIf:
           use(in.a);
           break;
@@ -709,10 +705,9 @@ std::optional<Kernel> compileKernel(const CompiledModel& m, int32_t cls, Phase p
 
 std::string disassembleKernel(const CompiledModel& m, const Kernel& k) {
   static const char* names[] = {
-      "add",     "sub",   "mul",       "div",   "pow",      "neg",     "abs",
-      "math",    "atan2", "lt",        "gt",    "le",       "ge",      "eq",
-      "ne",      "and",   "or",        "not",   "select",   "fail-ne", "fail-nonfinite",
-      "fail-if", "pend",  "integrate", "block", "end-block"};
+      "add",    "sub",     "mul",     "div",  "pow",       "neg",   "abs",      "math", "atan2",
+      "lt",     "gt",      "le",      "ge",   "eq",        "ne",    "and",      "or",   "not",
+      "select", "fail-ne", "fail-if", "pend", "integrate", "block", "end-block"};
   const ClassInfo& c = m.classes[static_cast<size_t>(k.cls)];
   std::string out = "kernel " + c.name +
                     (k.phase == Phase::Discrete ? " discrete" : " continuous") +

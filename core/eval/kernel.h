@@ -44,14 +44,13 @@ enum class KOp : uint8_t {
   Ne,  // 1.0 / 0.0
   And,
   Or,
-  Not,            // on 1.0 / 0.0
-  Select,         // d = c ? a : b
-  FailNe,         // lane fails where c && !(a == b) (a conflicting second write)
-  FailNonFinite,  // lane fails where a is NaN or infinite (the NaN policy, for the message)
-  FailIf,         // lane fails where a (a switch without a matching case)
-  Pend,           // discrete assignment pends[a] where mask c
-  Integrate,      // d = a + b*h (h in register c), the lane failing where d is not finite
-  Block,          // when no lane has mask a, jump to the EndBlock at instruction b
+  Not,        // on 1.0 / 0.0
+  Select,     // d = c ? a : b
+  FailNe,     // lane fails where c && !(a == b) (a conflicting second write)
+  FailIf,     // lane fails where a (a switch without a matching case)
+  Pend,       // discrete assignment pends[a] where mask c
+  Integrate,  // d = a + b*h (h in register c), the lane failing where d is not finite
+  Block,      // when no lane has mask a, jump to the EndBlock at instruction b
   EndBlock,
 };
 

@@ -87,6 +87,17 @@ struct CStmt {
   std::vector<int32_t> coeffs;            // SolveLinear: n*n + n nodes
 };
 
+// Calls f on every statement of `body` and of the bodies nested in it, in source order.
+template <class F>
+void forEachStmt(const std::vector<CStmt>& body, F&& f) {
+  for (const CStmt& s : body) {
+    f(s);
+    forEachStmt(s.body, f);
+    forEachStmt(s.elseBody, f);
+    for (const auto& c : s.cases) forEachStmt(c, f);
+  }
+}
+
 // Where a field's value lives: a slot of the object, or one of the implicit fields.
 enum : int32_t { kNoSlot = -1, kSlotClassName = -2, kSlotParent = -3, kSlotChildren = -4 };
 

@@ -201,15 +201,20 @@ class Machine {
         config.deferContinuous)
       return nullptr;
     if (!kernels_.empty()) {
-      size_t variant = ph == Phase::Discrete ? 0 : config.skipIntegration ? 2 : 1;
-      KernelSlot& ks = kernels_[static_cast<size_t>(cls) * 3 + variant];
+      KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
       if (ks.state == KernelSlot::Ready) return &ks;
       if (ks.state == KernelSlot::Off) return nullptr;
     }
     return kernelCompile(cls, ph, sample);
   }
   KernelSlot* kernelCompile(int32_t cls, Phase ph, uint32_t sample);
+  // kernels_ holds per class: discrete, continuous, continuous without integration.
+  size_t kernelIndex(int32_t cls, Phase ph) const {
+    size_t variant = ph == Phase::Discrete ? 0 : config.skipIntegration ? 2 : 1;
+    return static_cast<size_t>(cls) * 3 + variant;
+  }
   void runKernel1(KernelSlot& ks, uint32_t obj);
+  bool kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes);
   void runKernelFallback(KernelSlot& ks, uint32_t obj);
   void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n);
   // Per parent: for each child, the length of the run of childless siblings of its class
@@ -226,7 +231,7 @@ class Machine {
   void bindSingle(KernelSlot& ks, double* R);
   bool kernelCommit1(KernelSlot& ks);
   bool kernelCode1(KernelSlot& ks);  // one object, direct-threaded; true when the lane failed
-  template <bool Single, bool Exact>
+  template <bool Exact>
   bool kernelCode(const Kernel& k, double* R, uint32_t n);
   bool batchCodeFast(const Kernel& k, double* R, uint32_t n);
   void batchCodeExact(const Kernel& k, double* R, uint32_t n);

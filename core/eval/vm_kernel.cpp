@@ -12,33 +12,21 @@
 
 namespace acumen {
 
-namespace {
-
-// Names that some continuous assignment writes as a field of another object (`o.x = e`). A
-// field with any other name is written, in a continuous traversal, by its own object only, so
-// a kernel needs no conflict stamps for it.
-void collectContDynNames(const CompiledModel& m, const std::vector<CStmt>& ss,
-                         std::vector<bool>& out) {
-  for (const CStmt& s : ss) {
-    if (s.op == StmtOp::AssignDyn && s.assign != AssignKind::Discrete && s.name >= 0)
-      out[static_cast<size_t>(s.name)] = true;
-    collectContDynNames(m, s.body, out);
-    collectContDynNames(m, s.elseBody, out);
-    for (const auto& c : s.cases) collectContDynNames(m, c, out);
-  }
-}
-
-}  // namespace
-
 Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t sample) {
   if (kernels_.empty()) {
     kernels_.resize(m_->classes.size() * 3);
     contDynNames_.assign(m_->names.size(), false);
-    for (const ClassInfo& c : m_->classes) collectContDynNames(*m_, c.body, contDynNames_);
+    // Names some continuous assignment writes as a field of another object (`o.x = e`). A
+    // field with any other name is written, in a continuous traversal, by its own object only,
+    // so a kernel needs no conflict stamps for it.
+    for (const ClassInfo& c : m_->classes)
+      forEachStmt(c.body, [&](const CStmt& st) {
+        if (st.op == StmtOp::AssignDyn && st.assign != AssignKind::Discrete && st.name >= 0)
+          contDynNames_[static_cast<size_t>(st.name)] = true;
+      });
   }
   bool skip = ph == Phase::Continuous && config.skipIntegration;
-  size_t variant = ph == Phase::Discrete ? 0 : skip ? 2 : 1;
-  KernelSlot& ks = kernels_[static_cast<size_t>(cls) * 3 + variant];
+  KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
   if (ks.state == KernelSlot::Ready) return &ks;
   if (ks.state == KernelSlot::Off) return nullptr;
   std::optional<Kernel> k = compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_);
@@ -47,6 +35,13 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
     return nullptr;
   }
   ks.k = std::move(*k);
+  // The per-lane tables, sized once for the largest kernel (not on every run).
+  const size_t nl = ks.k.locs.size(), nb = ks.k.bases.size();
+  if (kAbs_.size() < kKernelLanes * nl) {
+    kAbs_.resize(kKernelLanes * nl);
+    kObj_.resize(kKernelLanes * nl);
+  }
+  if (kBaseObj_.size() < kKernelLanes * nb) kBaseObj_.resize(kKernelLanes * nb);
   if (std::getenv("ACUMEN_KERNEL_DUMP")) std::fputs(disassembleKernel(*m_, ks.k).c_str(), stderr);
   ks.state = KernelSlot::Ready;
   ks.lanes = 0;
@@ -166,6 +161,22 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
   }
 }
 
+namespace {
+// A vector location's final value into its field: in place when no other value shares the
+// field's vector (no allocation in the steady state), else as a new vector.
+void storeVector(Value& dst, const KLoc& l, const double* R, size_t stride, uint32_t lane) {
+  auto at = [&](uint32_t e) { return R[static_cast<size_t>(l.final[e]) * stride + lane]; };
+  ValueVec* es = dst.uniqueElems();
+  if (es && es->size() == l.width) {
+    for (uint32_t e = 0; e < l.width; ++e) (*es)[e].setReal(at(e));
+    return;
+  }
+  ValueVec out(l.width);
+  for (uint32_t e = 0; e < l.width; ++e) out[e] = Value::real(at(e));
+  dst = Value::vector(std::move(out));
+}
+}  // namespace
+
 bool Machine::kernelCommit1(KernelSlot& ks) {
   for (uint32_t i : ks.stampChecks1) {
     const KernelSlot::Store1& st = ks.stores1[i];
@@ -181,15 +192,7 @@ bool Machine::kernelCommit1(KernelSlot& ks) {
     } else if (!st.vec) {
       st.dst->setReal(*st.src);
     } else {
-      const KLoc& l = ks.k.locs[st.loc];
-      ValueVec* es = st.dst->uniqueElems();
-      if (es && es->size() == l.width) {
-        for (uint32_t e = 0; e < l.width; ++e) (*es)[e].setReal(R[l.final[e]]);
-      } else {
-        ValueVec out(l.width);
-        for (uint32_t e = 0; e < l.width; ++e) out[e] = Value::real(R[l.final[e]]);
-        *st.dst = Value::vector(std::move(out));
-      }
+      storeVector(*st.dst, ks.k.locs[st.loc], R, 1, 0);
     }
     if (st.stamp) eStamp_[st.abs] = eEpoch_;
   }
@@ -275,12 +278,12 @@ bool Machine::kernelCommitSelf(const Kernel& k, const double* R, uint32_t n) {
 // Exact: a failure flag per lane (kFailed_); otherwise one flag for all lanes, returned.
 // Arithmetic runs over the lanes rounded up to a multiple of 4 (the registers have room and
 // the extra lanes are never read), which lets the compiler vectorise it.
-template <bool Single, bool Exact>
+template <bool Exact>
 __attribute__((always_inline)) inline bool Machine::kernelCode(const Kernel& k, double* R,
                                                                uint32_t lanes) {
-  const uint32_t N = Single ? 1 : lanes;
-  const uint32_t N4 = Single ? 1 : (lanes + 3) & ~3u;
-  const size_t S = Single ? 1 : kKernelLanes;
+  const uint32_t N = lanes;
+  const uint32_t N4 = (lanes + 3) & ~3u;
+  const size_t S = kKernelLanes;
 #define ACUMEN_LANES(stmt)            \
   for (uint32_t i = 0; i < N4; ++i) { \
     stmt;                             \
@@ -353,8 +356,6 @@ __attribute__((always_inline)) inline bool Machine::kernelCode(const Kernel& k, 
         ACUMEN_LANES(D[i] = C[i] != 0.0 ? A[i] : B[i]);
       case KOp::FailNe:
         ACUMEN_FAIL((!C || C[i] != 0.0) && !(A[i] == B[i]));
-      case KOp::FailNonFinite:
-        ACUMEN_FAIL(!std::isfinite(A[i]));
       case KOp::FailIf:
         ACUMEN_FAIL(A[i] != 0.0);
       case KOp::Pend:
@@ -398,12 +399,12 @@ __attribute__((always_inline)) inline bool Machine::kernelCode(const Kernel& k, 
 __attribute__((target_clones("avx2", "default"))) bool Machine::batchCodeFast(const Kernel& k,
                                                                               double* R,
                                                                               uint32_t n) {
-  return kernelCode<false, false>(k, R, n);
+  return kernelCode<false>(k, R, n);
 }
 __attribute__((target_clones("avx2", "default"))) void Machine::batchCodeExact(const Kernel& k,
                                                                                double* R,
                                                                                uint32_t n) {
-  kernelCode<false, true>(k, R, n);
+  kernelCode<true>(k, R, n);
 }
 
 bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane) {
@@ -428,19 +429,7 @@ bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, ui
       else
         v.setReal(R[static_cast<size_t>(l.final[0]) * stride + lane]);
     } else {
-      ValueVec* es = v.uniqueElems();
-      if (es && es->size() == l.width) {  // a Double in every element when loaded
-        for (uint32_t e = 0; e < l.width; ++e)
-          if (l.loaded)
-            (*es)[e].overwriteDouble(R[static_cast<size_t>(l.final[e]) * stride + lane]);
-          else
-            (*es)[e].setReal(R[static_cast<size_t>(l.final[e]) * stride + lane]);
-      } else {
-        ValueVec out(l.width);
-        for (uint32_t e = 0; e < l.width; ++e)
-          out[e] = Value::real(R[static_cast<size_t>(l.final[e]) * stride + lane]);
-        v = Value::vector(std::move(out));
-      }
+      storeVector(v, l, R, stride, lane);
     }
     if (l.written && l.stamp) eStamp_[abs[li]] = eEpoch_;
   }
@@ -479,10 +468,9 @@ void Machine::kernelReplay(const Kernel& k, const double* R, uint32_t stride, ui
 bool Machine::kernelCode1(KernelSlot& ks) {
   using Bound = KernelSlot::Bound;
   static const void* const labels[] = {
-      &&Add,    &&Sub,   &&Mul,       &&Div,   &&Pow,      &&Neg,    &&Abs,
-      &&Math1,  &&Atan2, &&Lt,        &&Gt,    &&Le,       &&Ge,     &&Eq,
-      &&Ne,     &&And,   &&Or,        &&Not,   &&Select,   &&FailNe, &&FailNonFinite,
-      &&FailIf, &&Pend,  &&Integrate, &&Block, &&EndBlock, &&End};
+      &&Add,    &&Sub,    &&Mul,    &&Div,  &&Pow,       &&Neg,   &&Abs,      &&Math1, &&Atan2,
+      &&Lt,     &&Gt,     &&Le,     &&Ge,   &&Eq,        &&Ne,    &&And,      &&Or,    &&Not,
+      &&Select, &&FailNe, &&FailIf, &&Pend, &&Integrate, &&Block, &&EndBlock, &&End};
   static_assert(sizeof(labels) / sizeof(labels[0]) == static_cast<size_t>(KOp::EndBlock) + 2);
   if (ks.bound.empty()) {
     double* R = ks.regs.data();
@@ -569,9 +557,6 @@ Select:
 FailNe:
   bad |= (!ip->c || *ip->c != 0.0) && !(*ip->a == *ip->b);
   ACUMEN_NEXT;
-FailNonFinite:
-  bad |= !std::isfinite(*ip->a);
-  ACUMEN_NEXT;
 FailIf:
   bad |= *ip->a != 0.0;
   ACUMEN_NEXT;
@@ -603,34 +588,36 @@ void Machine::sortPending(uint32_t n) {
     std::stable_sort(kPend_.begin(), kPend_.end(), byLane);
 }
 
-void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
+// Lays the register file out for `stride` lanes (the constants in every lane); false when
+// simulator.timeStep, which the integration reads, is not a double.
+bool Machine::kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes) {
   const Kernel& k = ks.k;
-  if (ks.lanes != 1) {
-    ks.regs.assign(k.regCount, 0.0);
-    for (size_t c = 0; c < k.constRegs.size(); ++c) ks.regs[k.constRegIndex[c]] = k.constRegs[c];
-    ks.lanes = 1;
+  if (ks.lanes != stride) {
+    ks.regs.assign(static_cast<size_t>(k.regCount) * stride, 0.0);
+    for (size_t c = 0; c < k.constRegs.size(); ++c)
+      for (uint32_t i = 0; i < stride; ++i)
+        ks.regs[static_cast<size_t>(k.constRegIndex[c]) * stride + i] = k.constRegs[c];
+    ks.lanes = stride;
     ks.bound.clear();
     ks.cacheObj = kNoObject;
   }
-  if (kAbs_.size() < kKernelLanes * k.locs.size()) {
-    kAbs_.resize(kKernelLanes * k.locs.size());
-    kObj_.resize(kKernelLanes * k.locs.size());
-  }
-  if (kBaseObj_.size() < kKernelLanes * k.bases.size())
-    kBaseObj_.resize(kKernelLanes * k.bases.size());
-  ++ks.lanesRun;
-  double* R = ks.regs.data();
-  if (k.hReg >= 0) {
-    const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
-    if (!hv.isDouble()) return runKernelFallback(ks, obj);
-    R[k.hReg] = hv.rawDouble();
-  }
-  if (!kernelPrologue1(ks, R, obj)) return runKernelFallback(ks, obj);
+  ks.lanesRun += lanes;
+  if (k.hReg < 0) return true;
+  const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
+  if (!hv.isDouble()) return false;
+  ks.regs[static_cast<size_t>(k.hReg) * stride] = hv.rawDouble();  // Integrate reads lane 0
+  return true;
+}
+
+void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
+  const Kernel& k = ks.k;
+  if (!kernelSetup(ks, 1, 1) || !kernelPrologue1(ks, ks.regs.data(), obj))
+    return runKernelFallback(ks, obj);
   kPend_.clear();
   if (kernelCode1(ks)) return runKernelFallback(ks, obj);
   if (k.phase == Phase::Discrete) {
     size_t next = 0;
-    kernelReplay(k, R, 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
+    kernelReplay(k, ks.regs.data(), 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
     return;
   }
   if (!kernelCommit1(ks)) runKernelFallback(ks, obj);
@@ -644,29 +631,9 @@ void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {
 void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n) {
   if (n == 1) return runKernel1(ks, objs[0]);
   const Kernel& k = ks.k;
-  const uint32_t stride = n == 1 ? 1 : kKernelLanes;
-  if (ks.lanes != stride) {
-    ks.regs.assign(static_cast<size_t>(k.regCount) * stride, 0.0);
-    for (size_t c = 0; c < k.constRegs.size(); ++c)
-      for (uint32_t i = 0; i < stride; ++i)
-        ks.regs[static_cast<size_t>(k.constRegIndex[c]) * stride + i] = k.constRegs[c];
-    ks.lanes = stride;
-    ks.bound.clear();
-  }
+  const bool hOk = kernelSetup(ks, kKernelLanes, n);
   double* R = ks.regs.data();
-  const size_t nl = k.locs.size(), nb = k.bases.size();
-  if (kAbs_.size() < kKernelLanes * nl) {
-    kAbs_.resize(kKernelLanes * nl);
-    kObj_.resize(kKernelLanes * nl);
-  }
-  if (kBaseObj_.size() < kKernelLanes * nb) kBaseObj_.resize(kKernelLanes * nb);
-  ks.lanesRun += n;
-  bool hOk = true;
-  if (k.hReg >= 0) {
-    const Value& hv = store.slots[store.objects[Store::kSimulator].base + kSimTimeStep];
-    hOk = hv.isDouble();
-    if (hOk) R[static_cast<size_t>(k.hReg) * stride] = hv.rawDouble();  // Integrate reads lane 0
-  }
+  const size_t nl = k.locs.size();
   // The fast path: a batch of self-only lanes where nothing fails (the common case).
   if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n)) {
     kPend_.clear();
@@ -688,32 +655,22 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
     }
   }
   // The exact path: a failure flag per lane, lanes committed (or run by the tree walk) in order.
-  if (n == 1)
-    kFailed_[0] = !hOk || !kernelPrologue1(ks, R, objs[0]);
-  else
-    for (uint32_t i = 0; i < n; ++i)
-      kFailed_[i] = !hOk || !kernelPrologue(k, R, stride, i, objs[i]);
   bool any = false;
-  for (uint32_t i = 0; i < n; ++i) any = any || !kFailed_[i];
-  kPend_.clear();
-  if (any) {
-    if (n == 1)
-      kFailed_[0] |= kernelCode1(ks);
-    else
-      batchCodeExact(k, R, n);
+  for (uint32_t i = 0; i < n; ++i) {
+    kFailed_[i] = !hOk || !kernelPrologue(k, R, kKernelLanes, i, objs[i]);
+    any = any || !kFailed_[i];
   }
+  kPend_.clear();
+  if (any) batchCodeExact(k, R, n);
   sortPending(n);
   size_t next = 0;
   for (uint32_t i = 0; i < n; ++i) {
     if (!kFailed_[i]) {
       if (k.phase == Phase::Discrete) {
-        if (n == 1)
-          kernelReplay(k, R, stride, i, next, ks.cacheAbs.data(), ks.cacheObjs.data());
-        else
-          kernelReplay(k, R, stride, i, next, kAbs_.data() + i * nl, kObj_.data() + i * nl);
+        kernelReplay(k, R, kKernelLanes, i, next, kAbs_.data() + i * nl, kObj_.data() + i * nl);
         continue;
       }
-      if (n == 1 ? kernelCommit1(ks) : kernelCommit(k, R, stride, i)) continue;
+      if (kernelCommit(k, R, kKernelLanes, i)) continue;
     }
     while (next < kPend_.size() && kPend_[next].first == i) ++next;
     ++ks.lanesFailed;

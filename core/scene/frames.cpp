@@ -7,13 +7,10 @@ namespace {
 // Every statement assigning `slot` (discrete or continuous), searching nested bodies.
 template <class Out>
 void findAssignments(const std::vector<CStmt>& body, int32_t slot, Out& out) {
-  for (const CStmt& s : body) {
+  forEachStmt(body, [&](const CStmt& s) {
     if ((s.op == StmtOp::AssignSelf || s.op == StmtOp::CreateAssign) && s.slot == slot)
       out.push_back({s.range, s.expr});
-    findAssignments(s.body, slot, out);
-    findAssignments(s.elseBody, slot, out);
-    for (const auto& c : s.cases) findAssignments(c, slot, out);
-  }
+  });
 }
 
 int32_t slotOf(const CompiledModel& m, const ClassInfo& c, const char* field) {

@@ -10,19 +10,6 @@ namespace acumen::sim {
 
 namespace {
 enum OutputMode { kWhenChanged, kAll, kFinalWhenChanged, kContinuousOnly, kLast };
-
-// The first assignment to field `name` of another object (`simulator.observes := ...`), for
-// the position of the end-of-run check of 8.12.
-const CStmt* findAssignment(const std::vector<CStmt>& ss, int32_t name) {
-  for (const CStmt& st : ss) {
-    if (st.op == StmtOp::AssignDyn && st.name == name) return &st;
-    for (const auto* sub : {&st.body, &st.elseBody})
-      if (const CStmt* f = findAssignment(*sub, name)) return f;
-    for (const auto& c : st.cases)
-      if (const CStmt* f = findAssignment(c, name)) return f;
-  }
-  return nullptr;
-}
 }  // namespace
 
 Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
@@ -136,9 +123,11 @@ RunStatus Simulation::finish() {
     e.object = Store::kSimulator;
     for (const char* field : {"observes", "expects"}) {
       int32_t id = model_.nameId(Name{field, 0});
-      const CStmt* at = nullptr;
+      const CStmt* at = nullptr;  // the first `simulator.observes := ...` (8.12)
       for (const ClassInfo& c : model_.classes)
-        if (!at && id >= 0) at = findAssignment(c.body, id);
+        forEachStmt(c.body, [&](const CStmt& st) {
+          if (!at && id >= 0 && st.op == StmtOp::AssignDyn && st.name == id) at = &st;
+        });
       if (at) {
         e.range = at->range;
         break;
