@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 
+#include "tests/core/kernel_compare.h"
 #include "tests/core/sim_helpers.h"
 
 using namespace acumen;
@@ -27,146 +28,6 @@ std::unique_ptr<Run> runWith(const std::string& text, const std::string& semanti
   r->sim->state().machine.useKernels = kernels;
   r->status = r->sim->run();
   return r;
-}
-
-std::string show(const Value& v) {
-  std::string s = formatValue(v);
-  s += " (";
-  s += valueKindName(v.kind());
-  if (v.isDouble()) {
-    std::ostringstream o;
-    o << std::hex << std::bit_cast<uint64_t>(v.rawDouble());
-    s += " 0x" + o.str();
-  }
-  return s + ")";
-}
-
-// Same kind, same value, doubles by bit pattern, recursively.
-bool sameValue(const Value& a, const Value& b) {
-  if (a.kind() != b.kind()) return false;
-  switch (a.kind()) {
-    case ValueKind::Int:
-      return a.asInt() == b.asInt();
-    case ValueKind::Double:
-      return std::bit_cast<uint64_t>(a.rawDouble()) == std::bit_cast<uint64_t>(b.rawDouble());
-    case ValueKind::Bool:
-      return a.asBool() == b.asBool();
-    case ValueKind::String:
-      return a.str() == b.str();
-    case ValueKind::Vector:
-    case ValueKind::List: {
-      const ValueVec &x = a.elems(), &y = b.elems();
-      if (x.size() != y.size()) return false;
-      for (size_t i = 0; i < x.size(); ++i)
-        if (!sameValue(x[i], y[i])) return false;
-      return true;
-    }
-    case ValueKind::ObjRef:
-      return a.objectIndex() == b.objectIndex();
-    default:
-      return formatValue(a) == formatValue(b);
-  }
-}
-
-bool sameBitsD(double a, double b) {
-  return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
-}
-
-// The first difference between run `k` (kernels) and run `t` (tree walk only), or "".
-std::string firstDifference(const Run& k, const Run& t) {
-  std::ostringstream o;
-  if (k.status != t.status) {
-    o << "status " << static_cast<int>(k.status) << " vs " << static_cast<int>(t.status)
-      << "; errors: [" << k.errorText() << "] vs [" << t.errorText() << "]";
-    return o.str();
-  }
-  const Diagnostic* dk = k.sim->error();
-  const Diagnostic* dt = t.sim->error();
-  if ((dk == nullptr) != (dt == nullptr)) return "error present in only one run";
-  if (dk) {
-    if (dk->message != dt->message)
-      return "error message [" + dk->message + "] vs [" + dt->message + "]";
-    if (dk->range.begin != dt->range.begin || dk->range.end != dt->range.end) {
-      o << "error range " << dk->range.begin << ".." << dk->range.end << " vs " << dt->range.begin
-        << ".." << dt->range.end;
-      return o.str();
-    }
-    if (dk->kind != dt->kind) return "error kind differs";
-    const RuntimeError &ek = k.sim->errorInfo(), &et = t.sim->errorInfo();
-    if (ek.message != et.message || ek.object != et.object || ek.field != et.field)
-      return "errorInfo differs: [" + ek.message + "|" + ek.field + "] vs [" + et.message + "|" +
-             et.field + "]";
-    if (!sameBitsD(k.sim->state().errorTime, t.sim->state().errorTime)) return "errorTime differs";
-  }
-  if (k.sim->stepCount() != t.sim->stepCount()) {
-    o << "stepCount " << k.sim->stepCount() << " vs " << t.sim->stepCount();
-    return o.str();
-  }
-  if (k.sim->rowCount() != t.sim->rowCount()) {
-    o << "rowCount " << k.sim->rowCount() << " vs " << t.sim->rowCount();
-    return o.str();
-  }
-  if (!sameBitsD(k.time(), t.time()))
-    return "final time " + formatDouble(k.time()) + " vs " + formatDouble(t.time());
-
-  // The trace.
-  const sim::Trace &a = k.trace, &b = t.trace;
-  if (a.rowCount() != b.rowCount()) {
-    o << "trace rows " << a.rowCount() << " vs " << b.rowCount();
-    return o.str();
-  }
-  for (size_t r = 0; r < a.rowCount(); ++r) {
-    if (!sameBitsD(a.time(r), b.time(r)) || a.resultType(r) != b.resultType(r)) {
-      o << "row " << r << ": time " << formatDouble(a.time(r)) << " "
-        << resultTypeSpelling(a.resultType(r)) << " vs " << formatDouble(b.time(r)) << " "
-        << resultTypeSpelling(b.resultType(r));
-      return o.str();
-    }
-  }
-  if (a.columnCount() != b.columnCount()) {
-    o << "trace columns " << a.columnCount() << " vs " << b.columnCount();
-    return o.str();
-  }
-  for (size_t c = 0; c < a.columnCount(); ++c) {
-    const sim::Trace::Column &ca = a.column(c), &cb = b.column(c);
-    if (ca.header != cb.header || ca.firstRow != cb.firstRow ||
-        ca.values.size() != cb.values.size()) {
-      o << "column " << c << ": " << ca.header << " from " << ca.firstRow << " x"
-        << ca.values.size() << " vs " << cb.header << " from " << cb.firstRow << " x"
-        << cb.values.size();
-      return o.str();
-    }
-    for (size_t r = 0; r < ca.values.size(); ++r)
-      if (!sameValue(ca.values[r], cb.values[r])) {
-        o << "row " << ca.firstRow + r << " (time " << formatDouble(a.time(ca.firstRow + r)) << ") "
-          << ca.header << ": " << show(ca.values[r]) << " vs " << show(cb.values[r]);
-        return o.str();
-      }
-  }
-  if (a.objects().size() != b.objects().size()) return "trace objects differ";
-  for (size_t i = 0; i < a.objects().size(); ++i) {
-    const auto &x = a.objects()[i], &y = b.objects()[i];
-    if (x.id != y.id || x.className != y.className || x.firstRow != y.firstRow ||
-        x.endRow != y.endRow)
-      return "trace object " + x.id + " vs " + y.id;
-  }
-
-  // The final store.
-  const Store &sa = k.sim->state().store(), &sb = t.sim->state().store();
-  if (sa.objects.size() != sb.objects.size() || sa.slots.size() != sb.slots.size())
-    return "store sizes differ";
-  for (size_t i = 0; i < sa.objects.size(); ++i) {
-    const ObjectRec &x = sa.objects[i], &y = sb.objects[i];
-    if (x.idText != y.idText || x.cls != y.cls || x.alive != y.alive || x.parent != y.parent ||
-        x.base != y.base || x.children != y.children)
-      return "store object " + x.idText + " vs " + y.idText;
-  }
-  for (size_t s = 0; s < sa.slots.size(); ++s)
-    if (!sameValue(sa.slots[s], sb.slots[s])) {
-      o << "final store slot " << s << ": " << show(sa.slots[s]) << " vs " << show(sb.slots[s]);
-      return o.str();
-    }
-  return "";
 }
 
 struct Pair {
@@ -430,8 +291,8 @@ TEST(KernelDifferential, KindSensitiveEquality) {
   expectSameEverywhere(text, 5);
   auto r = runWith(text, "traditional", true);
   ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
-  EXPECT_TRUE(sameValue(r->field("#0.2", "hits"), Value::real(0.0)));
-  EXPECT_TRUE(sameValue(r->field("#0.2", "hitsD"), Value::real(1.0)));
+  EXPECT_TRUE(Value::sameBits(r->field("#0.2", "hits"), Value::real(0.0)));
+  EXPECT_TRUE(Value::sameBits(r->field("#0.2", "hitsD"), Value::real(1.0)));
 }
 
 TEST(KernelDifferential, IntegerFieldsBecomeDoubles) {
