@@ -4,6 +4,10 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+# asmjit: native code for the engine's kernels (core/eval/kernel_jit.h), on x86-64.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  find_package(asmjit REQUIRED CONFIG)
+endif()
 
 # SUNDIALS (CVODE) for the stiff BDF semantics.
 find_library(SUNDIALS_CVODE_LIB sundials_cvode REQUIRED)

@@ -19,6 +19,9 @@ acumen_core_part(acumen_lang lang acumen_support)
 # libraries, which CMake links correctly.
 acumen_core_part(acumen_sym sym acumen_lang acumen_eval)
 acumen_core_part(acumen_eval eval acumen_lang acumen_sym Eigen3::Eigen)
+if(TARGET asmjit::asmjit)
+  target_link_libraries(acumen_eval PRIVATE asmjit::asmjit)
+endif()
 # The kernel loops run one operation over many lanes; -O3 vectorises them (element-wise IEEE
 # operations, so the results are the same bits; -ffp-contract=off still forbids fused ones).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/eval/vm_kernel.cpp PROPERTIES

@@ -70,6 +70,22 @@ const ValueVec& Value::elems() const {
   return static_cast<const VectorBox*>(u_.h)->v;
 }
 
+bool Value::vectorLayout(int32_t& begin, int32_t& end) {
+  static_assert(offsetof(HeapBox, refs) == 0 && sizeof(HeapBox::refs) == 4);
+  static const bool ok = [] {
+    VectorBox box(ValueVec(3));
+    const char* vec = reinterpret_cast<const char*>(&box.v);
+    const Value* const* words = reinterpret_cast<const Value* const*>(vec);
+    return words[0] == box.v.data() && words[1] == box.v.data() + 3;
+  }();
+  VectorBox probe{ValueVec{}};
+  const ptrdiff_t at = reinterpret_cast<const char*>(&probe.v) -
+                       reinterpret_cast<const char*>(static_cast<const HeapBox*>(&probe));
+  begin = static_cast<int32_t>(at);
+  end = static_cast<int32_t>(at + static_cast<ptrdiff_t>(sizeof(Value*)));
+  return ok;
+}
+
 ValueVec* Value::uniqueElems() {
   if (kind_ != ValueKind::Vector || u_.h->refs.load(std::memory_order_acquire) != 1) return nullptr;
   return &const_cast<VectorBox*>(static_cast<const VectorBox*>(u_.h))->v;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -117,6 +118,13 @@ class Value {
   void overwriteDouble(double v) { u_.d = v; }
 
   ValueKind kind() const { return kind_; }
+  // Where the kind and the number sit in a Value (native kernels read and write them).
+  static constexpr size_t kindOffset() { return offsetof(Value, kind_); }
+  static constexpr size_t payloadOffset() { return offsetof(Value, u_); }
+  // Where a vector's elements begin and end, as byte offsets from its heap box (which holds
+  // the reference count at offset 0); false when this standard library's vector layout is
+  // not the expected pair of pointers (then native code does not read vectors).
+  static bool vectorLayout(int32_t& begin, int32_t& end);
   bool isInt() const { return kind_ == ValueKind::Int; }
   bool isDouble() const { return kind_ == ValueKind::Double; }
   bool isNumber() const { return kind_ == ValueKind::Int || kind_ == ValueKind::Double; }

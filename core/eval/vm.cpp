@@ -120,7 +120,7 @@ void Machine::traverse(Phase ph) {
         continue;
       }
       uint32_t c = kids[top.second];
-      if (kids.size() - top.second > 1) {
+      if (useBatches && kids.size() - top.second > 1) {
         // Childless siblings of one class run as the lanes of one kernel batch; their bodies
         // touch only their own fields, so running them side by side changes nothing.
         const SiblingRuns& sr = siblingRuns(top.first);

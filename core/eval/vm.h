@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/eval/kernel.h"
+#include "core/eval/kernel_jit.h"
 #include "core/eval/program.h"
 #include "core/eval/store.h"
 
@@ -59,7 +60,9 @@ class Machine {
   // ACUMEN_NO_KERNELS=1 in the environment runs everything through the tree walk (for
   // comparing results when a kernel is suspected).
   explicit Machine(const CompiledModel& m)
-      : useKernels(!std::getenv("ACUMEN_NO_KERNELS")), m_(&m) {}
+      : useKernels(!std::getenv("ACUMEN_NO_KERNELS")),
+        jitThreshold(defaultJitThreshold()),
+        m_(&m) {}
   // Kernels keep pointers into their own register files and into the store.
   Machine(const Machine&) = delete;
   Machine& operator=(const Machine&) = delete;
@@ -72,6 +75,13 @@ class Machine {
   std::vector<GuardSample>* guards = nullptr;
   std::vector<bool> pinned;  // per absolute slot: discrete writes ignored (CLI overrides)
   bool useKernels = true;    // run class bodies as kernels where they compile (kernel.h)
+  // A single-object kernel is translated to native code (kernel_jit.h) once it has run this
+  // many times; kNoJit: never. ACUMEN_NO_JIT=1 or ACUMEN_JIT_THRESHOLD=N in the environment
+  // set the default.
+  static constexpr uint64_t kNoJit = ~uint64_t{0};
+  uint64_t jitThreshold = 200;
+  static uint64_t defaultJitThreshold();
+  bool useBatches = true;  // siblings of one class run as lanes of one batch (tests: false)
 
   // Builds #0.0 and Main and runs Main's private section (7.3).
   void initialStore();
@@ -166,6 +176,10 @@ class Machine {
     std::vector<std::pair<Value*, const double*>> overwrites1;  // a number, on every run
     std::vector<std::pair<Value*, const double*>> fresh1;       // the same, not loaded
     std::vector<uint32_t> stampChecks1;  // Store1 entries to check against the write stamps
+    // The native code's tables (kernel_jit.h, NativeArgs).
+    std::vector<std::pair<const Value*, double*>> vecLoads1;
+    std::vector<std::pair<const Value*, uint64_t>> bases1;   // base fields, the objects bound
+    std::vector<std::pair<Value*, uint64_t>> nativeStores1;  // every store: field, absolute slot
     // The code with its register addresses resolved, for single objects (regs of stride 1).
     struct Bound {
       const void* label;
@@ -176,6 +190,10 @@ class Machine {
       uintptr_t aux;  // Builtin, pend index, or the Bound index a Block jumps to
     };
     std::vector<Bound> bound;
+    // Native code for the single-object path, once the kernel has run jitThreshold times.
+    enum : uint8_t { JitUntried, JitReady, JitOff } jit = JitUntried;
+    JitPlan plan;  // what the native code loads and stores itself (from bindSingle)
+    std::unique_ptr<NativeKernel> native;
   };
 
  public:
@@ -214,6 +232,7 @@ class Machine {
     return static_cast<size_t>(cls) * 3 + variant;
   }
   void runKernel1(KernelSlot& ks, uint32_t obj);
+  uint32_t runNative(KernelSlot& ks);
   bool kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes);
   void runKernelFallback(KernelSlot& ks, uint32_t obj);
   void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n);
@@ -227,9 +246,12 @@ class Machine {
   const SiblingRuns& siblingRuns(uint32_t parent);
   void sortPending(uint32_t n);
   bool kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32_t lane, uint32_t obj);
-  bool kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj);
+  bool kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj, bool native);
   void bindSingle(KernelSlot& ks, double* R);
   bool kernelCommit1(KernelSlot& ks);
+  void compileJit(KernelSlot& ks);
+  static void nativePend(void* machine, uint32_t pend);
+  static Value* nativeVecForWrite(Value* dst, uint32_t width);
   bool kernelCode1(KernelSlot& ks);  // one object, direct-threaded; true when the lane failed
   template <bool Exact>
   bool kernelCode(const Kernel& k, double* R, uint32_t n);

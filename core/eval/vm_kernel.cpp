@@ -4,6 +4,7 @@
 // instead, at its place in the order, so the run is the one the interpreter alone makes.
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -91,7 +92,7 @@ bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32
 // One object (not a batch): the resolution of its fields is kept between runs, as pointers
 // into the store (valid while the tree, the object references and the slot array are
 // unchanged).
-bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj) {
+bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj, bool native) {
   const Kernel& k = ks.k;
   const size_t nb = k.bases.size();
   const uint32_t sbase = store.objects[obj].base;
@@ -110,14 +111,17 @@ bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj) {
     bindSingle(ks, R);
     return true;
   }
-  uint32_t bad = 0;
-  for (const auto& [src, dst] : ks.numLoads1) {
-    bad |= static_cast<uint32_t>(src->kind()) ^ static_cast<uint32_t>(ValueKind::Double);
-    *dst = src->rawDouble();
+  if (!native) {  // (the native code loads the numbers itself)
+    uint32_t bad = 0;
+    for (const auto& [src, dst] : ks.numLoads1) {
+      bad |= static_cast<uint32_t>(src->kind()) ^ static_cast<uint32_t>(ValueKind::Double);
+      *dst = src->rawDouble();
+    }
+    if (bad) return false;
   }
-  if (bad) return false;
   for (const KernelSlot::Load1& l : ks.loads1)
-    if (!loadLoc(k, k.locs[l.loc], R, 1, 0, *l.src)) return false;
+    if (!(native && l.shape == KShape::Vec) && !loadLoc(k, k.locs[l.loc], R, 1, 0, *l.src))
+      return false;
   return true;
 }
 
@@ -132,11 +136,30 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
   Value* slots = store.slots.data();
   ks.loads1.clear();
   ks.numLoads1.clear();
+  ks.vecLoads1.clear();
+  ks.nativeStores1.clear();
+  ks.bases1.clear();
+  const uint32_t sbase = store.objects[ks.cacheObj].base;
+  for (size_t b = 0; b < k.bases.size(); ++b)
+    ks.bases1.push_back({slots + sbase + static_cast<uint32_t>(k.bases[b].slot), ks.cacheBases[b]});
+  ks.plan = JitPlan{};
+  ks.plan.bases = k.bases.size();
+  if (k.hReg >= 0) {  // the time step, read like a field (kernelSetup checks it as well)
+    ks.numLoads1.push_back(
+        {slots + store.objects[Store::kSimulator].base + kSimTimeStep, R + k.hReg});
+    ks.plan.loads.push_back(static_cast<uint32_t>(k.hReg));
+  }
   for (uint32_t li : k.loadList) {
-    if (k.locs[li].shape == KShape::Num)
+    if (k.locs[li].shape == KShape::Num) {
       ks.numLoads1.push_back({slots + kAbs_[li], R + k.locs[li].init});
-    else
-      ks.loads1.push_back({slots + kAbs_[li], R + k.locs[li].init, li, k.locs[li].shape});
+      ks.plan.loads.push_back(k.locs[li].init);
+      continue;
+    }
+    if (k.locs[li].shape == KShape::Vec) {
+      ks.vecLoads1.push_back({slots + kAbs_[li], R + k.locs[li].init});
+      ks.plan.vecLoads.push_back({k.locs[li].init, k.locs[li].width});
+    }
+    ks.loads1.push_back({slots + kAbs_[li], R + k.locs[li].init, li, k.locs[li].shape});
   }
   ks.stores1.clear();
   ks.stampChecks1.clear();
@@ -152,6 +175,15 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
                           l.loaded && l.shape == KShape::Num,
                           l.written && l.stamp,
                           l.shape != KShape::Num};
+    ks.nativeStores1.push_back({st.dst, st.abs});
+    JitPlan::Store ns;
+    ns.regs = l.final;
+    ns.vec = st.vec;
+    ns.isDouble = st.overwrite;
+    ns.dirty = l.dirty;
+    ns.checkStamp = l.stamp;
+    ns.setStamp = st.stamp;
+    ks.plan.stores.push_back(std::move(ns));
     if (!st.dirty && !l.stamp && !st.vec) {
       (st.overwrite ? ks.overwrites1 : ks.fresh1).push_back({st.dst, st.src});
       continue;
@@ -609,18 +641,95 @@ bool Machine::kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes) {
   return true;
 }
 
+uint32_t Machine::runNative(KernelSlot& ks) {
+  const NativeArgs args{ks.regs.data(),
+                        ks.bases1.data(),
+                        ks.numLoads1.data(),
+                        ks.vecLoads1.data(),
+                        ks.nativeStores1.data(),
+                        eStamp_.data(),
+                        eEpoch_,
+                        this};
+  kPend_.clear();
+  return ks.native->fn()(&args);
+}
+
 void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
   const Kernel& k = ks.k;
-  if (!kernelSetup(ks, 1, 1) || !kernelPrologue1(ks, ks.regs.data(), obj))
-    return runKernelFallback(ks, obj);
+  // The steady state of native code: the same object bound in the same tree and slot array,
+  // and nothing for the C++ side to load (strings).
+  if (ks.native && ks.cacheObj == obj && ks.cacheVersion == store.structureVersion &&
+      ks.cacheSlots == store.slots.data() && ks.lanes == 1 &&
+      ks.loads1.size() == ks.vecLoads1.size()) {
+    if (uint32_t rc = runNative(ks); rc != kNativeRebind) {
+      ++ks.lanesRun;
+      if (rc != kNativeOk) return runKernelFallback(ks, obj);
+      if (k.phase == Phase::Discrete) {
+        size_t next = 0;
+        kernelReplay(k, ks.regs.data(), 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
+      }
+      return;
+    }
+  }
+  const bool native = ks.native != nullptr;
+  if (!kernelSetup(ks, 1, 1)) return runKernelFallback(ks, obj);
+  double* R = ks.regs.data();  // (laid out by kernelSetup)
+  if (!kernelPrologue1(ks, R, obj, native)) return runKernelFallback(ks, obj);
   kPend_.clear();
-  if (kernelCode1(ks)) return runKernelFallback(ks, obj);
+  if (native) {
+    if (runNative(ks) != kNativeOk) return runKernelFallback(ks, obj);
+  } else if (kernelCode1(ks)) {
+    return runKernelFallback(ks, obj);
+  }
   if (k.phase == Phase::Discrete) {
     size_t next = 0;
-    kernelReplay(k, ks.regs.data(), 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
-    return;
+    kernelReplay(k, R, 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
+  } else if (!native && !kernelCommit1(ks)) {  // (the native code stores itself)
+    return runKernelFallback(ks, obj);
   }
-  if (!kernelCommit1(ks)) runKernelFallback(ks, obj);
+  if (!native && ks.jit == KernelSlot::JitUntried && ks.lanesRun >= jitThreshold) compileJit(ks);
+}
+
+// After a successful run (ks.plan is bound): the native code, or the interpreter for good.
+void Machine::compileJit(KernelSlot& ks) {
+  static const JitHooks hooks{&Machine::nativePend, [](Value* dst, double v) { dst->setReal(v); },
+                              &Machine::nativeVecForWrite};
+  std::string error;
+  const auto t0 = std::chrono::steady_clock::now();
+  ks.native = compileNative(ks.k, ks.plan, hooks, &error);
+  ks.jit = ks.native ? KernelSlot::JitReady : KernelSlot::JitOff;
+  if (!std::getenv("ACUMEN_KERNEL_DUMP")) return;
+  const char* cls = m_->classes[static_cast<size_t>(ks.k.cls)].name.c_str();
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  if (ks.native)
+    std::fprintf(stderr, "native code for %s: %zu bytes in %.0f us (%zu loads, %zu stores)\n",
+                 cls, ks.native->bytes(), us, ks.numLoads1.size() + ks.loads1.size(),
+                 ks.plan.stores.size());
+  else
+    std::fprintf(stderr, "no native code for %s: %s\n", cls, error.c_str());
+}
+
+void Machine::nativePend(void* machine, uint32_t pend) {
+  static_cast<Machine*>(machine)->kPend_.push_back({0, pend});
+}
+
+// As storeVector: in place when the field alone owns a vector of that length (and no element
+// holds heap data the native stores would overwrite), else a new vector.
+Value* Machine::nativeVecForWrite(Value* dst, uint32_t width) {
+  if (ValueVec* es = dst->uniqueElems(); es && es->size() == width) {
+    bool plain = true;
+    for (const Value& e : *es) plain = plain && !e.isString() && !e.isVector() && !e.isList();
+    if (plain) return es->data();
+  }
+  *dst = Value::vector(ValueVec(width, Value::real(0.0)));
+  return dst->uniqueElems()->data();
+}
+
+uint64_t Machine::defaultJitThreshold() {
+  if (std::getenv("ACUMEN_NO_JIT")) return kNoJit;
+  if (const char* t = std::getenv("ACUMEN_JIT_THRESHOLD")) return std::strtoull(t, nullptr, 10);
+  return 200;
 }
 
 void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {
@@ -690,7 +799,9 @@ std::string Machine::kernelReport() const {
       continue;
     }
     out += std::to_string(ks.lanesRun) + " lanes, " + std::to_string(ks.lanesFailed) +
-           " run by the interpreter\n";
+           " run by the interpreter";
+    if (ks.native) out += ", native code " + std::to_string(ks.native->bytes()) + " bytes";
+    out += "\n";
   }
   return out;
 }

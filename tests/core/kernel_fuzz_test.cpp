@@ -461,7 +461,10 @@ class ModelGen {
 
 // ---------------------------------------------------------------------------------------------
 
-std::unique_ptr<Run> runWith(const std::string& text, const std::string& semantics, bool kernels) {
+// `native`: every object runs alone (no batches) and kernels become native code at once (else
+// kernels stay interpreted).
+std::unique_ptr<Run> runWith(const std::string& text, const std::string& semantics, bool kernels,
+                             bool native = false) {
   auto r = compileOnly(text);
   if (!r->model) return r;
   const sim::Semantics* s = sim::registry().find(semantics);
@@ -474,6 +477,8 @@ std::unique_ptr<Run> runWith(const std::string& text, const std::string& semanti
   r->sim = std::make_unique<sim::Simulation>(*r->model, *s, opts);
   r->sim->addListener(&r->trace);
   r->sim->state().machine.useKernels = kernels;
+  r->sim->state().machine.jitThreshold = native ? 0 : Machine::kNoJit;
+  r->sim->state().machine.useBatches = !native;
   r->status = r->sim->run();
   return r;
 }
@@ -486,6 +491,7 @@ size_t envSize(const char* name, size_t dflt) {
 struct Outcome {
   bool compiled = false;
   bool error = false;
+  bool native = false;  // native code ran
   uint64_t lanes = 0, lanesTried = 0;
   std::string diff;
 };
@@ -493,7 +499,8 @@ struct Outcome {
 // Runs one model with and without kernels under `semantics`; reports the first difference.
 Outcome check(const std::string& text, const std::string& semantics, uint32_t seed) {
   Outcome out;
-  auto k = runWith(text, semantics, true);
+  // Odd seeds with native code (every object alone), even seeds with the interpreted kernels.
+  auto k = runWith(text, semantics, true, seed % 2 == 1);
   if (!k->model) return out;
   out.compiled = true;
   auto t = runWith(text, semantics, false);
@@ -501,6 +508,7 @@ Outcome check(const std::string& text, const std::string& semantics, uint32_t se
   out.error = k->status == sim::RunStatus::Error;
   out.lanes = kernelLanesDone(k->sim->state().machine.kernelReport());
   out.lanesTried = kernelLanesTried(k->sim->state().machine.kernelReport());
+  out.native = k->sim->state().machine.kernelReport().find("native code") != std::string::npos;
   EXPECT_EQ(out.diff, "") << "seed " << seed << ", semantics " << semantics
                           << ", kernels on vs off\nerror (kernels): " << k->errorText()
                           << "\nkernel report:\n"
@@ -581,7 +589,7 @@ TEST(KernelFuzz, ModelFromFile) {
 TEST(KernelFuzz, GeneratedModelsAgreeWithAndWithoutKernels) {
   const size_t models = envSize("KERNEL_FUZZ_MODELS", 300);
   const size_t first = envSize("KERNEL_FUZZ_FIRST", 1);
-  size_t compiled = 0, errors = 0, withLanes = 0, extraRuns = 0, mismatches = 0;
+  size_t compiled = 0, errors = 0, withLanes = 0, withNative = 0, extraRuns = 0, mismatches = 0;
   for (size_t m = 0; m < models; ++m) {
     const uint32_t seed = static_cast<uint32_t>(first + m);
     const std::string text = ModelGen(seed).generate();
@@ -597,6 +605,7 @@ TEST(KernelFuzz, GeneratedModelsAgreeWithAndWithoutKernels) {
     ++compiled;
     errors += o.error;
     withLanes += o.lanes > 0;
+    withNative += o.native;
     mismatches += !o.diff.empty();
     // Every third model also under rk4, every third (another one) under forward-euler.
     if (seed % 3 == 1) {
@@ -609,8 +618,8 @@ TEST(KernelFuzz, GeneratedModelsAgreeWithAndWithoutKernels) {
   }
   std::fprintf(stderr,
                "kernel fuzz: %zu models, %zu compiled, %zu ended in a run-time error, %zu ran "
-               "kernel lanes, %zu runs under rk4/forward-euler, %zu mismatches\n",
-               models, compiled, errors, withLanes, extraRuns, mismatches);
+               "kernel lanes (%zu native code), %zu runs under rk4/forward-euler, %zu mismatches\n",
+               models, compiled, errors, withLanes, withNative, extraRuns, mismatches);
   // Most generated models are valid Acumen, and kernels really ran in many of them.
   EXPECT_GE(compiled * 10, models * 9) << "too many generated models do not compile";
   if (!std::getenv("ACUMEN_NO_KERNELS")) {  // (observed: 185 of 300)

@@ -2,8 +2,10 @@
 // kernels (the default) and with Machine::useKernels = false, under the traditional semantics
 // and under rk4 and dopri45 (derivative traversals without integration), and compares the
 // whole trace (every row, every field, doubles by bit pattern), the final store and the error
-// (message, range, time, object, field). Plus: kernels are really used (kernelReport), and the
-// discrete fixed point across lanes where some lanes assign and others do not.
+// (message, range, time, object, field); a third run with native code for every kernel
+// (kernel_jit.h: every object alone, compiled at once) must agree as well. Plus: kernels are really
+// used (kernelReport), and the discrete fixed point across lanes where some lanes assign and others
+// do not.
 #include <bit>
 #include <cstdint>
 #include <cstdio>
@@ -22,16 +24,20 @@ namespace {
 const char* const kSemantics[] = {"traditional", "rk4", "dopri45"};
 
 std::unique_ptr<Run> runWith(const std::string& text, const std::string& semantics, bool kernels,
-                             sim::SimulationOptions opts = {}) {
+                             sim::SimulationOptions opts = {}, bool native = false) {
   auto r = start(text, semantics, opts);
   if (!r->sim) return r;
   r->sim->state().machine.useKernels = kernels;
+  if (native) {
+    r->sim->state().machine.jitThreshold = 0;
+    r->sim->state().machine.useBatches = false;
+  }
   r->status = r->sim->run();
   return r;
 }
 
 struct Pair {
-  std::unique_ptr<Run> kernels, tree;
+  std::unique_ptr<Run> kernels, tree, native;
 };
 
 // Runs `text` with and without kernels under `semantics`, expects identical outcomes.
@@ -48,6 +54,12 @@ Pair expectSame(const std::string& text, const std::string& semantics,
   EXPECT_EQ(diff, "") << "semantics " << semantics << "\n"
                       << "kernels:\n"
                       << p.kernels->sim->state().machine.kernelReport() << "model:\n"
+                      << text;
+  p.native = runWith(text, semantics, true, opts, true);
+  diff = firstDifference(*p.native, *p.tree);
+  EXPECT_EQ(diff, "") << "semantics " << semantics << ", native code\n"
+                      << "kernels:\n"
+                      << p.native->sim->state().machine.kernelReport() << "model:\n"
                       << text;
   return p;
 }
@@ -414,6 +426,67 @@ TEST(KernelDifferential, SeveralStringsPending) {
       "end\n");
 }
 
+// Native code (kernel_jit.h): single objects with numbers, vectors, strings (loaded by the C++
+// side), masks, fields of other objects, and the slow paths of the stores.
+TEST(KernelDifferential, NativeSingleObjects) {
+  expectSameEverywhere(
+      "class Body(x, v)\n"
+      "  private x' := 0; x'' := 0; k := 2.0; e := 0; s := \"start\"; n := 0 end\n"
+      "  x'' = -k*x - 0.1*x';\n"
+      "  e = 0.5*x'^2 + 0.5*k*x^2;\n"
+      "  s = 2*x;\n"  // a string at first, then a number (the store's slow path)
+      "  if x < 0.2 && n == 0  n := 1  end\n"
+      "end\n"
+      "class Main(simulator)\n"
+      "  private b := create Body(1.0, 0); p := [1, 2, 3]; p' := [0, 0, 0];\n"
+      "    p'' := [0, 0, 0]; q := [0, 0]; mode := \"A\"; m := 0; c := 0 end\n"
+      "  simulator.timeStep := 0.01; simulator.endTime := 3;\n"
+      "  p'' = -p + [b.x, b.e, 1];\n"
+      "  q = [dot(p, [1, 0, 0]), b.x'];\n"
+      "  b.k = 2 + 0.1*dot(p, [1, 0, 0]);\n"
+      "  if b.x > 0.5  m = 1  else  m = atan2(b.x, 2) end;\n"
+      "  switch mode\n"
+      "    case \"A\"  c = sin(b.x) / cos(b.x);  if b.x < 0  mode := \"B\"  end\n"
+      "    case \"B\"  c = b.x^3 + abs(b.x) ^ 0.5;  if b.x > 0  mode := \"A\"  end\n"
+      "  end\n"
+      "end\n");
+}
+
+// Vector fields updated in place (no trace row holds them between rows), and written by
+// another object: the stamps.
+TEST(KernelDifferential, NativeVectorsInPlaceAndStamps) {
+  expectSameEverywhere(
+      "class Arm(p)\n"
+      "  private p' := [0, 0]; p'' := [0, 0]; f := [0, 0] end\n"
+      "  p'' = f - p;\n"
+      "end\n"
+      "class Main(simulator)\n"
+      "  private a := create Arm([1, 0]); t := 0; t' := 1 end\n"
+      "  simulator.continuousSkip := 25;\n"
+      "  t' = 1;\n"
+      "  if t > 1  a.f = [0.5, -0.5]  else  a.f = [0, 0]  end\n"
+      "end\n",
+      5);
+}
+
+// A field holding another object now and then: the native code's bindings are made again.
+TEST(KernelDifferential, NativeRebindsWhenAReferenceChanges) {
+  expectSameEverywhere(
+      "class P(x)\n"
+      "  private x' := 1 end\n"
+      "  x' = -x\n"
+      "end\n"
+      "class Main(simulator)\n"
+      "  private a := create P(1.0); b := create P(2.0); cur := create P(3.0); y := 0;\n"
+      "    t := 0; t' := 1 end\n"
+      "  simulator.endTime := 3;\n"
+      "  t' = 1;\n"
+      "  y = cur.x * 2;\n"
+      "  if t > 1 && t < 2  cur := a  end;\n"
+      "  if t >= 2  cur := b  end\n"
+      "end\n");
+}
+
 // ---------------------------------------------------------------------------------------------
 // 2. Kernels are really used.
 
@@ -439,6 +512,37 @@ TEST(KernelUse, ManyBallsRunAsKernels) {
 
   auto t = runWith(ballsModel(balls), "traditional", false);
   EXPECT_EQ(t->sim->state().machine.kernelReport(), "");
+  EXPECT_EQ(firstDifference(*r, *t), "");
+}
+
+TEST(KernelUse, NativeCodeForSingleObjects) {
+  const std::string text =
+      "class Body(x)\n"
+      "  private x' := 0.0; x'' := 0.0 end\n"
+      "  x'' = -4.0*x\n"
+      "end\n"
+      "class Main(simulator)\n"
+      "  private b := create Body(1.0); e := 0.0 end\n"
+      "  simulator.endTime := 5;\n"
+      "  e = b.x^2 + b.x'^2/4\n"
+      "end\n";
+  auto r = runWith(text, "traditional", true);  // the default threshold (200 runs)
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  std::string report = r->sim->state().machine.kernelReport();
+  SCOPED_TRACE(report);
+  for (const char* cls : {"Body", "Main"}) {
+    Lanes c = lanesOf(report, cls, "continuous");
+    EXPECT_GE(c.run, 500u) << cls;
+    EXPECT_EQ(c.failed, 0u) << cls;
+    EXPECT_NE(report.find(std::string(cls) + " continuous: " + std::to_string(c.run) +
+                          " lanes, 0 run by the interpreter, native code"),
+              std::string::npos)
+        << cls;
+  }
+  // x'' = -4x from x = 1, x' = 0: e = x^2 + x'^2/4 starts at 1; semi-implicit Euler keeps it
+  // within O(h) of that.
+  EXPECT_NEAR(r->num("#0", "e"), 1.0, 0.05);
+  auto t = runWith(text, "traditional", false);
   EXPECT_EQ(firstDifference(*r, *t), "");
 }
 
