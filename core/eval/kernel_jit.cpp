@@ -88,11 +88,7 @@ struct Emitter {
       cc.movsd(t, mem(r));
     return t;
   }
-  x86::Xmm zero() {
-    x86::Xmm z = cc.newXmmSd();
-    cc.xorpd(z, z);
-    return z;
-  }
+  x86::Mem zero64;  // +0.0 in the constant pool
   void def(uint32_t d, const x86::Xmm& t) {
     v[d] = t;
     has[d] = 1;
@@ -129,6 +125,7 @@ struct Emitter {
     fail = cc.newLabel();
     rebind = cc.newLabel();
     one64 = const64(1.0);
+    zero64 = const64(0.0);
     two64 = const64(2.0);
     one128 = const128(0x3ff0000000000000ull);
     signMask = const128(0x8000000000000000ull);
@@ -217,18 +214,13 @@ struct Emitter {
     cc.emit(id, t, src(in.b));
     def(in.d, t);
   }
-  // Both operands NaN: the lane fails (the tree walk decides which NaN comes out).
-  void twoNanCheck(const KInstr& in, const x86::Xmm& r) {
-    Label ok = cc.newLabel();
+  // A NaN result: the lane fails. The interpreter fails only when both operands are NaN (then
+  // the tree walk decides which NaN comes out); failing on every NaN sum or product is a
+  // superset, so just as exact, and it is one test and one jump to a shared exit, which keeps
+  // the code's blocks few (the register allocator's time grows with them).
+  void nanCheck(const x86::Xmm& r) {
     cc.ucomisd(r, r);
-    cc.jnp(ok);
-    x86::Xmm a = xmm(in.a);
-    cc.ucomisd(a, a);
-    cc.jnp(ok);
-    x86::Xmm b = xmm(in.b);
-    cc.ucomisd(b, b);
     cc.jp(fail);
-    cc.bind(ok);
   }
   // d = (x pred y) ? 1.0 : +0.0
   void compare(const KInstr& in, uint32_t x, uint32_t y, uint32_t pred) {
@@ -240,7 +232,7 @@ struct Emitter {
   // Jumps to `to` when register r is +0.0 or -0.0 (not for NaN).
   void jumpIfZero(uint32_t r, const Label& to) {
     Label notZero = cc.newLabel();
-    cc.ucomisd(xmm(r), zero());
+    cc.ucomisd(xmm(r), zero64);
     cc.jp(notZero);
     cc.je(to);
     cc.bind(notZero);
@@ -292,7 +284,7 @@ struct Emitter {
 
   void select(const KInstr& in) {  // d = c != 0.0 ? a : b, without a branch
     x86::Xmm m = copy(in.c);
-    cc.cmpsd(m, zero(), Imm(kCmpNeq));  // all ones where c != 0 (NaN included)
+    cc.cmpsd(m, zero64, Imm(kCmpNeq));  // all ones where c != 0 (NaN included)
     x86::Xmm t = copy(in.a);
     cc.andpd(t, m);
     cc.andnpd(m, xmm(in.b));
@@ -309,7 +301,7 @@ struct Emitter {
     x86::Xmm u = cc.newXmmSd();  // y - y is +0 for finite y only
     cc.movapd(u, y);
     cc.subsd(u, y);
-    cc.ucomisd(u, zero());
+    cc.ucomisd(u, zero64);
     cc.jp(fail);
     cc.jne(fail);
   }
@@ -338,7 +330,7 @@ struct Emitter {
           x86::Xmm t = copy(in.a);
           cc.emit(in.op == KOp::Add ? x86::Inst::kIdAddsd : x86::Inst::kIdMulsd, t, src(in.b));
           def(in.d, t);
-          twoNanCheck(in, t);
+          nanCheck(t);
           break;
         }
         case KOp::Sub:

@@ -2,6 +2,7 @@
 // nodes whose operands are pre-resolved slot, local and name indices.
 #include "core/eval/vm.h"
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -68,6 +69,7 @@ void Machine::checkCancel() {
 void Machine::initialStore() {
   store = Store{};
   runs_.clear();  // a new store: the cached sibling runs and field addresses are stale
+  for (TraversalPlan& p : plans_) p.valid = false;
   for (KernelSlot& ks : kernels_) ks.cacheObj = kNoObject;
   const ClassInfo& mainCls = m_->classes[static_cast<size_t>(m_->mainClass)];
   uint32_t mainObj = store.add(m_->mainClass, kNoObject, mainCls.fields.size(), {0});
@@ -107,10 +109,25 @@ void Machine::initialStore() {
 // --- traversal (8.3) ------------------------------------------------------------------------
 
 void Machine::traverse(Phase ph) {
+  TraversalPlan& plan = plans_[kernelIndex(0, ph)];
+  const bool plans = kernelsOn();
+  if (plans && plan.valid && plan.version == store.structureVersion &&
+      plan.kernelsVersion == kernelsVersion_) {
+    try {
+      runPlan(plan);
+    } catch (Located& l) {
+      throw l.e;
+    }
+    return;
+  }
+  plan.valid = false;
+  plan.steps.clear();
+  recording_ = plans ? &plan : nullptr;
+  const uint64_t version = store.structureVersion, kernelsVersion = kernelsVersion_;
   try {
     auto& stack = stack_;
     stack.clear();
-    runBody(Store::kMain, ph);
+    visit(Store::kMain, ph);
     stack.push_back({Store::kMain, 0});
     while (!stack.empty()) {
       auto& top = stack.back();
@@ -132,17 +149,54 @@ void Machine::traverse(Phase ph) {
             top.second += n;
             visits_ += n;
             checkCancel();
+            if (recording_)
+              recording_->steps.push_back({ks, kNoObject, n, &kids[at], &sr.bases[at]});
             runKernel(*ks, &kids[at], &sr.bases[at], n);
             continue;
           }
         }
       }
       ++top.second;
-      runBody(c, ph);
+      visit(c, ph);
       if (!store.objects[c].children.empty()) stack.push_back({c, 0});
     }
   } catch (Located& l) {
+    recording_ = nullptr;
     throw l.e;
+  }
+  if (recording_ && version == store.structureVersion && kernelsVersion == kernelsVersion_) {
+    plan.valid = true;
+    plan.version = version;
+    plan.kernelsVersion = kernelsVersion;
+  }
+  recording_ = nullptr;
+}
+
+// runBody, noting in the plan being recorded what ran (a body that is not a kernel ends the
+// recording: it could change the tree).
+void Machine::visit(uint32_t obj, Phase ph) {
+  if (recording_) {
+    const ObjectRec& r = store.objects[obj];
+    if (m_->classes[static_cast<size_t>(r.cls)].isSimulator) return;  // no body
+    KernelSlot* ks = kernelFor(r.cls, ph, obj);
+    if (!ks) {
+      recording_ = nullptr;
+    } else if (!ks->k.code.empty() || !ks->k.locs.empty()) {
+      recording_->steps.push_back({ks, obj, 1, nullptr, nullptr});
+    }
+  }
+  runBody(obj, ph);
+}
+
+void Machine::runPlan(const TraversalPlan& plan) {
+  for (const TraversalPlan::Step& st : plan.steps) {
+    const uint32_t before = visits_;
+    visits_ += st.n;
+    if ((before ^ visits_) & ~1023u) checkCancel();  // crossed a multiple of 1024
+    if (st.n == 1)
+      runKernel1(*st.ks, st.obj);
+    else
+      runKernel(*st.ks, st.objs, st.bases, st.n);
   }
 }
 
@@ -392,11 +446,12 @@ void Machine::discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) 
     return;
   }
   if (stamp_[abs] == epoch_) {
-    if (!(pending[pendIndex_[abs]].value == v)) {
+    const Value& first =
+        pendIndex_[abs] == kUnchanged ? store.slots[abs] : pending[pendIndex_[abs]].value;
+    if (!(first == v)) {
       RuntimeError e;
       e.message = "repeated discrete assignment to " + fieldName(obj, slot) + " (in object " +
-                  store.objects[obj].idText +
-                  "): " + shortText(pending[pendIndex_[abs]].value, store) + " and " +
+                  store.objects[obj].idText + "): " + shortText(first, store) + " and " +
                   shortText(v, store);
       e.range = r;
       e.object = obj;
@@ -406,6 +461,16 @@ void Machine::discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) 
     return;
   }
   stamp_[abs] = epoch_;
+  // The bits the field holds already (FIX-14): the write changes nothing, so it is not pending;
+  // a second write to the field compares against the field itself, which the discrete
+  // traversal does not change.
+  const Value& cur = store.slots[abs];
+  if (cur.isDouble() && v.isDouble()
+          ? std::bit_cast<uint64_t>(cur.rawDouble()) == std::bit_cast<uint64_t>(v.rawDouble())
+          : Value::sameBits(cur, v)) {
+    pendIndex_[abs] = kUnchanged;
+    return;
+  }
   pendIndex_[abs] = static_cast<uint32_t>(pending.size());
   pending.push_back({obj, abs, slot, std::move(v), r});
 }

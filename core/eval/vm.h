@@ -128,7 +128,8 @@ class Machine {
   int32_t selfClass_ = 0;
   std::vector<Value> locals_;
   std::vector<std::pair<uint32_t, uint32_t>> stack_;  // traversal: (object, next child)
-  std::vector<uint32_t> stamp_, pendIndex_;
+  std::vector<uint32_t> stamp_, pendIndex_;           // pendIndex_: into pending, or kUnchanged
+  static constexpr uint32_t kUnchanged = ~0u;         // written with the bits the field holds
   uint32_t epoch_ = 1;
   std::vector<uint32_t> eStamp_;
   uint32_t eEpoch_ = 1;
@@ -214,10 +215,12 @@ class Machine {
                const Value& v);
   // The kernel for class `cls` in this phase under the current configuration, compiled on
   // first use with `sample`'s field shapes; nullptr when the tree walk must run it.
+  bool kernelsOn() const {
+    return useKernels && !guards && !config.body2012 && !config.immediateDiscrete &&
+           !config.deferContinuous;
+  }
   KernelSlot* kernelFor(int32_t cls, Phase ph, uint32_t sample) {
-    if (!useKernels || guards || config.body2012 || config.immediateDiscrete ||
-        config.deferContinuous)
-      return nullptr;
+    if (!kernelsOn()) return nullptr;
     if (!kernels_.empty()) {
       KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
       if (ks.state == KernelSlot::Ready) return &ks;
@@ -243,6 +246,26 @@ class Machine {
     std::vector<uint32_t> runLen, bases;
   };
   std::unordered_map<uint32_t, SiblingRuns> runs_;
+  // A traversal where every body ran as a kernel (nothing that could create, terminate or
+  // move objects), recorded per kernel variant and replayed while the tree and the kernels'
+  // states are unchanged: the same calls in the same order, without walking the tree.
+  struct TraversalPlan {
+    struct Step {
+      KernelSlot* ks;
+      uint32_t obj;  // a single object; or a batch of n at objs / bases (n > 1)
+      uint32_t n;
+      const uint32_t* objs;
+      const uint32_t* bases;
+    };
+    bool valid = false;
+    uint64_t version = 0, kernelsVersion = 0;
+    std::vector<Step> steps;
+  };
+  TraversalPlan plans_[3];
+  uint64_t kernelsVersion_ = 0;  // bumped when a kernel slot is compiled or turned off
+  TraversalPlan* recording_ = nullptr;
+  void runPlan(const TraversalPlan& plan);
+  void visit(uint32_t obj, Phase ph);
   const SiblingRuns& siblingRuns(uint32_t parent);
   void sortPending(uint32_t n);
   bool kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32_t lane, uint32_t obj);

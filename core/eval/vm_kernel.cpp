@@ -31,6 +31,7 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
   if (ks.state == KernelSlot::Ready) return &ks;
   if (ks.state == KernelSlot::Off) return nullptr;
   std::optional<Kernel> k = compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_);
+  ++kernelsVersion_;  // (a recorded traversal did not know this kernel's state)
   if (!k) {
     ks.state = KernelSlot::Off;
     return nullptr;
@@ -703,8 +704,8 @@ void Machine::compileJit(KernelSlot& ks) {
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   if (ks.native)
-    std::fprintf(stderr, "native code for %s: %zu bytes in %.0f us (%zu loads, %zu stores)\n",
-                 cls, ks.native->bytes(), us, ks.numLoads1.size() + ks.loads1.size(),
+    std::fprintf(stderr, "native code for %s: %zu bytes in %.0f us (%zu loads, %zu stores)\n", cls,
+                 ks.native->bytes(), us, ks.numLoads1.size() + ks.loads1.size(),
                  ks.plan.stores.size());
   else
     std::fprintf(stderr, "no native code for %s: %s\n", cls, error.c_str());
