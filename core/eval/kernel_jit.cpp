@@ -60,6 +60,7 @@ struct Emitter {
   const JitPlan& plan;
   const JitHooks& hooks;
   x86::Gp args, R;
+  x86::Gp handedOver;                // a pend was handed to the C++ side
   int32_t vecBegin = 0, vecEnd = 0;  // Value::vectorLayout
   std::vector<x86::Xmm> v;           // per kernel register, where has[r]
   std::vector<uint8_t> has;          // defined by the native code (else read from R)
@@ -306,9 +307,44 @@ struct Emitter {
     cc.jne(fail);
   }
 
+  // A discrete assignment: settled here when it is the field's first write in this traversal
+  // and writes the bits the field holds (as Machine::discreteWrite would), else handed to the
+  // C++ side, which replays it in order; once one was handed over, so are all later ones.
   void pend(const KInstr& in) {
-    Label skip = cc.newLabel();
+    Label skip = cc.newLabel(), slow = cc.newLabel();
     if (in.c != kAlways) jumpIfZero(in.c, skip);
+    const JitPlan::Pend& p = plan.pends[in.a];
+    if (p.fast) {
+      x86::Gp table = arg(offsetof(NativeArgs, pends)), field = cc.newIntPtr();
+      x86::Gp abs = cc.newIntPtr(), stamps = arg(offsetof(NativeArgs, dStamp));
+      x86::Gp epoch = cc.newUInt32();
+      cc.test(handedOver, handedOver);
+      cc.jnz(slow);
+      cc.mov(field, entry(table, in.a));
+      cc.mov(abs, x86::qword_ptr(table, static_cast<int32_t>(in.a * 16 + 8)));
+      cc.mov(epoch, x86::dword_ptr(args, static_cast<int32_t>(offsetof(NativeArgs, dEpoch))));
+      cc.cmp(x86::dword_ptr(stamps, abs, 2), epoch);
+      cc.je(slow);
+      if (p.isInt) {
+        cc.cmp(kindOf(field), static_cast<uint32_t>(ValueKind::Int));
+        cc.jne(slow);
+        cc.cmp(x86::dword_ptr(field, static_cast<int32_t>(Value::payloadOffset())), p.value);
+        cc.jne(slow);
+      } else {
+        x86::Gp bits = cc.newUInt64();
+        cc.cmp(kindOf(field), kDouble);
+        cc.jne(slow);
+        cc.movq(bits, xmm(p.reg));
+        cc.cmp(bits, numberOf(field));
+        cc.jne(slow);
+      }
+      cc.mov(x86::dword_ptr(stamps, abs, 2), epoch);
+      x86::Gp index = arg(offsetof(NativeArgs, pendIndex));
+      cc.mov(x86::dword_ptr(index, abs, 2), plan.unchanged);
+      cc.jmp(skip);
+    }
+    cc.bind(slow);
+    cc.mov(handedOver, 1);
     x86::Gp m = arg(offsetof(NativeArgs, machine));  // (before the call node)
     InvokeNode* inv;
     cc.invoke(&inv, reinterpret_cast<uint64_t>(hooks.pend),
@@ -559,6 +595,8 @@ std::unique_ptr<NativeKernel> compileNative(const Kernel& k, const JitPlan& plan
   e.R = cc.newIntPtr("R");
   cc.mov(e.R, x86::qword_ptr(e.args, static_cast<int32_t>(offsetof(NativeArgs, R))));
   e.setUp();
+  e.handedOver = cc.newUInt32("handedOver");
+  cc.xor_(e.handedOver, e.handedOver);
   e.loads();
   e.code();
   e.stores();

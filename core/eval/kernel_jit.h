@@ -37,6 +37,12 @@ struct NativeArgs {
   uint32_t* eStamp;  // per absolute slot: the continuous traversal that last wrote it
   uint32_t eEpoch;   // this traversal
   void* machine;     // for the hooks
+  // Discrete assignments (JitPlan::pends): `pends[i]` is the field of pend i and its absolute
+  // slot; dStamp / dEpoch / pendIndex are Machine's discrete write stamps.
+  const void* pends;
+  uint32_t* dStamp;
+  uint32_t dEpoch;
+  uint32_t* pendIndex;
 };
 // 0 on success, 1 when the lane failed, 2 when a base field holds another object than the
 // bindings were made for (in both cases nothing was written).
@@ -67,6 +73,16 @@ struct JitPlan {
   std::vector<uint32_t> loads;    // registers the code loads itself (double fields)
   std::vector<VecLoad> vecLoads;  // vectors of doubles the code loads itself
   std::vector<Store> stores;      // every store of the kernel
+  // Per Kernel::pends entry: whether the code may settle it itself when it writes the bits the
+  // field holds already (a number; FIX-14: then it is not pending, Machine::discreteWrite).
+  struct Pend {
+    bool fast = false;
+    bool isInt = false;  // an integer constant (value), else a double (register reg)
+    int32_t value = 0;
+    uint32_t reg = 0;
+  };
+  std::vector<Pend> pends;
+  uint32_t unchanged = 0;  // Machine::kUnchanged
 };
 
 // A kernel's native code; releases it when destroyed.

@@ -181,6 +181,7 @@ class Machine {
     std::vector<std::pair<const Value*, double*>> vecLoads1;
     std::vector<std::pair<const Value*, uint64_t>> bases1;   // base fields, the objects bound
     std::vector<std::pair<Value*, uint64_t>> nativeStores1;  // every store: field, absolute slot
+    std::vector<std::pair<Value*, uint64_t>> nativePends1;   // every pend's field, absolute slot
     // The code with its register addresses resolved, for single objects (regs of stride 1).
     struct Bound {
       const void* label;

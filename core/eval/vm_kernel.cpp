@@ -192,6 +192,19 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
     if (l.stamp) ks.stampChecks1.push_back(static_cast<uint32_t>(ks.stores1.size()));
     ks.stores1.push_back(st);
   }
+  ks.nativePends1.clear();
+  ks.plan.unchanged = kUnchanged;
+  for (const KPend& p : k.pends) {
+    const uint32_t a = kAbs_[p.loc];
+    ks.nativePends1.push_back({slots + a, a});
+    JitPlan::Pend np;
+    np.fast = p.constant < 0 && p.regs.size() == 1 &&
+              (p.kind == ValueKind::Double || (p.kind == ValueKind::Int && p.isInt[0]));
+    np.isInt = np.fast && p.isInt[0] != 0;
+    np.value = np.isInt ? p.ints[0] : 0;
+    np.reg = np.fast ? p.regs[0] : 0;
+    ks.plan.pends.push_back(np);
+  }
 }
 
 namespace {
@@ -643,6 +656,7 @@ bool Machine::kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes) {
 }
 
 uint32_t Machine::runNative(KernelSlot& ks) {
+  if (stamp_.size() < store.slots.size()) ensureScratch();  // objects created in this step
   const NativeArgs args{ks.regs.data(),
                         ks.bases1.data(),
                         ks.numLoads1.data(),
@@ -650,7 +664,11 @@ uint32_t Machine::runNative(KernelSlot& ks) {
                         ks.nativeStores1.data(),
                         eStamp_.data(),
                         eEpoch_,
-                        this};
+                        this,
+                        ks.nativePends1.data(),
+                        stamp_.data(),
+                        epoch_,
+                        pendIndex_.data()};
   kPend_.clear();
   return ks.native->fn()(&args);
 }

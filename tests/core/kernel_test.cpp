@@ -686,6 +686,33 @@ TEST(KernelErrors, RepeatedDiscreteAssignmentInSomeLanes) {
       "repeated discrete assignment to x'");
 }
 
+// A first write of the bits the field holds is settled by native code without being pending;
+// a later, different write to the field (here by the child itself) must still conflict, with
+// the same message (first value, then second) as the tree walk gives.
+TEST(KernelErrors, UnchangedFirstWriteThenConflict) {
+  expectSameError(
+      "class C(x)\n"
+      "  private x' := 1.0; t := 0.0; t' := 1.0 end\n"
+      "  t' = 1.0; x' = 0.5;\n"
+      "  if t > 1  x := x + 1  end\n"
+      "end\n"
+      "class Main(simulator)\n"
+      "  private c := create C(2.0); y := 0.0 end\n"
+      "  c.x := c.x;\n"
+      "  y = c.x\n"
+      "end\n",
+      "repeated discrete assignment to x");
+  // Within one body: a changing write, then an unchanged one (handed over in order).
+  expectSameError(
+      "class Main(simulator)\n"
+      "  private x := 1.0; x' := 0.0; t := 0.0; t' := 1.0 end\n"
+      "  t' = 1.0;\n"
+      "  if t > 1  x := x + 1  end;\n"
+      "  x := x\n"
+      "end\n",
+      "repeated discrete assignment to x");
+}
+
 TEST(KernelErrors, RepeatedDiscreteAssignmentSameValueIsFine) {
   expectSameEverywhere(
       mainWith("", "  if not(done)  for i = 1:8  create B(0.2 + i*0.1)  end;  done := true  end") +
