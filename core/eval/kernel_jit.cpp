@@ -314,7 +314,7 @@ struct Emitter {
     Label skip = cc.newLabel(), slow = cc.newLabel();
     if (in.c != kAlways) jumpIfZero(in.c, skip);
     const JitPlan::Pend& p = plan.pends[in.a];
-    if (p.fast) {
+    if (p.how != JitPlan::Pend::Slow) {
       x86::Gp table = arg(offsetof(NativeArgs, pends)), field = cc.newIntPtr();
       x86::Gp abs = cc.newIntPtr(), stamps = arg(offsetof(NativeArgs, dStamp));
       x86::Gp epoch = cc.newUInt32();
@@ -325,7 +325,7 @@ struct Emitter {
       cc.mov(epoch, x86::dword_ptr(args, static_cast<int32_t>(offsetof(NativeArgs, dEpoch))));
       cc.cmp(x86::dword_ptr(stamps, abs, 2), epoch);
       cc.je(slow);
-      if (p.isInt) {
+      if (p.how == JitPlan::Pend::Int) {
         cc.cmp(kindOf(field), static_cast<uint32_t>(ValueKind::Int));
         cc.jne(slow);
         cc.cmp(x86::dword_ptr(field, static_cast<int32_t>(Value::payloadOffset())), p.value);
@@ -334,7 +334,10 @@ struct Emitter {
         x86::Gp bits = cc.newUInt64();
         cc.cmp(kindOf(field), kDouble);
         cc.jne(slow);
-        cc.movq(bits, xmm(p.reg));
+        if (p.how == JitPlan::Pend::DoubleReg)
+          cc.movq(bits, xmm(p.reg));
+        else
+          cc.mov(bits, p.bits);
         cc.cmp(bits, numberOf(field));
         cc.jne(slow);
       }

@@ -76,10 +76,10 @@ struct JitPlan {
   // Per Kernel::pends entry: whether the code may settle it itself when it writes the bits the
   // field holds already (a number; FIX-14: then it is not pending, Machine::discreteWrite).
   struct Pend {
-    bool fast = false;
-    bool isInt = false;  // an integer constant (value), else a double (register reg)
-    int32_t value = 0;
-    uint32_t reg = 0;
+    enum : uint8_t { Slow, Int, DoubleReg, DoubleConst } how = Slow;
+    int32_t value = 0;  // Int
+    uint32_t reg = 0;   // DoubleReg
+    uint64_t bits = 0;  // DoubleConst
   };
   std::vector<Pend> pends;
   uint32_t unchanged = 0;  // Machine::kUnchanged

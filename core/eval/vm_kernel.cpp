@@ -197,13 +197,7 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
   for (const KPend& p : k.pends) {
     const uint32_t a = kAbs_[p.loc];
     ks.nativePends1.push_back({slots + a, a});
-    JitPlan::Pend np;
-    np.fast = p.constant < 0 && p.regs.size() == 1 &&
-              (p.kind == ValueKind::Double || (p.kind == ValueKind::Int && p.isInt[0]));
-    np.isInt = np.fast && p.isInt[0] != 0;
-    np.value = np.isInt ? p.ints[0] : 0;
-    np.reg = np.fast ? p.regs[0] : 0;
-    ks.plan.pends.push_back(np);
+    ks.plan.pends.push_back(nativePend(p));
   }
 }
 
@@ -743,6 +737,26 @@ Value* Machine::nativeVecForWrite(Value* dst, uint32_t width) {
   }
   *dst = Value::vector(ValueVec(width, Value::real(0.0)));
   return dst->uniqueElems()->data();
+}
+
+// How native code may settle a pend (kernel_jit.h): a number, from a register or a constant.
+JitPlan::Pend Machine::nativePend(const KPend& p) const {
+  JitPlan::Pend np;
+  if (p.constant >= 0) {
+    const Value& c = m_->constants[static_cast<size_t>(p.constant)];
+    if (c.isInt()) {
+      np.how = JitPlan::Pend::Int;
+      np.value = c.asInt();
+    } else if (c.isDouble()) {
+      np.how = JitPlan::Pend::DoubleConst;
+      np.bits = std::bit_cast<uint64_t>(c.rawDouble());
+    }
+  } else if (p.kind == ValueKind::Double && p.regs.size() == 1) {
+    np.how = p.isInt[0] ? JitPlan::Pend::Int : JitPlan::Pend::DoubleReg;
+    np.value = p.isInt[0] ? p.ints[0] : 0;
+    np.reg = p.regs[0];
+  }
+  return np;
 }
 
 uint64_t Machine::defaultJitThreshold() {
