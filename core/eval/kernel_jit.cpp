@@ -60,7 +60,7 @@ struct Emitter {
   const JitPlan& plan;
   const JitHooks& hooks;
   x86::Gp args, R;
-  x86::Gp handedOver;                // a pend was handed to the C++ side
+  x86::Gp taken;                     // bit i: pend i was taken (markPends)
   int32_t vecBegin = 0, vecEnd = 0;  // Value::vectorLayout
   std::vector<x86::Xmm> v;           // per kernel register, where has[r]
   std::vector<uint8_t> has;          // defined by the native code (else read from R)
@@ -307,54 +307,78 @@ struct Emitter {
     cc.jne(fail);
   }
 
-  // A discrete assignment: settled here when it is the field's first write in this traversal
-  // and writes the bits the field holds (as Machine::discreteWrite would), else handed to the
-  // C++ side, which replays it in order; once one was handed over, so are all later ones.
+  // A discrete assignment taken. With at most 64 pends it is only marked here, and settled or
+  // handed over after the last test that can fail (settling has an effect: the write stamp),
+  // in program order; otherwise it is handed to the C++ side at once (kPend_, which a failed
+  // lane discards).
+  bool markPends() const { return k.pends.size() <= 64; }
   void pend(const KInstr& in) {
-    Label skip = cc.newLabel(), slow = cc.newLabel();
+    Label skip = cc.newLabel();
     if (in.c != kAlways) jumpIfZero(in.c, skip);
-    const JitPlan::Pend& p = plan.pends[in.a];
-    if (p.how != JitPlan::Pend::Slow) {
-      x86::Gp table = arg(offsetof(NativeArgs, pends)), field = cc.newIntPtr();
-      x86::Gp abs = cc.newIntPtr(), stamps = arg(offsetof(NativeArgs, dStamp));
-      x86::Gp epoch = cc.newUInt32();
-      cc.test(handedOver, handedOver);
-      cc.jnz(slow);
-      cc.mov(field, entry(table, in.a));
-      cc.mov(abs, x86::qword_ptr(table, static_cast<int32_t>(in.a * 16 + 8)));
-      cc.mov(epoch, x86::dword_ptr(args, static_cast<int32_t>(offsetof(NativeArgs, dEpoch))));
-      cc.cmp(x86::dword_ptr(stamps, abs, 2), epoch);
-      cc.je(slow);
-      if (p.how == JitPlan::Pend::Int) {
-        cc.cmp(kindOf(field), static_cast<uint32_t>(ValueKind::Int));
-        cc.jne(slow);
-        cc.cmp(x86::dword_ptr(field, static_cast<int32_t>(Value::payloadOffset())), p.value);
-        cc.jne(slow);
-      } else {
-        x86::Gp bits = cc.newUInt64();
-        cc.cmp(kindOf(field), kDouble);
-        cc.jne(slow);
-        if (p.how == JitPlan::Pend::DoubleReg)
-          cc.movq(bits, xmm(p.reg));
-        else
-          cc.mov(bits, p.bits);
-        cc.cmp(bits, numberOf(field));
-        cc.jne(slow);
-      }
-      cc.mov(x86::dword_ptr(stamps, abs, 2), epoch);
-      x86::Gp index = arg(offsetof(NativeArgs, pendIndex));
-      cc.mov(x86::dword_ptr(index, abs, 2), plan.unchanged);
-      cc.jmp(skip);
-    }
-    cc.bind(slow);
-    cc.mov(handedOver, 1);
+    if (markPends())
+      cc.bts(taken, in.a);
+    else
+      handOver(in.a);
+    cc.bind(skip);
+  }
+  void handOver(uint32_t pend) {
     x86::Gp m = arg(offsetof(NativeArgs, machine));  // (before the call node)
     InvokeNode* inv;
     cc.invoke(&inv, reinterpret_cast<uint64_t>(hooks.pend),
               FuncSignatureT<void, void*, uint32_t>(CallConvId::kHost));
     inv->setArg(0, m);
-    inv->setArg(1, Imm(in.a));
-    cc.bind(skip);
+    inv->setArg(1, Imm(pend));
+  }
+
+  // The marked pends in program order: settled when it is the field's first write in this
+  // traversal and writes the bits the field holds (as Machine::discreteWrite does), else handed
+  // over; once one was handed over, so are all later ones (the replay keeps their order).
+  void settlePends() {
+    if (!markPends() || k.pends.empty()) return;
+    x86::Gp handedOver = cc.newUInt32();
+    cc.xor_(handedOver, handedOver);
+    for (uint32_t i = 0; i < k.pends.size(); ++i) {
+      const JitPlan::Pend& p = plan.pends[i];
+      Label next = cc.newLabel(), slow = cc.newLabel();
+      cc.bt(taken, i);
+      cc.jnc(next);
+      if (p.how != JitPlan::Pend::Slow) {
+        x86::Gp table = arg(offsetof(NativeArgs, pends)), field = cc.newIntPtr();
+        x86::Gp abs = cc.newIntPtr(), stamps = arg(offsetof(NativeArgs, dStamp));
+        x86::Gp epoch = cc.newUInt32();
+        cc.test(handedOver, handedOver);
+        cc.jnz(slow);
+        cc.mov(field, entry(table, i));
+        cc.mov(abs, x86::qword_ptr(table, static_cast<int32_t>(i * 16 + 8)));
+        cc.mov(epoch, x86::dword_ptr(args, static_cast<int32_t>(offsetof(NativeArgs, dEpoch))));
+        cc.cmp(x86::dword_ptr(stamps, abs, 2), epoch);
+        cc.je(slow);
+        if (p.how == JitPlan::Pend::Int) {
+          cc.cmp(kindOf(field), static_cast<uint32_t>(ValueKind::Int));
+          cc.jne(slow);
+          cc.cmp(x86::dword_ptr(field, static_cast<int32_t>(Value::payloadOffset())), p.value);
+          cc.jne(slow);
+        } else {
+          x86::Gp bits = cc.newUInt64();
+          cc.cmp(kindOf(field), kDouble);
+          cc.jne(slow);
+          if (p.how == JitPlan::Pend::DoubleReg)
+            cc.mov(bits, mem(p.reg));  // (a pend's value is in the register file)
+          else
+            cc.mov(bits, p.bits);
+          cc.cmp(bits, numberOf(field));
+          cc.jne(slow);
+        }
+        cc.mov(x86::dword_ptr(stamps, abs, 2), epoch);
+        x86::Gp index = arg(offsetof(NativeArgs, pendIndex));
+        cc.mov(x86::dword_ptr(index, abs, 2), plan.unchanged);
+        cc.jmp(next);
+      }
+      cc.bind(slow);
+      cc.mov(handedOver, 1);
+      handOver(i);
+      cc.bind(next);
+    }
   }
 
   void code() {
@@ -598,11 +622,12 @@ std::unique_ptr<NativeKernel> compileNative(const Kernel& k, const JitPlan& plan
   e.R = cc.newIntPtr("R");
   cc.mov(e.R, x86::qword_ptr(e.args, static_cast<int32_t>(offsetof(NativeArgs, R))));
   e.setUp();
-  e.handedOver = cc.newUInt32("handedOver");
-  cc.xor_(e.handedOver, e.handedOver);
+  e.taken = cc.newUInt64("taken");
+  cc.xor_(e.taken, e.taken);
   e.loads();
   e.code();
   e.stores();
+  e.settlePends();
   x86::Gp rv = cc.newUInt32("rv");
   cc.xor_(rv, rv);
   cc.ret(rv);

@@ -533,7 +533,10 @@ Outcome check(const std::string& text, const std::string& semantics, uint32_t se
 TEST(KernelFuzz, SeedsThatFoundMismatches) {
   // 24062: a discrete assignment of a folded integer constant in a kernel without registers
   // (the dead-code pass indexed an empty register table: a crash).
-  for (uint32_t seed : {4312u, 7282u, 7546u, 7687u, 8653u, 11401u, 11633u, 24062u}) {
+  // 41275 (rk4, native code): native code settled an unchanged discrete write (its stamp set)
+  // and the lane failed later; the tree walk running the body then saw a second write, NaN
+  // against NaN: "repeated discrete assignment". Pends are now settled after the last test.
+  for (uint32_t seed : {4312u, 7282u, 7546u, 7687u, 8653u, 11401u, 11633u, 24062u, 41275u}) {
     const std::string text = ModelGen(seed).generate();
     Outcome o = check(text, "traditional", seed);
     ASSERT_TRUE(o.compiled) << seed;
