@@ -36,6 +36,7 @@ constexpr const char* kRunHelp =
     "  --max-objects N       bound on live objects (default 1000000)\n"
     "  --no-kernels          run every class body through the interpreter (the compiled kernels\n"
     "                        give the same results bit for bit; for comparing, and timing)\n"
+    "  --no-native           keep the kernels interpreted (no native code; same results)\n"
     "  --help                show this help\n"
     "\n"
     "Exit status: 0 the run reached its end time, 1 error in the model, 2 usage error,\n"
@@ -56,7 +57,7 @@ bool parseNumber(const std::string& s, double& out) {
 
 int runRun(const std::vector<std::string>& args) {
   std::string file, semanticsId = "traditional", tracePath, format = "csv";
-  bool finalJson = false, kernels = true;
+  bool finalJson = false, kernels = true, native = true;
   sim::SimulationOptions opts;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -89,6 +90,8 @@ int runRun(const std::vector<std::string>& args) {
       finalJson = true;
     } else if (a == "--no-kernels") {
       kernels = false;
+    } else if (a == "--no-native") {
+      native = false;
     } else if (a == "--max-discrete-steps" || a == "--max-objects") {
       double d;
       if (!value(v) || !parseNumber(v, d) || d < 1)
@@ -142,6 +145,7 @@ int runRun(const std::vector<std::string>& args) {
 
   sim::Simulation simulation(*model, *semantics, opts);
   if (!kernels) simulation.state().machine.useKernels = false;
+  if (!native) simulation.state().machine.jitThreshold = Machine::kNoJit;
   if (writer) simulation.addListener(writer.get());
   gInterrupted.store(false);
   simulation.setCancelFlag(&gInterrupted);

@@ -115,6 +115,17 @@ TEST(CliRun, NoKernelsGivesTheSameTrace) {
   EXPECT_EQ(slurp(a), slurp(b));
 }
 
+TEST(CliRun, NoNativeGivesTheSameFinalStore) {
+  // Long enough (1000 steps) for the kernels to become native code by default.
+  std::string f = write("ball5.acm", kBall);
+  Result r1 = sh(kCli + " run " + f + " --end-time 10 --final-json");
+  Result r2 = sh(kCli + " run " + f + " --end-time 10 --final-json --no-native");
+  ASSERT_EQ(r1.status, 0) << r1.out;
+  ASSERT_EQ(r2.status, 0) << r2.out;
+  EXPECT_NE(r1.out.find("\"time\""), std::string::npos);
+  EXPECT_EQ(r1.out, r2.out);
+}
+
 TEST(CliRun, JsonLinesTrace) {
   std::string f = write("ball3.acm", kBall);
   std::string out = tmp("ball3.jsonl");
