@@ -52,7 +52,9 @@ std::unique_ptr<Run> expectNativeSame(const std::string& text) {
   EXPECT_EQ(firstDifference(*n, *t), "") << text;
   const std::string report = n->sim->state().machine.kernelReport();
   EXPECT_NE(report.find("Main continuous"), std::string::npos) << report;
-  if (jitAvailable()) EXPECT_NE(report.find("native code"), std::string::npos) << report << text;
+  if (jitAvailable()) {
+    EXPECT_NE(report.find("native code"), std::string::npos) << report << text;
+  }
   return n;
 }
 
