@@ -7,7 +7,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "core/sim/model.h"
 #include "core/sim/simulation.h"
@@ -33,42 +36,63 @@ inline std::optional<CompiledModel> compileModel(const SourceFile& file) {
   return model;
 }
 
+// Best (smallest) times over the rounds, and each round's CPU-time ratio.
 struct Times {
   double handWall = 0, handCpu = 0, engineWall = 0, engineCpu = 0;
+  std::vector<double> ratios;
 };
 
-// Runs `hand()` and then the engine to its end; false (with a message) when the engine fails.
-template <class HandLoop>
-bool runSideBySide(HandLoop&& hand, sim::Simulation& simulation, Times& times) {
+// Rounds of the hand loop and the engine, alternating (ACUMEN_BENCH_ROUNDS, default 3): on a
+// shared machine the best of a few runs of each is the steadiest figure. `make()` builds a
+// fresh simulation for each round (not timed). Returns the last round's simulation, for the
+// comparison of final states; nullptr (with a message) when the engine fails.
+template <class HandLoop, class MakeSimulation>
+std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, MakeSimulation&& make,
+                                               Times& times) {
   using Clock = std::chrono::steady_clock;
-  auto t0 = Clock::now();
-  double c0 = cpuSeconds();
-  hand();
-  auto t1 = Clock::now();
-  double c1 = cpuSeconds();
-  sim::RunStatus status = simulation.run();
-  auto t2 = Clock::now();
-  double c2 = cpuSeconds();
-  times.handWall = std::chrono::duration<double>(t1 - t0).count();
-  times.engineWall = std::chrono::duration<double>(t2 - t1).count();
-  times.handCpu = c1 - c0;
-  times.engineCpu = c2 - c1;
-  if (std::getenv("ACUMEN_KERNEL_STATS"))
-    std::fprintf(stderr, "%s", simulation.state().machine.kernelReport().c_str());
-  if (status != sim::RunStatus::Finished) {
-    std::fprintf(stderr, "engine run failed: %s\n",
-                 simulation.error() ? simulation.error()->message.c_str() : "?");
-    return false;
+  const char* env = std::getenv("ACUMEN_BENCH_ROUNDS");
+  const int rounds = env && std::atoi(env) > 0 ? std::atoi(env) : 3;
+  std::unique_ptr<sim::Simulation> simulation;
+  for (int r = 0; r < rounds; ++r) {
+    auto t0 = Clock::now();
+    double c0 = cpuSeconds();
+    hand();
+    auto t1 = Clock::now();
+    double c1 = cpuSeconds();
+    simulation = make();
+    auto t2 = Clock::now();
+    double c2 = cpuSeconds();
+    sim::RunStatus status = simulation->run();
+    auto t3 = Clock::now();
+    double c3 = cpuSeconds();
+    const double hw = std::chrono::duration<double>(t1 - t0).count(), hc = c1 - c0;
+    const double ew = std::chrono::duration<double>(t3 - t2).count(), ec = c3 - c2;
+    if (r == 0 || hc < times.handCpu) times.handCpu = hc;
+    if (r == 0 || hw < times.handWall) times.handWall = hw;
+    if (r == 0 || ec < times.engineCpu) times.engineCpu = ec;
+    if (r == 0 || ew < times.engineWall) times.engineWall = ew;
+    times.ratios.push_back(ec / hc);
+    if (std::getenv("ACUMEN_KERNEL_STATS") && r + 1 == rounds)
+      std::fprintf(stderr, "%s", simulation->state().machine.kernelReport().c_str());
+    if (status != sim::RunStatus::Finished) {
+      std::fprintf(stderr, "engine run failed: %s\n",
+                   simulation->error() ? simulation->error()->message.c_str() : "?");
+      return nullptr;
+    }
   }
-  return true;
+  return simulation;
 }
 
 inline void printTimes(const Times& t) {
-  std::printf("  hand-written loop: %.3f s wall, %.3f s CPU\n", t.handWall, t.handCpu);
-  std::printf("  engine (traditional): %.3f s wall, %.3f s CPU\n", t.engineWall, t.engineCpu);
+  std::printf("  hand-written loop: %.3f s wall, %.3f s CPU (best of %zu)\n", t.handWall, t.handCpu,
+              t.ratios.size());
+  std::printf("  engine (traditional): %.3f s wall, %.3f s CPU (best of %zu)\n", t.engineWall,
+              t.engineCpu, t.ratios.size());
+  std::string rounds;
+  for (double r : t.ratios) rounds += (rounds.empty() ? "" : ", ") + std::to_string(r).substr(0, 4);
   // CPU time is the figure to compare (the machine may be shared); issue 3's target is <= 5.
-  std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time)\n",
-              t.engineCpu / t.handCpu, t.engineWall / t.handWall);
+  std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time); rounds: %s\n",
+              t.engineCpu / t.handCpu, t.engineWall / t.handWall, rounds.c_str());
 }
 
 }  // namespace acumen::bench

@@ -86,9 +86,13 @@ int main(int argc, char** argv) {
   auto model = bench::compileModel(file);
   if (!model) return 1;
   Hand hand;
-  sim::Simulation simulation(*model, sim::registry().defaultSemantics());
   bench::Times times;
-  if (!bench::runSideBySide([&] { hand = handLoop(); }, simulation, times)) return 1;
+  auto run = bench::runSideBySide(
+      [&] { hand = handLoop(); },
+      [&] { return std::make_unique<sim::Simulation>(*model, sim::registry().defaultSemantics()); },
+      times);
+  if (!run) return 1;
+  const sim::Simulation& simulation = *run;
   // Compare final states bit for bit.
   const Store& store = simulation.state().store();
   const ClassInfo& ball = model->classes[static_cast<size_t>(model->classIndex("Ball"))];
