@@ -149,9 +149,10 @@ void Machine::traverse(Phase ph) {
             top.second += n;
             visits_ += n;
             checkCancel();
+            const uint32_t stride = sr.strideOf(at, n);
             if (recording_)
-              recording_->steps.push_back({ks, kNoObject, n, &kids[at], &sr.bases[at]});
-            runKernel(*ks, &kids[at], &sr.bases[at], n);
+              recording_->steps.push_back({ks, kNoObject, n, &kids[at], &sr.bases[at], stride});
+            runKernel(*ks, &kids[at], &sr.bases[at], n, stride);
             continue;
           }
         }
@@ -182,7 +183,7 @@ void Machine::visit(uint32_t obj, Phase ph) {
     if (!ks) {
       recording_ = nullptr;
     } else if (!ks->k.code.empty() || !ks->k.locs.empty()) {
-      recording_->steps.push_back({ks, obj, 1, nullptr, nullptr});
+      recording_->steps.push_back({ks, obj, 1, nullptr, nullptr, 0});
     }
   }
   runBody(obj, ph);
@@ -196,7 +197,7 @@ void Machine::runPlan(const TraversalPlan& plan) {
     if (st.n == 1)
       runKernel1(*st.ks, st.obj);
     else
-      runKernel(*st.ks, st.objs, st.bases, st.n);
+      runKernel(*st.ks, st.objs, st.bases, st.n, st.stride);
   }
 }
 
@@ -214,6 +215,14 @@ const Machine::SiblingRuns& Machine::siblingRuns(uint32_t parent) {
       const ObjectRec& q = store.objects[kids[j + 1]];
       if (q.children.empty() && q.cls == r.cls) sr.runLen[j] = sr.runLen[j + 1] + 1;
     }
+  }
+  sr.evenLen.assign(n, 1);
+  sr.stride.assign(n, 0);
+  for (size_t j = n - 1; n > 1 && j-- > 0;) {
+    if (sr.bases[j + 1] <= sr.bases[j]) continue;
+    const uint32_t d = sr.bases[j + 1] - sr.bases[j];
+    sr.stride[j] = d;
+    sr.evenLen[j] = sr.stride[j + 1] == d ? sr.evenLen[j + 1] + 1 : 2;
   }
   sr.version = store.structureVersion;
   return sr;

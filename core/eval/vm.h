@@ -209,9 +209,12 @@ class Machine {
   std::vector<uint32_t> kBaseObj_;     // per lane and base
   std::vector<std::pair<uint32_t, uint32_t>> kPend_;  // (lane, pend) in execution order
   uint8_t kFailed_[kKernelLanes] = {};
-  bool kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n);
+  bool kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n,
+                          uint32_t stride);
   bool kernelCommitSelf(const Kernel& k, const double* R, uint32_t n);
   Value* kLanePtr_[kKernelLanes] = {};  // a batch's lanes: their first slot
+  Value* kFirst_ = nullptr;             // or the first lane's, the others kStride_ slots apart
+  uint32_t kStride_ = 0;
   bool loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride, uint32_t lane,
                const Value& v);
   // The kernel for class `cls` in this phase under the current configuration, compiled on
@@ -239,12 +242,18 @@ class Machine {
   uint32_t runNative(KernelSlot& ks);
   bool kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes);
   void runKernelFallback(KernelSlot& ks, uint32_t obj);
-  void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n);
+  void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n,
+                 uint32_t stride);
   // Per parent: for each child, the length of the run of childless siblings of its class
   // starting there, and each child's first slot; rebuilt when the tree changes.
   struct SiblingRuns {
     uint64_t version = ~uint64_t{0};
     std::vector<uint32_t> runLen, bases;
+    // From each child on: how many first slots lie at one constant stride (siblings created one
+    // after the other), and that stride.
+    std::vector<uint32_t> evenLen, stride;
+    // The stride of the n lanes from child `at` on, or 0 when they are not evenly spaced.
+    uint32_t strideOf(uint32_t at, uint32_t n) const { return evenLen[at] >= n ? stride[at] : 0; }
   };
   std::unordered_map<uint32_t, SiblingRuns> runs_;
   // A traversal where every body ran as a kernel (nothing that could create, terminate or
@@ -257,6 +266,7 @@ class Machine {
       uint32_t n;
       const uint32_t* objs;
       const uint32_t* bases;
+      uint32_t stride;
     };
     bool valid = false;
     uint64_t version = 0, kernelsVersion = 0;

@@ -272,17 +272,32 @@ bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride
 
 // The fast path of a batch whose locations are all self numbers: loaded column by column
 // (one location across all lanes), with one flag for the whole batch. False when any lane
-// needs the exact path (a guard failed, or a location is a vector or a string).
+// needs the exact path (a guard failed, or a location is a vector or a string). Siblings
+// created one after the other lie at a constant stride in the slot array (the common case):
+// then a column is a strided walk, without a pointer per lane.
 __attribute__((target_clones("avx2", "default"))) bool Machine::kernelPrologueSelf(
-    const Kernel& k, double* R, const uint32_t* bases, uint32_t n) {
+    const Kernel& k, double* R, const uint32_t* bases, uint32_t n, uint32_t stride) {
+  const uint32_t d = stride;
+  const bool strided = d != 0;
+  kStride_ = d;
+  kFirst_ = store.slots.data() + bases[0];
   Value* __restrict* lane = kLanePtr_;
-  for (uint32_t i = 0; i < n; ++i) lane[i] = store.slots.data() + bases[i];
+  if (!strided)
+    for (uint32_t i = 0; i < n; ++i) lane[i] = store.slots.data() + bases[i];
   uint8_t bad = 0;
   for (const KLoc& l : k.locs) {
     if (!l.loaded) continue;
     if (l.shape != KShape::Num) return false;
     double* __restrict dst = R + static_cast<size_t>(l.init) * kKernelLanes;
     const size_t slot = static_cast<size_t>(l.slot);
+    if (strided) {
+      const Value* p = kFirst_ + slot;
+      for (uint32_t i = 0; i < n; ++i, p += d) {
+        bad |= static_cast<uint8_t>(p->kind()) ^ static_cast<uint8_t>(ValueKind::Double);
+        dst[i] = p->rawDouble();
+      }
+      continue;
+    }
     for (uint32_t i = 0; i < n; ++i) {
       const Value& v = lane[i][slot];
       bad |= static_cast<uint8_t>(v.kind()) ^ static_cast<uint8_t>(ValueKind::Double);
@@ -291,6 +306,20 @@ __attribute__((target_clones("avx2", "default"))) bool Machine::kernelPrologueSe
   }
   return bad == 0;
 }
+
+namespace {
+// One location's column of a batch commit: lane i's field at `field(i)`.
+template <class Field>
+void commitColumn(const KLoc& l, const double* src, const double* dirty, uint32_t n, Field field) {
+  if (!dirty && l.loaded)  // the prologue saw a Double here, on every lane
+    for (uint32_t i = 0; i < n; ++i) field(i).overwriteDouble(src[i]);
+  else if (!dirty)
+    for (uint32_t i = 0; i < n; ++i) field(i).setReal(src[i]);
+  else
+    for (uint32_t i = 0; i < n; ++i)
+      if (dirty[i] != 0.0) field(i).setReal(src[i]);
+}
+}  // namespace
 
 // Commits every lane at once when none of them fell back (the common case): the lanes are
 // independent, so the order of their commits does not matter.
@@ -303,14 +332,14 @@ bool Machine::kernelCommitSelf(const Kernel& k, const double* R, uint32_t n) {
     const double* dirty =
         l.dirty == kAlways ? nullptr : R + static_cast<size_t>(l.dirty) * kKernelLanes;
     const size_t slot = static_cast<size_t>(l.slot);
-    Value* __restrict* lane = kLanePtr_;  // set by kernelPrologueSelf for this batch
-    if (!dirty && l.loaded)               // the prologue saw a Double here, on every lane
-      for (uint32_t i = 0; i < n; ++i) lane[i][slot].overwriteDouble(src[i]);
-    else if (!dirty)
-      for (uint32_t i = 0; i < n; ++i) lane[i][slot].setReal(src[i]);
-    else
-      for (uint32_t i = 0; i < n; ++i)
-        if (dirty[i] != 0.0) lane[i][slot].setReal(src[i]);
+    if (kStride_) {  // (set with kFirst_ and kLanePtr_ by kernelPrologueSelf for this batch)
+      Value* first = kFirst_ + slot;
+      const size_t d = kStride_;
+      commitColumn(l, src, dirty, n, [&](uint32_t i) -> Value& { return first[i * d]; });
+    } else {
+      Value* __restrict* lane = kLanePtr_;
+      commitColumn(l, src, dirty, n, [&](uint32_t i) -> Value& { return lane[i][slot]; });
+    }
   }
   return true;
 }
@@ -770,14 +799,15 @@ void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {
   runBodyGeneric(obj, ks.k.phase);
 }
 
-void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n) {
+void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n,
+                        uint32_t stride) {
   if (n == 1) return runKernel1(ks, objs[0]);
   const Kernel& k = ks.k;
   const bool hOk = kernelSetup(ks, kKernelLanes, n);
   double* R = ks.regs.data();
   const size_t nl = k.locs.size();
   // The fast path: a batch of self-only lanes where nothing fails (the common case).
-  if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n)) {
+  if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n, stride)) {
     kPend_.clear();
     if (!batchCodeFast(k, R, n)) {
       if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, n)) return;
