@@ -292,6 +292,7 @@ __attribute__((target_clones("avx2", "default"))) bool Machine::kernelPrologueSe
     const size_t slot = static_cast<size_t>(l.slot);
     if (strided) {
       const Value* p = kFirst_ + slot;
+#pragma GCC unroll 4
       for (uint32_t i = 0; i < n; ++i, p += d) {
         bad |= static_cast<uint8_t>(p->kind()) ^ static_cast<uint8_t>(ValueKind::Double);
         dst[i] = p->rawDouble();
@@ -311,13 +312,15 @@ namespace {
 // One location's column of a batch commit: lane i's field at `field(i)`.
 template <class Field>
 void commitColumn(const KLoc& l, const double* src, const double* dirty, uint32_t n, Field field) {
-  if (!dirty && l.loaded)  // the prologue saw a Double here, on every lane
+  if (!dirty && l.loaded) {  // the prologue saw a Double here, on every lane
+#pragma GCC unroll 4
     for (uint32_t i = 0; i < n; ++i) field(i).overwriteDouble(src[i]);
-  else if (!dirty)
+  } else if (!dirty) {
     for (uint32_t i = 0; i < n; ++i) field(i).setReal(src[i]);
-  else
+  } else {
     for (uint32_t i = 0; i < n; ++i)
       if (dirty[i] != 0.0) field(i).setReal(src[i]);
+  }
 }
 }  // namespace
 
