@@ -123,6 +123,10 @@ void Machine::traverse(Phase ph) {
   plan.valid = false;
   plan.steps.clear();
   recording_ = plans ? &plan : nullptr;
+  struct StopRecording {  // on every way out, exceptions included
+    TraversalPlan*& r;
+    ~StopRecording() { r = nullptr; }
+  } stop{recording_};
   const uint64_t version = store.structureVersion, kernelsVersion = kernelsVersion_;
   try {
     auto& stack = stack_;
@@ -162,7 +166,6 @@ void Machine::traverse(Phase ph) {
       if (!store.objects[c].children.empty()) stack.push_back({c, 0});
     }
   } catch (Located& l) {
-    recording_ = nullptr;
     throw l.e;
   }
   if (recording_ && version == store.structureVersion && kernelsVersion == kernelsVersion_) {
@@ -170,7 +173,6 @@ void Machine::traverse(Phase ph) {
     plan.version = version;
     plan.kernelsVersion = kernelsVersion;
   }
-  recording_ = nullptr;
 }
 
 // runBody, noting in the plan being recorded what ran (a body that is not a kernel ends the
