@@ -742,6 +742,11 @@ void Machine::compileJit(KernelSlot& ks) {
   std::string error;
   const auto t0 = std::chrono::steady_clock::now();
   ks.native = compileNative(ks.k, ks.plan, hooks, &error);
+  // A hook must not throw through native frames (they have no unwind information): with room
+  // for every pend of one run, nativePend never allocates. (nativeVecForWrite allocates a new
+  // vector only when the field holds something else; running out of memory there ends the
+  // process.)
+  if (kPend_.capacity() < ks.k.pends.size()) kPend_.reserve(ks.k.pends.size());
   ks.jit = ks.native ? KernelSlot::JitReady : KernelSlot::JitOff;
   if (!std::getenv("ACUMEN_KERNEL_DUMP")) return;
   const char* cls = m_->classes[static_cast<size_t>(ks.k.cls)].name.c_str();
