@@ -42,12 +42,13 @@ struct Times {
   std::vector<double> ratios;
 };
 
-// Rounds of the hand loop and the engine, alternating (ACUMEN_BENCH_ROUNDS, default 3): on a
-// shared machine the best of a few runs of each is the steadiest figure. `make()` builds a
-// fresh simulation for each round (not timed). Returns the last round's simulation, for the
-// comparison of final states; nullptr (with a message) when the engine fails.
-template <class HandLoop, class MakeSimulation>
-std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, MakeSimulation&& make,
+// Rounds of the hand loop and the engine (the default semantics, Traditional), alternating
+// (ACUMEN_BENCH_ROUNDS, default 3): on a shared machine the best of a few runs of each is the
+// steadiest figure. Each round builds a fresh simulation (not timed). Returns the last round's
+// simulation, for the comparison of final states; nullptr (with a message) when the engine
+// fails.
+template <class HandLoop>
+std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, const CompiledModel& model,
                                                Times& times) {
   using Clock = std::chrono::steady_clock;
   const char* env = std::getenv("ACUMEN_BENCH_ROUNDS");
@@ -59,7 +60,7 @@ std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, MakeSimulation&&
     hand();
     auto t1 = Clock::now();
     double c1 = cpuSeconds();
-    simulation = make();
+    simulation = std::make_unique<sim::Simulation>(model, sim::registry().defaultSemantics());
     auto t2 = Clock::now();
     double c2 = cpuSeconds();
     sim::RunStatus status = simulation->run();
@@ -89,7 +90,11 @@ inline void printTimes(const Times& t) {
   std::printf("  engine (traditional): %.3f s wall, %.3f s CPU (best of %zu)\n", t.engineWall,
               t.engineCpu, t.ratios.size());
   std::string rounds;
-  for (double r : t.ratios) rounds += (rounds.empty() ? "" : ", ") + std::to_string(r).substr(0, 4);
+  for (double r : t.ratios) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%.2f", rounds.empty() ? "" : ", ", r);
+    rounds += buf;
+  }
   // CPU time is the figure to compare (the machine may be shared); issue 3's target is <= 5.
   std::printf("  ratio engine / hand-written: %.2f (CPU time), %.2f (wall time); rounds: %s\n",
               t.engineCpu / t.handCpu, t.engineWall / t.handWall, rounds.c_str());

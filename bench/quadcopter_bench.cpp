@@ -202,10 +202,7 @@ int main(int argc, char** argv) {
   if (!model) return 1;
   Hand hand;
   bench::Times times;
-  auto run = bench::runSideBySide(
-      [&] { hand = handLoop(); },
-      [&] { return std::make_unique<sim::Simulation>(*model, sim::registry().defaultSemantics()); },
-      times);
+  auto run = bench::runSideBySide([&] { hand = handLoop(); }, *model, times);
   if (!run) return 1;
   const sim::Simulation& simulation = *run;
   const Store& store = simulation.state().store();
