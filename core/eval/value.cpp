@@ -139,7 +139,7 @@ bool equalImpl(const Value& a, const Value& b) {
 bool operator==(const Value& a, const Value& b) {
   return equalImpl<false>(a, b);
 }
-bool Value::sameBits(const Value& a, const Value& b) {
+bool Value::sameBitsOther(const Value& a, const Value& b) {
   return equalImpl<true>(a, b);
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -148,10 +149,15 @@ class Value {
   // Structural, kind-sensitive equality of spec 5.2 (1 == 1.0 is false; NaN ~= NaN).
   friend bool operator==(const Value& a, const Value& b);
   // Same, but doubles compare by bit pattern (FIX-14), for the "did anything change" test.
-  static bool sameBits(const Value& a, const Value& b);
+  static bool sameBits(const Value& a, const Value& b) {
+    if (a.kind_ == ValueKind::Double && b.kind_ == ValueKind::Double)  // the hot case, inline
+      return std::bit_cast<uint64_t>(a.u_.d) == std::bit_cast<uint64_t>(b.u_.d);
+    return sameBitsOther(a, b);
+  }
 
  private:
   explicit Value(ValueKind k) : kind_(k) { u_.i = 0; }
+  static bool sameBitsOther(const Value& a, const Value& b);
   static bool onHeap(ValueKind k) {
     return k == ValueKind::String || k == ValueKind::Vector || k == ValueKind::List;
   }

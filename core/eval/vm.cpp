@@ -2,7 +2,6 @@
 // nodes whose operands are pre-resolved slot, local and name indices.
 #include "core/eval/vm.h"
 
-#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -475,10 +474,7 @@ void Machine::discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) 
   // The bits the field holds already (FIX-14): the write changes nothing, so it is not pending;
   // a second write to the field compares against the field itself, which the discrete
   // traversal does not change.
-  const Value& cur = store.slots[abs];
-  if (cur.isDouble() && v.isDouble()
-          ? std::bit_cast<uint64_t>(cur.rawDouble()) == std::bit_cast<uint64_t>(v.rawDouble())
-          : Value::sameBits(cur, v)) {
+  if (Value::sameBits(store.slots[abs], v)) {
     pendIndex_[abs] = kUnchanged;
     return;
   }
