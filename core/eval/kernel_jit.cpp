@@ -337,20 +337,21 @@ struct Emitter {
     if (!markPends() || k.pends.empty()) return;
     x86::Gp handedOver = cc.newUInt32();
     cc.xor_(handedOver, handedOver);
+    // The tables and the stamps, once for all pends.
+    x86::Gp table = arg(offsetof(NativeArgs, pends)), stamps = arg(offsetof(NativeArgs, dStamp));
+    x86::Gp index = arg(offsetof(NativeArgs, pendIndex)), epoch = cc.newUInt32();
+    cc.mov(epoch, x86::dword_ptr(args, static_cast<int32_t>(offsetof(NativeArgs, dEpoch))));
     for (uint32_t i = 0; i < k.pends.size(); ++i) {
       const JitPlan::Pend& p = plan.pends[i];
       Label next = cc.newLabel(), slow = cc.newLabel();
       cc.bt(taken, i);
       cc.jnc(next);
       if (p.how != JitPlan::Pend::Slow) {
-        x86::Gp table = arg(offsetof(NativeArgs, pends)), field = cc.newIntPtr();
-        x86::Gp abs = cc.newIntPtr(), stamps = arg(offsetof(NativeArgs, dStamp));
-        x86::Gp epoch = cc.newUInt32();
+        x86::Gp field = cc.newIntPtr(), abs = cc.newIntPtr();
         cc.test(handedOver, handedOver);
         cc.jnz(slow);
         cc.mov(field, entry(table, i));
         cc.mov(abs, x86::qword_ptr(table, static_cast<int32_t>(i * 16 + 8)));
-        cc.mov(epoch, x86::dword_ptr(args, static_cast<int32_t>(offsetof(NativeArgs, dEpoch))));
         cc.cmp(x86::dword_ptr(stamps, abs, 2), epoch);
         cc.je(slow);
         if (p.how == JitPlan::Pend::Int) {
@@ -370,7 +371,6 @@ struct Emitter {
           cc.jne(slow);
         }
         cc.mov(x86::dword_ptr(stamps, abs, 2), epoch);
-        x86::Gp index = arg(offsetof(NativeArgs, pendIndex));
         cc.mov(x86::dword_ptr(index, abs, 2), plan.unchanged);
         cc.jmp(next);
       }

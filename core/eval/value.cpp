@@ -72,18 +72,22 @@ const ValueVec& Value::elems() const {
 
 bool Value::vectorLayout(int32_t& begin, int32_t& end) {
   static_assert(offsetof(HeapBox, refs) == 0 && sizeof(HeapBox::refs) == 4);
-  static const bool ok = [] {
+  struct Layout {
+    bool ok;
+    int32_t begin, end;
+  };
+  static const Layout layout = [] {  // probed once: a box of three values
     VectorBox box(ValueVec(3));
     const char* vec = reinterpret_cast<const char*>(&box.v);
     const Value* const* words = reinterpret_cast<const Value* const*>(vec);
-    return words[0] == box.v.data() && words[1] == box.v.data() + 3;
+    const auto at = static_cast<int32_t>(
+        vec - reinterpret_cast<const char*>(static_cast<const HeapBox*>(&box)));
+    return Layout{words[0] == box.v.data() && words[1] == box.v.data() + 3, at,
+                  at + static_cast<int32_t>(sizeof(Value*))};
   }();
-  VectorBox probe{ValueVec{}};
-  const ptrdiff_t at = reinterpret_cast<const char*>(&probe.v) -
-                       reinterpret_cast<const char*>(static_cast<const HeapBox*>(&probe));
-  begin = static_cast<int32_t>(at);
-  end = static_cast<int32_t>(at + static_cast<ptrdiff_t>(sizeof(Value*)));
-  return ok;
+  begin = layout.begin;
+  end = layout.end;
+  return layout.ok;
 }
 
 ValueVec* Value::uniqueElems() {

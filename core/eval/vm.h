@@ -285,7 +285,7 @@ class Machine {
   bool kernelCommit1(KernelSlot& ks);
   void compileJit(KernelSlot& ks);
   static void nativePend(void* machine, uint32_t pend);
-  JitPlan::Pend nativePend(const KPend& p) const;
+  JitPlan::Pend nativePendPlan(const KPend& p) const;
   static Value* nativeVecForWrite(Value* dst, uint32_t width);
   bool kernelCode1(KernelSlot& ks);  // one object, direct-threaded; true when the lane failed
   template <bool Exact>

@@ -197,7 +197,7 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
   for (const KPend& p : k.pends) {
     const uint32_t a = kAbs_[p.loc];
     ks.nativePends1.push_back({slots + a, a});
-    ks.plan.pends.push_back(nativePend(p));
+    ks.plan.pends.push_back(nativePendPlan(p));
   }
 }
 
@@ -777,7 +777,7 @@ Value* Machine::nativeVecForWrite(Value* dst, uint32_t width) {
 }
 
 // How native code may settle a pend (kernel_jit.h): a number, from a register or a constant.
-JitPlan::Pend Machine::nativePend(const KPend& p) const {
+JitPlan::Pend Machine::nativePendPlan(const KPend& p) const {
   JitPlan::Pend np;
   if (p.constant >= 0) {
     const Value& c = m_->constants[static_cast<size_t>(p.constant)];
