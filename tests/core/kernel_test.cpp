@@ -632,6 +632,17 @@ TEST(KernelErrors, NoMatchingStringCase) {
       "no case matching \"zzz\"");
 }
 
+// The same runs with and without kernels under every semantics, each run ended (an error, or
+// the end time when event location avoids the error).
+void expectSameAndEnded(const std::string& text) {
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    if (p.kernels->sim) {
+      EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
+    }
+  }
+}
+
 TEST(KernelErrors, NaNReachesStateVariable) {
   std::string text =
       mainWith("", "  if not(done)  for i = 1:6  create Q(i*0.1)  end;  done := true  end") +
@@ -640,12 +651,7 @@ TEST(KernelErrors, NaNReachesStateVariable) {
       "  x' = sqrt(0.5 - x);\n"
       "  y = x\n"
       "end\n";
-  for (const char* s : kSemantics) {
-    Pair p = expectSame(text, s);
-    if (p.kernels->sim) {
-      EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
-    }
-  }
+  expectSameAndEnded(text);
 }
 
 TEST(KernelErrors, DivisionByZeroIntegrated) {
@@ -656,12 +662,7 @@ TEST(KernelErrors, DivisionByZeroIntegrated) {
       "  if x > 0.3  x'' = 1/0  else  x'' = 1.0  end;\n"
       "  x' = x' + 0.0\n"
       "end\n";
-  for (const char* s : kSemantics) {
-    Pair p = expectSame(text, s);
-    if (p.kernels->sim) {
-      EXPECT_NE(p.kernels->status, sim::RunStatus::Running) << s;
-    }
-  }
+  expectSameAndEnded(text);
 }
 
 TEST(KernelErrors, InfiniteDerivative) {
