@@ -14,6 +14,7 @@
 #include "app/cli/command.h"
 #include "core/sim/model.h"
 #include "core/sim/simulation.h"
+#include "core/sim/snapshots.h"
 #include "core/sim/trace.h"
 
 namespace acumen::cli {
@@ -32,6 +33,8 @@ constexpr const char* kRunHelp =
     "  --trace FILE          stream the output rows to FILE\n"
     "  --format csv|json     trace format: CSV (default) or JSON lines\n"
     "  --final-json          print the final store as one JSON document on standard output\n"
+    "  --snapshots           with --final-json: also the step counter and the first four\n"
+    "                        discrete fixed points, as the real Acumen recorded them\n"
     "  --max-discrete-steps N  bound on discrete steps at one instant (default 100000, FIX-13)\n"
     "  --max-objects N       bound on live objects (default 1000000)\n"
     "  --no-kernels          run every class body through the interpreter (the compiled kernels\n"
@@ -57,7 +60,7 @@ bool parseNumber(const std::string& s, double& out) {
 
 int runRun(const std::vector<std::string>& args) {
   std::string file, semanticsId = "traditional", tracePath, format = "csv";
-  bool finalJson = false, kernels = true, native = true;
+  bool finalJson = false, snapshots = false, kernels = true, native = true;
   sim::SimulationOptions opts;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -88,6 +91,8 @@ int runRun(const std::vector<std::string>& args) {
         return usageError("run: --format must be csv or json");
     } else if (a == "--final-json") {
       finalJson = true;
+    } else if (a == "--snapshots") {
+      snapshots = finalJson = true;
     } else if (a == "--no-kernels") {
       kernels = false;
     } else if (a == "--no-native") {
@@ -147,6 +152,12 @@ int runRun(const std::vector<std::string>& args) {
   if (!kernels) simulation.state().machine.useKernels = false;
   if (!native) simulation.state().machine.jitThreshold = Machine::kNoJit;
   if (writer) simulation.addListener(writer.get());
+  std::unique_ptr<sim::SnapshotRecorder> recorder;
+  if (snapshots) {
+    recorder = std::make_unique<sim::SnapshotRecorder>(*model, semantics->legacySnapshots(),
+                                                       semantics->typeField());
+    simulation.setStepObserver([&](const sim::State& s) { recorder->onStep(s); });
+  }
   gInterrupted.store(false);
   simulation.setCancelFlag(&gInterrupted);
   auto previous = std::signal(SIGINT, onSigint);
@@ -166,9 +177,17 @@ int runRun(const std::vector<std::string>& args) {
     default:
       break;
   }
-  if (finalJson)
-    std::cout << sim::finalStoreJson(*model, simulation.state().store(), simulation.time(), 2)
+  if (finalJson) {
+    sim::FinalJsonExtras extras;
+    extras.typeField = semantics->typeField();
+    if (recorder) {
+      extras.snapshots = &recorder->snapshots();
+      extras.step = recorder->step();
+    }
+    std::cout << sim::finalStoreJson(*model, simulation.state().store(), simulation.time(), 2,
+                                     &extras)
               << "\n";
+  }
   return 0;
 }
 

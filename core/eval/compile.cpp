@@ -72,9 +72,12 @@ class Compiler {
     c.name = "Simulator";
     m_.classNameStore.push_back(std::make_unique<std::string>("Simulator"));
     c.internedName = m_.classNameStore.back().get();
-    // relTol, absTol (EXT): the error control of the solver semantics (core/sim/README.md).
-    for (const char* f : {"time", "timeStep", "endTime", "resultType", "outputRows",
-                          "continuousSkip", "expects", "observes", "relTol", "absTol"}) {
+    // relTol, absTol (EXT): the error control of the solver semantics (core/sim/README.md);
+    // method, hypothesisReport: the integrator and report filter of Reference 2014/2015
+    // (DIALECT-2015 2.6; Traditional ignores them).
+    for (const char* f :
+         {"time", "timeStep", "endTime", "resultType", "outputRows", "continuousSkip", "expects",
+          "observes", "relTol", "absTol", "method", "hypothesisReport"}) {
       c.fields.push_back({f, 0});
       c.fieldRanges.push_back({});
       intern({f, 0});

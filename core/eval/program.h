@@ -140,6 +140,10 @@ enum SimSlot : int32_t {
   kSimContinuousSkip,
   kSimExpects,
   kSimObserves,
+  kSimRelTol,
+  kSimAbsTol,
+  kSimMethod,            // Reference 2014/2015: the integrator (DIALECT-2015 3.5)
+  kSimHypothesisReport,  // Reference 2014/2015: the report filter (IDE only)
   kSimSlotCount
 };
 

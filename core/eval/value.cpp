@@ -16,6 +16,8 @@ const char* resultTypeSpelling(ResultType r) {
       return "@FixedPoint";
     case ResultType::Continuous:
       return "@Continuous";
+    case ResultType::Initial:
+      return "@Initial";
   }
   return "@Discrete";
 }

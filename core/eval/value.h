@@ -29,7 +29,8 @@ enum class ValueKind : uint8_t {
   ResultType,  // @Discrete, @FixedPoint, @Continuous
 };
 
-enum class ResultType : uint8_t { Discrete, FixedPoint, Continuous };
+// Initial: the start of a Reference 2015 run (DIALECT-2015 3.3); a discrete step.
+enum class ResultType : uint8_t { Discrete, FixedPoint, Continuous, Initial };
 const char* resultTypeSpelling(ResultType r);  // "@Discrete" ...
 
 class Value;

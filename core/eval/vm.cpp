@@ -9,10 +9,6 @@ namespace acumen {
 
 namespace {
 
-struct Located {
-  RuntimeError e;
-};
-
 std::string shortText(const Value& v, const Store& st) {
   std::string s = formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
   if (s.size() > 60) s = s.substr(0, 57) + "...";
@@ -52,6 +48,10 @@ void Machine::ensureScratch() {
     eStamp_.resize(cap, 0);
     pinned.resize(cap, false);
   }
+  if (config.collect && bindStamp_.size() < stamp_.size()) {
+    bindStamp_.resize(stamp_.size(), 0);
+    bindIdx_.resize(stamp_.size(), 0);
+  }
 }
 
 void Machine::setFrameFor(int32_t cls) {
@@ -85,6 +85,8 @@ void Machine::initialStore() {
   store.slot(sim, kSimObserves) = Value::integer(0);
   store.slot(sim, kSimObserves + 1) = Value::real(1e-6);  // relTol (EXT, solver semantics)
   store.slot(sim, kSimObserves + 2) = Value::real(1e-9);  // absTol
+  store.slot(sim, kSimMethod) = Value::string("RungeKutta");
+  store.slot(sim, kSimHypothesisReport) = Value::string("Comprehensive");
   if (!mainCls.fields.empty()) store.slot(mainObj, 0) = Value::object(sim);
   ensureScratch();
   self_ = mainObj;
@@ -247,6 +249,10 @@ void Machine::runBodyGeneric(uint32_t obj, Phase ph) {
   selfClass_ = r.cls;
   frame_ = 0;
   if (c.localCount) setFrameFor(r.cls);
+  if (config.collect) {  // the whole body: in 2015 equations are collected in every phase
+    exec(c.body, ph);
+    return;
+  }
   exec(c.phaseBody[config.body2012][ph == Phase::Continuous], ph);
   if (ph == Phase::Continuous && !config.body2012 && !config.skipIntegration &&
       !c.integrations.empty()) {
@@ -320,10 +326,17 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       return;
     }
     case StmtOp::CreateStmt:
-      if (ph == Phase::Discrete) eval(s.expr);
+      if (ph == Phase::Discrete && config.deferCreate)
+        collectCreate(s);
+      else if (ph == Phase::Discrete)
+        eval(s.expr);
       return;
     case StmtOp::CreateAssign: {
       if (ph != Phase::Discrete) return;
+      if (config.deferCreate) {
+        collectCreate(s);
+        return;
+      }
       uint32_t target = self_;
       int32_t slot = s.slot;
       if (slot < 0) {
@@ -345,7 +358,9 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       uint32_t o = evalObject(s.expr, true);
       if (o == Store::kMain) fail("Main cannot be terminated", s.range);
       uint32_t newParent = store.objects[o].parent;
-      for (uint32_t c : store.objects[o].children) reparent.push_back({c, newParent});
+      // Reference 2015 finds the orphans when it removes the objects (3.3), the others now.
+      if (!config.deferCreate)
+        for (uint32_t c : store.objects[o].children) reparent.push_back({c, newParent});
       terminated.push_back(o);
       return;
     }
@@ -365,6 +380,11 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       return;
     }
     case StmtOp::SolveLinear:
+      if (config.collect)
+        fail(
+            "implicit equations and lagrange are not yet supported by this semantics (use "
+            "traditional)",
+            s.range);
       if (ph == Phase::Continuous) execSolve(s);
       return;
   }
@@ -376,6 +396,10 @@ int32_t Machine::slotIn(uint32_t obj, int32_t name) {
 }
 
 void Machine::execAssign(const CStmt& s, Phase ph) {
+  if (config.collect) {
+    collectAssign(s, ph);
+    return;
+  }
   bool discrete = s.assign == AssignKind::Discrete;
   if ((ph == Phase::Discrete) != discrete) return;
   if (s.assign == AssignKind::EqI && config.skipIntegration) return;
@@ -714,7 +738,10 @@ Value Machine::readField(const Value& o, int32_t name, const Node& n) {
   }
   const ObjectRec& r = store.objects[obj];
   int32_t slot = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(name)];
-  if (slot >= 0) return store.slots[r.base + static_cast<uint32_t>(slot)];
+  if (slot >= 0) {
+    if (bindingsOn) return readBound(obj, slot);
+    return store.slots[r.base + static_cast<uint32_t>(slot)];
+  }
   switch (slot) {
     case kSlotClassName:
       return Value::className(m_->classes[static_cast<size_t>(r.cls)].internedName);
@@ -734,6 +761,15 @@ Value Machine::readField(const Value& o, int32_t name, const Node& n) {
 }
 
 Value Machine::createObject(const Node& n) {
+  int32_t cls = createClass(n);
+  ValueVec args;
+  args.reserve(n.argCount);
+  for (uint32_t i = 0; i < n.argCount; ++i) args.push_back(eval(m_->argPool[n.argBegin + i]));
+  return instantiate(cls, std::move(args), n.range);
+}
+
+// The class a Create node names, or the class value its class expression evaluates to.
+int32_t Machine::createClass(const Node& n) {
   int32_t cls = n.d;
   if (cls < 0) {
     Value c = eval(n.c);
@@ -745,24 +781,26 @@ Value Machine::createObject(const Node& n) {
     if (cls < 0 || cls == m_->simulatorClass)
       fail(c.className() + " is not a class that can be created", n.range);
   }
+  return cls;
+}
+
+// 7.5 steps 4 to 8: a child of self_ of class cls with these arguments.
+Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range) {
   const ClassInfo& ci = m_->classes[static_cast<size_t>(cls)];
-  ValueVec args;
-  args.reserve(n.argCount);
-  for (uint32_t i = 0; i < n.argCount; ++i) args.push_back(eval(m_->argPool[n.argBegin + i]));
   if (args.size() != ci.paramCount)
     fail(std::string(args.size() > ci.paramCount ? "too many" : "not enough") +
              " arguments to create " + ci.name + " (expected " + std::to_string(ci.paramCount) +
              ", got " + std::to_string(args.size()) + ")",
-         n.range);
+         range);
   if (store.liveCount >= maxLiveObjects)
     fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) +
              "); is an object created in every discrete step?",
-         n.range);
+         range);
   if (createDepth_ >= kMaxCreateDepth)
     fail("objects created inside private sections are nested more than " +
              std::to_string(kMaxCreateDepth) + " deep (does class " + ci.name +
              " create itself in its private section?)",
-         n.range);
+         range);
   uint32_t parent = self_;
   std::vector<int32_t> id = store.objects[parent].id;
   id.push_back(store.objects[parent].nextChild++);
@@ -1028,6 +1066,8 @@ bool Machine::evalCond(int32_t ni, bool& out) {
 }
 
 Value Machine::eval(int32_t ni) {
+  if (bindingsOn) [[unlikely]]
+    return evalGeneric(ni);  // reads of bound fields substitute (vm_collect.cpp)
   const Node& n = m_->nodes[static_cast<size_t>(ni)];
   switch (n.op) {
     case NodeOp::Const:
@@ -1473,6 +1513,7 @@ Value Machine::evalGeneric(int32_t ni) {
     case NodeOp::Const:
       return m_->constants[static_cast<size_t>(n.a)];
     case NodeOp::SelfSlot:
+      if (bindingsOn) return readBound(self_, n.a);
       return store.slots[selfBase_ + static_cast<uint32_t>(n.a)];
     case NodeOp::Self:
       return Value::object(self_);

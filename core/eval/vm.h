@@ -25,6 +25,12 @@ struct ExecConfig {
   bool immediateDiscrete = false;  // `:=` writes at once, no conflict check (2012)
   bool deferContinuous = false;    // every continuous write collected and applied at the end (Exp.)
   bool skipIntegration = false;    // derivative evaluation: `=[i]` writes are skipped
+  // Reference 2014/2015 (DIALECT-2015 3.1, vm_collect.cpp): nothing is written during the
+  // traversal; assignments, equations (with the local inline ODEs of 2.4), terminations and
+  // moves are collected for the semantics to evaluate and apply afterwards. Tree walk only.
+  bool collect = false;
+  bool collectEquationsAlways = false;  // 2015: equations are collected in discrete steps too
+  bool deferCreate = false;             // 2015: creations collected, performed after traversal
 };
 
 // A run-time error of the model, with where it happened. Thrown inside the engine only; the
@@ -38,6 +44,36 @@ struct RuntimeError {
 
 // Thrown when the cancellation flag is seen.
 struct Cancelled {};
+
+// A run-time error with its position already set, thrown inside the interpreter (vm*.cpp) and
+// turned back into a RuntimeError where control leaves the Machine.
+struct Located {
+  RuntimeError e;
+};
+
+// A statement collected by a traversal in collect mode (DIALECT-2015 3.1): the object whose
+// body holds it (and the locals it sees), the resolved target, and its right side: a node, or
+// for the ODEs x^(k) =[i] x^(k+1) of the inline expansion (2.4) the field slot it reads.
+struct Collected {
+  uint32_t self;
+  int32_t selfClass;
+  uint32_t obj;
+  int32_t slot;
+  int32_t expr;  // right side node, or -1: read field srcSlot of obj
+  int32_t srcSlot;
+  uint32_t env, envCount;  // the locals, in Machine::envPool
+  SourceRange range;       // the statement
+};
+
+// A creation collected by a Reference 2015 traversal: performed after it (3.3).
+struct CollectedCreate {
+  uint32_t parent;
+  int32_t cls;
+  uint32_t args, argCount;  // evaluated arguments, in Machine::envPool
+  uint32_t targetObj;       // x+ = create ...: the field written with the new reference
+  int32_t targetSlot;       // -1: none
+  SourceRange range;
+};
 
 struct PendingWrite {
   uint32_t obj;
@@ -100,6 +136,28 @@ class Machine {
   void beginContinuous();
   void applyDeferred();  // forward Euler: apply the collected writes
   std::vector<PendingWrite> deferred;
+
+  // Collect mode (vm_collect.cpp).
+  void beginCollect();
+  std::vector<Collected> cAssigns, cEquations, cOdes;
+  std::vector<CollectedCreate> cCreates;
+  std::vector<Value> envPool;
+  // The value of a collected statement's right side, evaluated after the traversal on the
+  // current store (with substitution of the bound equations when bindings are on).
+  Value evalCollected(const Collected& c);
+  // Performs a collected creation (ids, initially sections, the target); returns the object.
+  uint32_t performCreate(const CollectedCreate& c);
+  // Writes a field with the type-change check of DIALECT-2015 2.7 item 4.
+  void checkedWrite(uint32_t obj, int32_t slot, Value v, SourceRange r);
+  // Reference 2015 equations as bindings (3.4): while bindingsOn, a read of a bound field
+  // evaluates its equation (memoised until bindNewStore(), loops detected).
+  void bindClear();
+  void bindEquation(uint32_t obj, int32_t slot, uint32_t equation);  // into cEquations
+  void bindValue(uint32_t obj, int32_t slot, Value v);
+  void bindNewStore();  // the store changed: forget the memoised values
+  bool bindingsOn = false;
+  // Slots of x, x', ..., x^(n-1) of field `slot` (x^(n)) in class cls; kNoSlot where missing.
+  const std::vector<int32_t>& lowerSlots(int32_t cls, int32_t slot);
 
   // The time for messages.
   double time() const { return store.slot(Store::kSimulator, kSimTime).asDouble(); }
@@ -221,7 +279,7 @@ class Machine {
   // first use with `sample`'s field shapes; nullptr when the tree walk must run it.
   bool kernelsOn() const {
     return useKernels && !guards && !config.body2012 && !config.immediateDiscrete &&
-           !config.deferContinuous;
+           !config.deferContinuous && !config.collect;
   }
   KernelSlot* kernelFor(int32_t cls, Phase ph, uint32_t sample) {
     if (!kernelsOn()) return nullptr;
@@ -295,6 +353,22 @@ class Machine {
   bool kernelCommit(const Kernel& k, const double* R, uint32_t stride, uint32_t lane);
   void kernelReplay(const Kernel& k, const double* R, uint32_t stride, uint32_t lane, size_t& next,
                     const uint32_t* abs, const uint32_t* objs);
+  // Collect mode (vm_collect.cpp).
+  void collectAssign(const CStmt& s, Phase ph);
+  void collectCreate(const CStmt& s);
+  uint32_t snapshotEnv();
+  Value readBound(uint32_t obj, int32_t slot);
+  struct Binding {
+    int32_t equation = -1;  // into cEquations, or -1: `fixed`
+    Value fixed;
+    Value memo;
+    uint8_t state = 0;  // 0 not evaluated, 1 being evaluated, 2 memo holds the value
+  };
+  std::vector<Binding> bindings_;
+  std::vector<uint32_t> bindStamp_, bindIdx_;
+  uint32_t bindEpoch_ = 1;
+  uint32_t frameTop_ = 0;
+  std::vector<std::vector<std::vector<int32_t>>> lowerSlots_;  // per class, per slot
   void exec(const std::vector<CStmt>& ss, Phase ph);
   void execStmt(const CStmt& s, Phase ph);
   void execAssign(const CStmt& s, Phase ph);
@@ -335,6 +409,8 @@ class Machine {
   Value evalBinary(const Node& n);
   Value readField(const Value& o, int32_t name, const Node& n);
   Value createObject(const Node& n);
+  Value instantiate(int32_t cls, ValueVec args, SourceRange range);
+  int32_t createClass(const Node& n);
   uint32_t evalObject(int32_t node, bool checkAccess);
   void checkAccess(uint32_t obj);
   void checkAlive(uint32_t obj);

@@ -8,6 +8,7 @@
 
 #include "core/sim/semantics_bdf.h"
 #include "core/sim/semantics_dopri45.h"
+#include "core/sim/semantics_reference.h"
 #include "core/sim/semantics_rk4.h"
 
 namespace acumen::sim {
@@ -118,6 +119,7 @@ SemanticsRegistry& registry() {
     reg->add(std::make_unique<Traditional>());
     reg->add(std::make_unique<ForwardEuler>());
     reg->add(std::make_unique<Sequential2012>());
+    registerReferenceSemantics(*reg);
     registerRk4Semantics(*reg);
     registerDopri45Semantics(*reg);
     registerBdfSemantics(*reg);

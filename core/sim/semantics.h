@@ -5,7 +5,8 @@
 //
 // Built in: traditional (alias reference; spec 8, bit-faithful), forward-euler (alias
 // experimental; spec 9 "Traditional (Exp.)"), sequential-2012 (alias original; spec 9
-// "Traditional 2012", local expansion).
+// "Traditional 2012", local expansion); reference-2014 and reference-2015 (DIALECT-2015 3,
+// semantics_reference.h).
 //
 // Writing another semantics in its own file (see core/sim/README.md and engine.h for the hooks):
 //   class MySemantics : public Semantics { ... };
@@ -84,6 +85,14 @@ class Semantics {
   // One step of the state machine (8.3): discrete when resultType is @Discrete or
   // @Continuous, continuous when it is @FixedPoint. Sets state.resultType.
   virtual StepStatus step(const CompiledModel& m, State& s) const = 0;
+  // The end rule, checked before every step (8.7: the run is over once time > endTime).
+  virtual bool endReached(const State& s, double time, double endTime) const {
+    return time > endTime;
+  }
+  // Output rules (DIALECT-2015 4): the snapshots of LegacyDumpSample (true) or DumpSample,
+  // and whether stores show the 2015 `type` field.
+  virtual bool legacySnapshots() const { return true; }
+  virtual bool typeField() const { return false; }
 };
 
 class SemanticsRegistry {

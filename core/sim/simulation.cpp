@@ -156,7 +156,8 @@ bool Simulation::stepOnce(bool& producedRow) {
     end(RunStatus::Error);
     return false;
   }
-  if (t.asDouble() > e.asDouble() || s.runEnded) {  // the end rule of 8.7, before every step
+  if (semantics_.endReached(s, t.asDouble(), e.asDouble()) ||
+      s.runEnded) {  // 8.7, before every step
     size_t before = rows_;
     finish();
     producedRow = rows_ > before;
@@ -173,6 +174,7 @@ bool Simulation::stepOnce(bool& producedRow) {
     return false;
   }
   lastWasRow_ = false;
+  if (stepObserver_) stepObserver_(s);
   ResultType rt = s.resultType;
   if (!firstRowDone_) {
     if (rt != ResultType::FixedPoint) return true;

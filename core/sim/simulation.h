@@ -40,6 +40,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   void addListener(RowListener* l) { listeners_.push_back(l); }
+  // Called after every step with the state it produced (snapshots.h records from it).
+  void setStepObserver(std::function<void(const State&)> f) { stepObserver_ = std::move(f); }
   // Checked at every step and every 1024 object visits; may be set from another thread.
   void setCancelFlag(const std::atomic<bool>* flag);
 
@@ -70,6 +72,7 @@ class Simulation {
   SimulationOptions options_;
   std::unique_ptr<State> state_;
   std::vector<RowListener*> listeners_;
+  std::function<void(const State&)> stepObserver_;
   const std::atomic<bool>* cancel_ = nullptr;
   RunStatus status_ = RunStatus::Running;
   bool initialised_ = false;

@@ -156,7 +156,8 @@ static nlohmann::json jsonValue(const Value& v, const Store& st) {
   return nullptr;
 }
 
-std::string finalStoreJson(const CompiledModel& m, const Store& st, double time, int indent) {
+static nlohmann::ordered_json storeDoc(const CompiledModel& m, const Store& st, double time,
+                                       bool typeField) {
   nlohmann::ordered_json doc;
   doc["time"] = time;
   nlohmann::ordered_json objs = nlohmann::ordered_json::array();
@@ -174,10 +175,37 @@ std::string finalStoreJson(const CompiledModel& m, const Store& st, double time,
               [&](size_t a, size_t b) { return c.fields[a] < c.fields[b]; });
     for (size_t k : idx)
       fields[c.fields[k].str()] = jsonValue(st.slot(o, static_cast<int32_t>(k)), st);
+    // Reference 2015 gives every object a field `type` holding its class (DIALECT-2015 3.1).
+    if (typeField && !c.isSimulator && !fields.contains("type"))
+      fields["type"] = {{"class", c.name}};
     obj["fields"] = std::move(fields);
     objs.push_back(std::move(obj));
   }
   doc["objects"] = std::move(objs);
+  return doc;
+}
+
+std::string storeJson(const CompiledModel& m, const Store& st, double time, bool typeField) {
+  return storeDoc(m, st, time, typeField).dump();
+}
+
+std::string finalStoreJson(const CompiledModel& m, const Store& st, double time, int indent,
+                           const FinalJsonExtras* extras) {
+  nlohmann::ordered_json doc = storeDoc(m, st, time, extras && extras->typeField);
+  if (extras && extras->snapshots) {
+    doc["step"] = extras->step;
+    nlohmann::ordered_json snaps = nlohmann::ordered_json::array();
+    for (const auto& [step, text] : *extras->snapshots) {
+      nlohmann::ordered_json one;
+      one["step"] = step;
+      nlohmann::ordered_json body = nlohmann::ordered_json::parse(text);
+      for (auto it = body.begin(); it != body.end(); ++it) one[it.key()] = it.value();
+      snaps.push_back(std::move(one));
+    }
+    doc["snapshots"] = std::move(snaps);
+  }
+  if (extras && !extras->hypotheses.empty())
+    doc["hypotheses"] = nlohmann::ordered_json::parse(extras->hypotheses);
   return doc.dump(indent);
 }
 

@@ -168,7 +168,19 @@ class JsonLinesTraceWriter : public RowListener {
 // every live object (the simulator with all its fields), numbers as JSON numbers (ints stay
 // ints; NaN and infinities as strings), vectors as arrays, references as {"ref": "#0.2"},
 // class names as {"class": "Ball"}.
-std::string finalStoreJson(const CompiledModel& m, const Store& st, double time, int indent = -1);
+// Additions to the final JSON document (DIALECT-2015 4.4): the 2015 `type` field of every
+// object, the fixed-point snapshots (step, store JSON from storeJson) with the final step
+// counter, and the hypothesis report (a JSON object, as text).
+struct FinalJsonExtras {
+  bool typeField = false;
+  const std::vector<std::pair<int64_t, std::string>>* snapshots = nullptr;
+  int64_t step = 0;
+  std::string hypotheses;
+};
+std::string finalStoreJson(const CompiledModel& m, const Store& st, double time, int indent = -1,
+                           const FinalJsonExtras* extras = nullptr);
+// One store as {"time": T, "objects": [...]}, compact.
+std::string storeJson(const CompiledModel& m, const Store& st, double time, bool typeField);
 // The same encoding for one row (used by JsonLinesTraceWriter).
 std::string rowJson(const RowView& row);
 

@@ -199,3 +199,33 @@ TEST(CliRun, SigintLeavesCompleteRows) {
   }
   EXPECT_GT(rows, 10u);
 }
+
+// DIALECT-2015 4.4: --snapshots adds the step counter and the fixed-point stores; 2015 stores
+// carry the `type` field.
+TEST(CliRun, SnapshotsContract) {
+  std::string f = write("snap_ball.acm",
+                        "class Ball(x)\n  private x' := 0; x'' := 0 end\n  x'' = -9.81;\n"
+                        "  if x < 0 && x' < 0  x' := -0.9*x'  end\nend\n"
+                        "class Main(simulator)\n  private b := create Ball(1) end\n"
+                        "  simulator.endTime := 1\nend\n");
+  Result r =
+      sh(kCli + " run " + f + " --final-json --snapshots --semantics reference-2015 2>/dev/null");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("step"));
+  ASSERT_TRUE(j["snapshots"].is_array());
+  ASSERT_FALSE(j["snapshots"].empty());
+  EXPECT_LE(j["snapshots"].size(), 4u);
+  EXPECT_EQ(j["snapshots"][0]["step"], 0);
+  EXPECT_EQ(j["snapshots"][0]["time"].get<double>(), 0.0);
+  EXPECT_EQ(j["time"].get<double>(), 1.0);  // 64 steps of 2^-6, ending at a fixed point
+  EXPECT_EQ(j["objects"][2]["fields"]["type"]["class"], "Ball");
+  Result t = sh(kCli + " run " + f + " --final-json --snapshots 2>/dev/null");
+  ASSERT_EQ(t.status, 0) << t.out;
+  auto k = nlohmann::json::parse(t.out);
+  EXPECT_EQ(k["snapshots"][0]["step"], 0);  // Legacy rule: the first fixed point counts
+  EXPECT_FALSE(k["objects"][2]["fields"].contains("type"));
+  Result u = sh(kCli + " semantics");
+  EXPECT_NE(u.out.find("reference-2014"), std::string::npos);
+  EXPECT_NE(u.out.find("reference-2015"), std::string::npos);
+}

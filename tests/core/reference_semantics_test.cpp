@@ -1,0 +1,292 @@
+// Reference 2014 and Reference 2015 (DIALECT-2015 section 3, 4.1): each expected value is
+// computed here from the step rules (the RK4 formula of 3.5 with the inline expansion of 2.4,
+// the end rules, the equations' lag or substitution), operation for operation, so the engine
+// must agree to the last bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include <nlohmann/json.hpp>
+
+#include "core/sim/snapshots.h"
+#include "tests/core/sim_helpers.h"
+
+namespace acumen {
+namespace {
+
+using testing::run;
+using testing::start;
+
+bool sameDouble(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// x'' = g by RK4 (3.5) on the ODEs x' =[i] g, x =[i] x' (2.4): one step from (x, v).
+void rk4Fall(double g, double h, double& x, double& v) {
+  const double h2 = h / 2, h6 = h / 6;
+  const double k1v = g, k1x = v;
+  const double v2 = v + k1v * h2;
+  const double k2v = g, k2x = v2;
+  const double v3 = v + k2v * h2;
+  const double k3v = g, k3x = v3;
+  const double v4 = v + k3v * h;
+  const double k4v = g, k4x = v4;
+  const double nv = v + (((k1v + k2v * 2.0) + k3v * 2.0) + k4v) * h6;
+  const double nx = x + (((k1x + k2x * 2.0) + k3x * 2.0) + k4x) * h6;
+  x = nx;
+  v = nv;
+}
+
+constexpr const char* kFall =
+    "class Main(simulator)\n"
+    "  private x := 10.0; x' := 0.0; x'' := 0.0 end\n"
+    "  x'' = -9.81\n"
+    "end\n";
+
+TEST(Reference, RegistryOffersBoth) {
+  ASSERT_NE(sim::registry().find("reference-2014"), nullptr);
+  ASSERT_NE(sim::registry().find("reference-2015"), nullptr);
+  EXPECT_TRUE(sim::registry().find("reference-2014")->legacySnapshots());
+  EXPECT_FALSE(sim::registry().find("reference-2015")->legacySnapshots());
+  EXPECT_TRUE(sim::registry().find("reference-2015")->typeField());
+}
+
+// 3.2: RK4 with h = 0.01; the run stops before the first step with time >= endTime.
+TEST(Reference, Fall2014IsRk4AndStopsAtEndTime) {
+  sim::SimulationOptions o;
+  o.endTime = 1.0;
+  auto r = run(kFall, "reference-2014", o);
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  double x = 10.0, v = 0.0, t = 0.0;
+  int steps = 0;
+  while (!(t >= 1.0)) {
+    rk4Fall(-9.81, 0.01, x, v);
+    t = t + 0.01;
+    ++steps;
+  }
+  EXPECT_EQ(steps, 100);
+  EXPECT_TRUE(sameDouble(r->time(), t)) << r->time() << " vs " << t;
+  EXPECT_TRUE(sameDouble(r->num("#0", "x"), x)) << r->num("#0", "x") << " vs " << x;
+  EXPECT_TRUE(sameDouble(r->num("#0", "x'"), v));
+  EXPECT_EQ(r->num("#0", "x''"), -9.81);
+}
+
+// 3.2: an equation's value is computed on the store at the start of the step.
+TEST(Reference, Equations2014LagOneStep) {
+  auto r =
+      run("class Main(simulator)\n"
+          "  private x1 := 0.0; x1' := 0.0; x2 := 0.0 end\n"
+          "  x1' = 1; x2 = x1\n"
+          "end\n",
+          "reference-2014");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  double x1 = 0.0, prev = 0.0, t = 0.0;
+  while (!(t >= 10.0)) {
+    prev = x1;
+    x1 = x1 + (((1.0 + 1.0 * 2.0) + 1.0 * 2.0) + 1.0) * (0.01 / 6);  // RK4 of x1' = 1
+    t = t + 0.01;
+  }
+  EXPECT_TRUE(sameDouble(r->num("#0", "x1"), x1));
+  EXPECT_TRUE(sameDouble(r->num("#0", "x2"), prev));
+  EXPECT_TRUE(sameDouble(r->time(), t));
+}
+
+// 3.3: the 2015 defaults (h = 2^-6, @Initial) and end rule: exactly 640 steps to 10.0; the
+// equation holds in every store, also the first fixed point (4.1: step 0).
+TEST(Reference, Fall2015EndsAtEndTimeExactly) {
+  auto r = start(kFall, "reference-2015");
+  sim::SnapshotRecorder rec(*r->model, false, true);
+  r->sim->setStepObserver([&](const sim::State& s) { rec.onStep(s); });
+  r->status = r->sim->run();
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  double x = 10.0, v = 0.0;
+  for (int i = 0; i < 640; ++i) rk4Fall(-9.81, 0.015625, x, v);
+  EXPECT_EQ(r->time(), 10.0);
+  EXPECT_TRUE(sameDouble(r->num("#0", "x"), x));
+  EXPECT_TRUE(sameDouble(r->num("#0", "x'"), v));
+  // Initial step: x'' changes from 0 to -9.81 (@Discrete); then the first fixed point.
+  ASSERT_EQ(rec.snapshots().size(), 1u);
+  EXPECT_EQ(rec.snapshots()[0].first, 0);
+  auto first = nlohmann::json::parse(rec.snapshots()[0].second);
+  EXPECT_EQ(first["time"].get<double>(), 0.0);
+  EXPECT_EQ(first["objects"][0]["fields"]["x''"].get<double>(), -9.81) << first.dump();
+  EXPECT_EQ(first["objects"][0]["fields"]["type"]["class"], "Main") << first.dump();
+  EXPECT_EQ(rec.step(), 640);  // 640 continuous steps + 1 transition - 1
+}
+
+// A bouncing ball under reference-2015: the bounce happens in the discrete step after the
+// first continuous step that leaves the ball below the floor with a falling speed, and the
+// reset's new speed is also what the equation-free store shows at that fixed point.
+TEST(Reference, BouncingBall2015EventTiming) {
+  auto r = start(
+      "class Main(simulator)\n"
+      "  private x := 1.0; x' := 0.0; x'' := 0.0 end\n"
+      "  x'' = -9.81;\n"
+      "  if x < 0 && x' < 0  x' := -0.5 * x'  end\n"
+      "end\n",
+      "reference-2015", [] {
+        sim::SimulationOptions o;
+        o.endTime = 2.0;
+        return o;
+      }());
+  sim::SnapshotRecorder rec(*r->model, false, false);
+  r->sim->setStepObserver([&](const sim::State& s) { rec.onStep(s); });
+  r->status = r->sim->run();
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  double x = 1.0, v = 0.0, t = 0.0, bounceT = -1, bounceV = 0;
+  int64_t counter = 0, bounceStep = -1;  // step 0: the fixed point at t = 0
+  int bounces = 0;
+  while (!(t >= 2.0)) {
+    rk4Fall(-9.81, 0.015625, x, v);
+    t = t + 0.015625;
+    ++counter;
+    if (x < 0 && v < 0) {
+      v = -0.5 * v;
+      ++counter;  // the @Discrete -> @FixedPoint transition
+      if (bounces++ == 0) {
+        bounceT = t;
+        bounceV = v;
+        bounceStep = counter;
+      }
+    }
+  }
+  ASSERT_GE(rec.snapshots().size(), 2u);
+  EXPECT_EQ(rec.snapshots()[1].first, bounceStep);
+  auto snap = nlohmann::json::parse(rec.snapshots()[1].second);
+  EXPECT_TRUE(sameDouble(snap["time"].get<double>(), bounceT)) << snap.dump();
+  const auto& fields = snap["objects"][0]["fields"];
+  EXPECT_TRUE(sameDouble(fields["x'"].get<double>(), bounceV)) << snap.dump();
+  EXPECT_EQ(fields["x''"].get<double>(), -9.81);
+  EXPECT_TRUE(sameDouble(r->num("#0", "x"), x));
+  EXPECT_TRUE(sameDouble(r->num("#0", "x'"), v));
+  EXPECT_EQ(rec.step(), counter);
+}
+
+// 3.4: an equation reading a bound field sees that field's equation on the same store, so
+// algebraic values are never one step old under 2015 (they are under 2014).
+TEST(Reference, Bindings2015SubstituteEquations) {
+  const char* model =
+      "class Main(simulator)\n"
+      "  private a := 0.0; b := 0.0; c := 0.0; c' := 0.0 end\n"
+      "  a = b + 1; b = 2 * c; c' = 1\n"
+      "end\n";
+  auto r = run(model, "reference-2015");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  EXPECT_EQ(r->num("#0", "b"), 2 * r->num("#0", "c"));
+  EXPECT_EQ(r->num("#0", "a"), 2 * r->num("#0", "c") + 1);
+  auto q = run(model, "reference-2014");
+  ASSERT_EQ(q->status, sim::RunStatus::Finished) << q->errorText();
+  EXPECT_NE(q->num("#0", "b"), 2 * q->num("#0", "c"));  // b lags c by one step
+}
+
+TEST(Reference, AlgebraicLoop2015IsAnError) {
+  auto r =
+      run("class Main(simulator)\n"
+          "  private a := 0.0; b := 0.0 end\n"
+          "  a = b; b = a\n"
+          "end\n",
+          "reference-2015");
+  EXPECT_EQ(r->status, sim::RunStatus::Error);
+  EXPECT_NE(r->errorText().find("Algebraic loop detected while retrieving (#0 : Main)."),
+            std::string::npos)
+      << r->errorText();
+}
+
+// 3.6: a declared derivative needs an active equation; 2013 integrated it anyway.
+TEST(Reference, DynamicsMustBeDefined) {
+  const char* model =
+      "class Main(simulator)\n"
+      "  private t := 0.0; t' := 1.0 end\n"
+      "  if t > 5  t := 0  end\n"
+      "end\n";
+  for (const char* sem : {"reference-2014", "reference-2015"}) {
+    auto r = run(model, sem);
+    EXPECT_EQ(r->status, sim::RunStatus::Error) << sem;
+    EXPECT_NE(r->errorText().find("No equation was specified for (#0 : Main).t at time 0"),
+              std::string::npos)
+        << sem << ": " << r->errorText();
+  }
+  EXPECT_EQ(run(model)->status, sim::RunStatus::Finished);
+}
+
+// 3.6: two discrete assignments to one field conflict even with equal values.
+TEST(Reference, EqualDiscreteAssignmentsConflict) {
+  const char* model =
+      "class Main(simulator)\n"
+      "  private n := 0 end\n"
+      "  if n == 0  n := 1; n := 1  end\n"
+      "end\n";
+  auto r = run(model, "reference-2014");
+  EXPECT_EQ(r->status, sim::RunStatus::Error);
+  EXPECT_NE(r->errorText().find("Repeated discrete assignment to variable (n) is not allowed."),
+            std::string::npos)
+      << r->errorText();
+  EXPECT_EQ(r->sim->error()->range.begin, std::string(model).find("n := 1; n") + 8);
+  EXPECT_EQ(run(model)->status, sim::RunStatus::Finished);  // traditional: one value, no conflict
+}
+
+// 2.7 item 4: a write that changes the number of plots a field needs is an error.
+TEST(Reference, TypeChangeIsAnError) {
+  auto r =
+      run("class Main(simulator)\n"
+          "  private c := [] end\n"
+          "  c := [1, 2, 3]\n"
+          "end\n",
+          "reference-2014");
+  EXPECT_EQ(r->status, sim::RunStatus::Error);
+  EXPECT_NE(r->errorText().find("Can not change value of (#0:Main).c from [] of type VVector to"),
+            std::string::npos)
+      << r->errorText();
+}
+
+// 3.3, QUIRK-21: no active assignment since the last fixed point: time jumps to endTime.
+TEST(Reference, StaticModel2015JumpsToEndTime) {
+  auto r = start(
+      "class Main(simulator)\n"
+      "  private x := 0 end\n"
+      "  if x > 1  x := 0  end\n"
+      "end\n",
+      "reference-2015");
+  sim::SnapshotRecorder rec(*r->model, false, false);
+  r->sim->setStepObserver([&](const sim::State& s) { rec.onStep(s); });
+  r->status = r->sim->run();
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  EXPECT_EQ(r->time(), 10.0);
+  EXPECT_TRUE(rec.snapshots().empty());  // no change at t = 0: @Initial -> @FixedPoint
+  EXPECT_EQ(rec.step(), 0);              // one continuous step, then the jump
+}
+
+// 3.5: simulator.method selects the integrator; EulerForward is y + f(y) h.
+TEST(Reference, EulerForwardMethod) {
+  auto r =
+      run("class Main(simulator)\n"
+          "  private x := 1.0; x' := 0.0 end\n"
+          "  x' = -x;\n"
+          "  simulator.method := \"EulerForward\"\n"
+          "end\n",
+          "reference-2014", [] {
+            sim::SimulationOptions o;
+            o.endTime = 0.5;
+            return o;
+          }());
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  double x = 1.0, t = 0.0;
+  while (!(t >= 0.5)) {
+    x = x + (-x) * 0.01;
+    t = t + 0.01;
+  }
+  EXPECT_TRUE(sameDouble(r->num("#0", "x"), x)) << r->num("#0", "x") << " vs " << x;
+  auto bad =
+      run("class Main(simulator)\n"
+          "  private x := 1.0; x' := 0.0 end\n"
+          "  x' = -x;\n"
+          "  simulator.method := \"Magic\"\n"
+          "end\n",
+          "reference-2015");
+  EXPECT_NE(bad->errorText().find("Invalid integration method \"Magic\""), std::string::npos)
+      << bad->errorText();
+}
+
+}  // namespace
+}  // namespace acumen
