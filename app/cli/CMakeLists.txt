@@ -1,5 +1,24 @@
-# acumen-cli: check, run, render, derive, semantics.
+# acumen-cli: check, pretty, run, semantics, derive, and render.
+# `render` is the only command that needs OpenSceneGraph and OSMesa (which pull in LLVM): it
+# lives in its own executable, acumen-cli-render, which `acumen-cli render` execs. So check
+# and run start without loading the render layer (issue 16 item 7: ~2 ms and ~5 MB instead of
+# ~0.1 s and 67 MB).
+include(GNUInstallDirs)
 file(GLOB ACUMEN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM ACUMEN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp)
+
 add_executable(acumen-cli ${ACUMEN_CLI_SOURCES})
 acumen_set_warnings(acumen-cli)
-target_link_libraries(acumen-cli PRIVATE acumen::render acumen::core)
+target_link_libraries(acumen-cli PRIVATE acumen::core)
+# Where the installed acumen-cli finds its renderer: a path relative to its own directory
+# (bin/ -> libexec/acumen/), so a relocated prefix (DESTDIR, CPack) still works.
+file(RELATIVE_PATH ACUMEN_RENDER_HELPER_REL
+     "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBEXECDIR}/acumen")
+target_compile_definitions(acumen-cli PRIVATE ACUMEN_RENDER_HELPER_REL="${ACUMEN_RENDER_HELPER_REL}")
+
+add_executable(acumen-cli-render main.cpp render.cpp)
+acumen_set_warnings(acumen-cli-render)
+target_link_libraries(acumen-cli-render PRIVATE acumen::render acumen::core)
+# Building acumen-cli builds its renderer too, so `acumen-cli render` works in the build tree.
+add_dependencies(acumen-cli acumen-cli-render)

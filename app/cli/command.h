@@ -20,6 +20,11 @@ struct RegisterCommand {
   explicit RegisterCommand(Command c) { commands().push_back(std::move(c)); }
 };
 
+// `render` runs in its own executable (acumen-cli-render, see CMakeLists.txt); acumen-cli
+// registers a launcher under the same name and synopsis (render_launch.cpp).
+inline constexpr const char* kRenderSynopsis =
+    "render FILE --at T --out F.png | --frames DIR | --video F.mp4  draw the _3D scene";
+
 // Prints "acumen-cli: error: <message>" and a hint to use --help; returns 2.
 int usageError(const std::string& message);
 

@@ -350,9 +350,7 @@ int runRender(const std::vector<std::string>& args) {
   return rc;
 }
 
-RegisterCommand registerRender{
-    {"render", "render FILE --at T --out F.png | --frames DIR | --video F.mp4  draw the _3D scene",
-     runRender}};
+RegisterCommand registerRender{{"render", kRenderSynopsis, runRender}};
 
 }  // namespace
 }  // namespace acumen::cli
