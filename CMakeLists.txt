@@ -12,6 +12,7 @@ endif()
 option(ACUMEN_BUILD_IDE "Build the Qt6 IDE" ON)
 option(ACUMEN_BUILD_TESTS "Build the tests" ON)
 option(ACUMEN_BUILD_BENCH "Build the benchmarks" ON)
+option(ACUMEN_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the debug preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Warnings)
@@ -20,6 +21,14 @@ include(AcumenTesting)
 
 # Simulation results must match Acumen 2013 bit for bit: IEEE doubles, no fused multiply-add.
 add_compile_options(-ffp-contract=off)
+# The fuzz targets need coverage feedback from the code they fuzz, so everything is compiled
+# with it (the debug preset also adds ASan + UBSan through CMAKE_CXX_FLAGS).
+if(ACUMEN_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ACUMEN_BUILD_FUZZ needs clang (libFuzzer): use the debug preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(render)
@@ -27,7 +36,12 @@ add_subdirectory(app)
 if(ACUMEN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(ACUMEN_BUILD_FUZZ)
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
 if(ACUMEN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Install rules and the .deb (cpack): packaging/CMakeLists.txt.
+add_subdirectory(packaging)

@@ -9,6 +9,8 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libsundials-dev libasmjit-dev
   googletest libgtest-dev libgmock-dev
   xvfb xauth imagemagick fonts-dejavu-core ffmpeg
+  dpkg-dev desktop-file-utils shared-mime-info libxml2-utils man-db
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

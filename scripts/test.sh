@@ -5,3 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 xvfb-run -a -s "-screen 0 1600x1200x24" ctest --preset default "$@"
+# The package: install into a scratch prefix, run the installed programs, build and check the .deb.
+bash scripts/test-install.sh build

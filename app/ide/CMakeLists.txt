@@ -10,6 +10,12 @@ add_library(acumen_ide_lib STATIC ${ACUMEN_IDE_SOURCES} ${PROJECT_SOURCE_DIR}/re
 acumen_set_warnings(acumen_ide_lib)
 target_include_directories(acumen_ide_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(acumen_ide_lib PUBLIC ACUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# An installed IDE finds its examples relative to its own folder (bin/ -> share/acumen/), so
+# any prefix works (packaging/CMakeLists.txt).
+include(GNUInstallDirs)
+file(RELATIVE_PATH ACUMEN_DATA_REL "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/acumen")
+target_compile_definitions(acumen_ide_lib PRIVATE ACUMEN_DATA_REL="${ACUMEN_DATA_REL}")
 target_link_libraries(acumen_ide_lib PUBLIC Qt6::Widgets Qt6::Charts Qt6::OpenGLWidgets Qt6::OpenGL
                       Qt6::Concurrent acumen::render acumen::core)
 
