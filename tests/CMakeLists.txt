@@ -9,7 +9,11 @@ function(acumen_tests_in dir prefix)
 endfunction()
 
 acumen_tests_in(core core acumen::core)
-acumen_tests_in(render render acumen::render)
+# The sanitizer build (debug preset) runs the core and CLI tests only, so it skips these.
+option(ACUMEN_BUILD_RENDER_TESTS "Build the render/ tests" ON)
+if(ACUMEN_BUILD_RENDER_TESTS)
+  acumen_tests_in(render render acumen::render)
+endif()
 
 # Command-line tests run the real acumen-cli binary.
 file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)

@@ -665,7 +665,9 @@ void Machine::sortPending(uint32_t n) {
 bool Machine::kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes) {
   const Kernel& k = ks.k;
   if (ks.lanes != stride) {
-    ks.regs.assign(static_cast<size_t>(k.regCount) * stride, 0.0);
+    // At least one row: a register-free kernel still forms its operand pointers from the
+    // register file's base, which must not be null (UBSan, found by tests/fuzz).
+    ks.regs.assign(static_cast<size_t>(std::max<uint32_t>(k.regCount, 1)) * stride, 0.0);
     for (size_t c = 0; c < k.constRegs.size(); ++c)
       for (uint32_t i = 0; i < stride; ++i)
         ks.regs[static_cast<size_t>(k.constRegIndex[c]) * stride + i] = k.constRegs[c];
