@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "core/sim/hypotheses.h"
 #include "core/sim/model.h"
+#include "core/sim/semantics_reference.h"
 #include "core/sim/simulation.h"
 #include "core/sim/snapshots.h"
 #include "core/sim/trace.h"
@@ -177,8 +179,11 @@ int runRun(const std::vector<std::string>& args) {
     default:
       break;
   }
+  const sim::HypothesisLog* hyps = sim::hypothesisLog(simulation.state());
+  if (hyps) std::cerr << hyps->reportText();  // the end-of-run report (DIALECT-2015 5.1)
   if (finalJson) {
     sim::FinalJsonExtras extras;
+    if (hyps) extras.hypotheses = hyps->reportJson();
     extras.typeField = semantics->typeField();
     if (recorder) {
       extras.snapshots = &recorder->snapshots();

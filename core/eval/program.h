@@ -106,6 +106,17 @@ struct RowField {
   int32_t slot;  // a slot, or kSlotClassName
 };
 
+// A `hypothesis "name" e` of a class body (DIALECT-2015 5.1): the predicate and every field
+// access `o.f` it makes (the counterexample), in order of first occurrence.
+struct HypothesisInfo {
+  std::string name;
+  bool named = false;
+  int32_t node = -1;
+  SourceRange range;
+  std::vector<int32_t> dots;
+  std::vector<std::string> dotText;  // "x" for a field of self, else "self.b.x"
+};
+
 struct ClassInfo {
   std::string name;
   const std::string* internedName = nullptr;  // for Value::className
@@ -122,6 +133,7 @@ struct ClassInfo {
   // evaluated. Indexed [body2012][continuous]; what the interpreter runs.
   std::vector<CStmt> phaseBody[2][2];
   std::vector<Integration> integrations;  // appended after body, in order (4.4)
+  std::vector<HypothesisInfo> hypotheses;  // Reference 2014/2015 only; traditional ignores them
   std::vector<int32_t> slotByName;        // interned name id -> slot or kNoSlot / kSlot*
   std::vector<RowField> rowFields;        // fields of an output row, in name order (8.11, 11.9)
   std::vector<bool> hasDerivative;        // per slot: is it integrated (x with x' declared)

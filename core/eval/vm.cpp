@@ -250,6 +250,7 @@ void Machine::runBodyGeneric(uint32_t obj, Phase ph) {
   frame_ = 0;
   if (c.localCount) setFrameFor(r.cls);
   if (config.collect) {  // the whole body: in 2015 equations are collected in every phase
+    for (uint32_t i = 0; i < c.hypotheses.size(); ++i) cHyps.push_back({obj, r.cls, i});
     exec(c.body, ph);
     return;
   }

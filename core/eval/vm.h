@@ -140,6 +140,12 @@ class Machine {
   // Collect mode (vm_collect.cpp).
   void beginCollect();
   std::vector<Collected> cAssigns, cEquations, cOdes;
+  struct CollectedHypothesis {
+    uint32_t obj;
+    int32_t cls;
+    uint32_t index;  // into ClassInfo::hypotheses
+  };
+  std::vector<CollectedHypothesis> cHyps;  // of every object visited
   std::vector<CollectedCreate> cCreates;
   std::vector<Value> envPool;
   // The value of a collected statement's right side, evaluated after the traversal on the

@@ -67,6 +67,7 @@ void Machine::beginCollect() {
   cEquations.clear();
   cOdes.clear();
   cCreates.clear();
+  cHyps.clear();
   envPool.clear();
   bindClear();
 }

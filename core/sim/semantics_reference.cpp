@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/sim/engine.h"
+#include "core/sim/hypotheses.h"
 
 namespace acumen::sim {
 
@@ -17,6 +18,7 @@ enum class Year { R2014, R2015 };
 struct ReferenceData : SemanticsData {
   bool reachFixPoint = true;  // QUIRK-21: no assignment active since the last fixed point
   std::vector<Value> y0, k1, k2, k3, k4, vals;
+  HypothesisLog hypotheses;
 };
 
 template <class F>
@@ -274,12 +276,72 @@ bool isSpecialField(const Machine& M, uint32_t obj, int32_t slot) {
   return id == "_3D" || id == "_3DView" || id == "_plot";
 }
 
+// A value as HEAD's Pretty prints it in a hypothesis report (4.5): vectors in parentheses,
+// doubles by Double.toString.
+std::string reportValue(const Value& v, const Store& st) {
+  switch (v.kind()) {
+    case ValueKind::Double:
+      return formatDouble(v.asDouble());
+    case ValueKind::Vector:
+    case ValueKind::List: {
+      std::string out = "(";
+      for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + reportValue(v.elems()[i], st);
+      return out + ")";
+    }
+    default:
+      return formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
+  }
+}
+
+// 5.1: evaluate each collected hypothesis (no substitution) on the current store.
+void testHypotheses(State& s, ReferenceData& d,
+                    const std::vector<Machine::CollectedHypothesis>& hyps, ResultType rt, double lo,
+                    double hi) {
+  if (hyps.empty()) return;
+  Machine& M = s.machine;
+  std::vector<HypothesisLog::Result> fresh;
+  for (const Machine::CollectedHypothesis& h : hyps) {
+    if (!M.store.objects[h.obj].alive) continue;
+    const ClassInfo& c = M.model().classes[static_cast<size_t>(h.cls)];
+    const HypothesisInfo& hi0 = c.hypotheses[h.index];
+    Collected at{h.obj, h.cls, h.obj, -1, hi0.node, -1, 0, 0, hi0.range};
+    Value v = M.evalCollected(at);
+    if (!v.isBool())  // FIX-23
+      fail("hypothesis " + (hi0.named ? "'" + hi0.name + "' " : std::string()) +
+               "is not a boolean: " + reportValue(v, M.store),
+           M.model().nodes[static_cast<size_t>(hi0.node)].range, h.obj);
+    HypothesisLog::Result r;
+    r.id = M.store.objects[h.obj].id;
+    r.idText = M.store.objects[h.obj].idText;
+    r.className = c.name;
+    r.name = hi0.name;
+    r.named = hi0.named;
+    r.order = h.index;
+    if (!v.asBool()) {
+      HypothesisOutcome o;
+      o.kind = rt == ResultType::Initial ? HypothesisOutcome::InitialFailure
+                                         : HypothesisOutcome::Failure;
+      o.time = s.time();
+      for (size_t k = 0; k < hi0.dots.size(); ++k) {
+        Collected dot = at;
+        dot.expr = hi0.dots[k];
+        o.counterexample.push_back({hi0.dotText[k], reportValue(M.evalCollected(dot), M.store)});
+      }
+      (rt == ResultType::Initial ? r.initial : r.overall) = std::move(o);
+    }
+    fresh.push_back(std::move(r));
+  }
+  d.hypotheses.combine(std::move(fresh), lo, hi);
+}
+
 // 3.2
 void step2014(const CompiledModel& m, State& s, ReferenceData& d) {
   Machine& M = s.machine;
   const bool continuous = s.resultType == ResultType::FixedPoint;
   M.beginCollect();
   M.traverse(continuous ? Phase::Continuous : Phase::Discrete);
+  // On the store before the step, over [time, time + timeStep] (5.1).
+  testHypotheses(s, d, M.cHyps, s.resultType, s.time(), s.time() + timeStepOf(s));
   if (!continuous) {
     checkDuplicates(M, {&M.cAssigns}, true);
     d.vals.resize(M.cAssigns.size());
@@ -440,7 +502,7 @@ class Reference : public Semantics {
     c.deferCreate = year_ == Year::R2015;
     return c;
   }
-  StepStatus start(const CompiledModel&, State& s) const override {
+  StepStatus start(const CompiledModel& m, State& s) const override {
     s.data = std::make_unique<ReferenceData>();
     s.machine.useKernels = false;
     if (year_ == Year::R2015) {
@@ -448,11 +510,23 @@ class Reference : public Semantics {
       if (!s.machine.pinned[simBase + kSimTimeStep])
         s.store().slot(Store::kSimulator, kSimTimeStep) = Value::real(0.015625);
       s.setResultType(ResultType::Initial);
+      // 5.1: every object's hypotheses on the initial store; failures are initial ones.
+      std::vector<Machine::CollectedHypothesis> hyps;
+      std::vector<uint32_t> objs;
+      s.store().liveInIdOrder(objs);
+      for (uint32_t o : objs) {
+        int32_t cls = s.store().objects[o].cls;
+        const ClassInfo& c = m.classes[static_cast<size_t>(cls)];
+        for (uint32_t i = 0; i < c.hypotheses.size(); ++i) hyps.push_back({o, cls, i});
+      }
+      auto& d = static_cast<ReferenceData&>(*s.data);
+      return guardedRef(s, [&] { testHypotheses(s, d, hyps, ResultType::Initial, 0.0, s.time()); });
     }
     return StepStatus::Ok;
   }
   StepStatus step(const CompiledModel& m, State& s) const override {
     auto& d = static_cast<ReferenceData&>(*s.data);
+    const double before = s.time();
     StepStatus st = guardedRef(s, [&] {
       if (year_ == Year::R2014)
         step2014(m, s, d);
@@ -460,6 +534,11 @@ class Reference : public Semantics {
         step2015(m, s, d);
     });
     if (st != StepStatus::Ok || year_ != Year::R2015) return st;
+    if (s.resultType != ResultType::FixedPoint) {  // 5.1: on the store after the step
+      st = guardedRef(
+          s, [&] { testHypotheses(s, d, s.machine.cHyps, s.resultType, before, s.time()); });
+      if (st != StepStatus::Ok) return st;
+    }
     if (s.resultType == ResultType::FixedPoint) {  // QUIRK-21, the static-status rule
       if (s.time() > 0 && d.reachFixPoint)
         s.setTime(s.endTime());
@@ -480,6 +559,11 @@ class Reference : public Semantics {
 };
 
 }  // namespace
+
+const HypothesisLog* hypothesisLog(const State& s) {
+  auto* d = dynamic_cast<const ReferenceData*>(s.data.get());
+  return d && !d->hypotheses.empty() ? &d->hypotheses : nullptr;
+}
 
 void registerReferenceSemantics(SemanticsRegistry& registry) {
   registry.add(std::make_unique<Reference>(Year::R2014));

@@ -8,4 +8,9 @@ namespace acumen::sim {
 
 void registerReferenceSemantics(SemanticsRegistry& registry);
 
+class HypothesisLog;
+// The hypotheses tested by a reference-2014/2015 run so far (hypotheses.h), or null when the
+// state belongs to another semantics or the model has none.
+const HypothesisLog* hypothesisLog(const State& s);
+
 }  // namespace acumen::sim

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/sim/hypotheses.h"
+#include "core/sim/semantics_reference.h"
 #include "core/sim/snapshots.h"
 #include "tests/core/sim_helpers.h"
 
@@ -286,6 +288,55 @@ TEST(Reference, EulerForwardMethod) {
           "reference-2015");
   EXPECT_NE(bad->errorText().find("Invalid integration method \"Magic\""), std::string::npos)
       << bad->errorText();
+}
+
+}  // namespace
+}  // namespace acumen
+
+namespace acumen {
+namespace {
+
+// 5.1 on a hand-made hypothesis `x > 0` (the node of the model's guard; the 2015 parser's
+// hypothesis statements compile to the same ClassInfo::hypotheses).
+TEST(Reference, HypothesisReport2015) {
+  auto r = testing::compileOnly(
+      "class Main(simulator)\n"
+      "  private x := 1.0; x' := 0.0; x'' := 0.0; n := 0 end\n"
+      "  x'' = -9.81;\n"
+      "  if x > 0  n := 0  end\n"
+      "end\n");
+  ASSERT_TRUE(r->model);
+  ClassInfo& main = r->model->classes[static_cast<size_t>(r->model->mainClass)];
+  const CStmt* guard = nullptr;
+  forEachStmt(main.body, [&](const CStmt& s) {
+    if (s.op == StmtOp::If) guard = &s;
+  });
+  ASSERT_NE(guard, nullptr);
+  HypothesisInfo h;
+  h.node = guard->expr;
+  h.range = guard->range;
+  h.dots = {r->model->nodes[static_cast<size_t>(guard->expr)].a};
+  h.dotText = {"x"};
+  main.hypotheses.push_back(h);
+  sim::SimulationOptions o;
+  o.endTime = 1.0;
+  r->sim = std::make_unique<sim::Simulation>(*r->model, *sim::registry().find("reference-2015"), o);
+  ASSERT_EQ(r->sim->run(), sim::RunStatus::Finished) << r->errorText();
+  const sim::HypothesisLog* log = sim::hypothesisLog(r->sim->state());
+  ASSERT_NE(log, nullptr);
+  double x = 1.0, v = 0.0, t = 0.0;
+  while (x > 0) {
+    rk4Fall(-9.81, 0.015625, x, v);
+    t = t + 0.015625;
+  }
+  std::string expected =
+      "SOME HYPOTHESES FALSIFIED OVER [0.0..1.0]\n0 TRUE, 1 FALSE, 0 INCONCLUSIVE\n"
+      "- (#0:Main)    Falsified at " +
+      formatDouble(t) + ", where x = " + formatDouble(x) + "\n\n";
+  EXPECT_EQ(log->reportText(), expected);
+  auto j = nlohmann::json::parse(log->reportJson());
+  EXPECT_EQ(j["results"][0]["verdict"], "FALSE");
+  EXPECT_TRUE(j["results"][0]["name"].is_null());
 }
 
 }  // namespace
