@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 
 namespace acumen::bench {

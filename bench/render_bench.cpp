@@ -30,7 +30,7 @@
 
 #include "core/scene/frames.h"
 #include "core/scene/scene.h"
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
 #include "render/offscreen.h"

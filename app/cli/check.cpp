@@ -2,15 +2,14 @@
 // file; every diagnostic goes to stderr. Exit 0 when all files are valid, 1 when any has an
 // error, 2 for usage errors (unknown option, missing or unreadable file).
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/cli/command.h"
-#include "core/lang/parser.h"
-#include "core/lang/resolve.h"
+#include "core/sim/pipeline.h"
 #include "core/support/diagnostics.h"
 #include "core/support/source.h"
-#include "core/sym/expand.h"
 
 namespace acumen::cli {
 namespace {
@@ -34,7 +33,7 @@ constexpr const char* kCheckHelp =
     "Exit status: 0 every file is valid, 1 some file has an error, 2 usage error.\n";
 
 int runCheck(const std::vector<std::string>& args) {
-  ParseOptions opts;
+  FrontEndOptions opts;
   bool quiet = false;
   std::vector<std::string> files;
   bool onlyFiles = false;
@@ -58,27 +57,22 @@ int runCheck(const std::vector<std::string>& args) {
   }
   if (files.empty()) return usageError("check: no input files");
 
-  std::vector<SourceFile> sources(files.size());
-  for (size_t i = 0; i < files.size(); ++i) {
+  std::vector<std::shared_ptr<const SourceFile>> sources;
+  for (const std::string& path : files) {
+    auto src = std::make_shared<SourceFile>();
     std::string err;
-    if (!SourceFile::load(files[i], sources[i], &err)) return usageError("check: " + err);
+    if (!SourceFile::load(path, *src, &err)) return usageError("check: " + err);
+    sources.push_back(std::move(src));
   }
 
   size_t totalErrors = 0, totalWarnings = 0;
-  for (const SourceFile& src : sources) {
-    Diagnostics diags;
-    ParseResult parsed = parseProgram(src, diags, opts);
-    // Static checks only on a complete tree: a partial one would give follow-on errors.
-    // The symbolic pass (EXT, spec 14.3) rewrites partial/ddt/implicit/lagrange first; it
-    // changes nothing in a model that does not use them.
-    if (parsed.ok() && expandSymbolic(parsed.program, diags)) {
-      ResolvedProgram resolved;
-      resolve(parsed.program, diags, resolved);
-    }
+  for (const auto& src : sources) {
+    CheckedProgram checked = check(src, opts);
+    const Diagnostics& diags = checked.diags;
     size_t errors = diags.errorCount();
     size_t warnings = diags.all().size() - errors;
-    std::cerr << renderDiagnostics(src, diags.all());
-    if (errors == 0 && !quiet) std::cout << src.name() << ": ok\n";
+    std::cerr << checked.rendered();
+    if (errors == 0 && !quiet) std::cout << src->name() << ": ok\n";
     totalErrors += errors;
     totalWarnings += warnings;
   }

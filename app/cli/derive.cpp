@@ -7,11 +7,10 @@
 #include <vector>
 
 #include "app/cli/command.h"
-#include "core/lang/parser.h"
+#include "core/sim/pipeline.h"
 #include "core/support/diagnostics.h"
 #include "core/support/source.h"
 #include "core/sym/emit.h"
-#include "core/sym/expand.h"
 
 namespace acumen::cli {
 namespace {
@@ -88,7 +87,8 @@ void printSystem(const SourceFile& src, const sym::DerivedSystem& d, bool matrix
 
 int runDerive(const std::vector<std::string>& args) {
   bool matrix = true, solved = true;
-  sym::ExpandOptions opts;
+  FrontEndOptions opts;
+  opts.collectDerived = true;
   std::string file;
   for (const std::string& a : args) {
     if (a == "--help" || a == "-h") {
@@ -99,7 +99,7 @@ int runDerive(const std::vector<std::string>& args) {
     } else if (a == "--solved") {
       matrix = false;
     } else if (a == "--no-share") {
-      opts.share = false;
+      opts.shareSubexpressions = false;
     } else if (a.size() > 1 && a[0] == '-') {
       return usageError("derive: unknown option '" + a + "'");
     } else if (!file.empty()) {
@@ -109,17 +109,16 @@ int runDerive(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) return usageError("derive: no input file");
-  SourceFile src;
+  auto loaded = std::make_shared<SourceFile>();
   std::string err;
-  if (!SourceFile::load(file, src, &err)) return usageError("derive: " + err);
+  if (!SourceFile::load(file, *loaded, &err)) return usageError("derive: " + err);
 
-  Diagnostics diags;
-  ParseResult parsed = parseProgram(src, diags);
-  std::vector<sym::DerivedSystem> derived;
-  opts.derived = &derived;
-  bool ok = parsed.ok() && sym::expandSymbolic(parsed.program, diags, opts);
-  std::cerr << renderDiagnostics(src, diags.all());
-  if (!ok || diags.hasErrors()) return 1;
+  // The whole front end, as `check` runs it: a model with a static error derives nothing.
+  CheckedProgram checked = check(loaded, opts);
+  std::cerr << checked.rendered();
+  if (!checked.ok()) return 1;
+  const SourceFile& src = *checked.file;
+  const std::vector<sym::DerivedSystem>& derived = checked.derived;
   if (derived.empty()) {
     std::cout << "// " << src.name() << ": no implicit or lagrange statement\n";
     return 0;

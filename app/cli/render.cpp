@@ -20,7 +20,7 @@
 
 #include "app/cli/command.h"
 #include "core/scene/frames.h"
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
 #include "render/offscreen.h"
@@ -95,7 +95,7 @@ bool atOrBefore(double rowTime, double t) {
 }
 
 struct Options {
-  std::string file, out, framesDir, video, semanticsId = "traditional";
+  std::string file, out, framesDir, video, semanticsId;  // empty: chooseSemantics
   std::optional<double> at, to;
   double from = 0, fps = 25;
   bool fpsGiven = false;
@@ -259,8 +259,9 @@ int runRender(const std::vector<std::string>& args) {
     if (help) std::cout << kRenderHelp;
     return rc;
   }
-  const sim::Semantics* semantics = sim::registry().find(o.semanticsId);
-  if (!semantics)
+  const sim::Semantics* semantics =
+      o.semanticsId.empty() ? nullptr : sim::registry().find(o.semanticsId);
+  if (!o.semanticsId.empty() && !semantics)
     return usageError("render: unknown semantics '" + o.semanticsId +
                       "' (see 'acumen-cli semantics')");
   if (!o.video.empty() && !onPath("ffmpeg")) {
@@ -277,16 +278,21 @@ int runRender(const std::vector<std::string>& args) {
     }
   }
 
-  SourceFile source;
+  auto loadedSource = std::make_shared<SourceFile>();
   std::string err;
-  if (!SourceFile::load(o.file, source, &err)) {
+  if (!SourceFile::load(o.file, *loadedSource, &err)) {
     std::cerr << "acumen-cli: error: " << err << "\n";
     return 2;
   }
-  Diagnostics diags;
-  std::optional<CompiledModel> model = compile(source, diags);
-  if (!diags.all().empty()) std::cerr << renderDiagnostics(source, diags.all());
-  if (!model) return 1;
+  RunRequest request;
+  request.semantics = semantics;
+  request.simulation = o.sim;
+  LoadedModel loaded = load(loadedSource, request);
+  if (!loaded.diags.all().empty()) std::cerr << loaded.rendered();
+  if (!loaded) return 1;
+  const SourceFile& source = *loaded.file;
+  const CompiledModel* model = loaded.model.get();
+  sim::Simulation& simulation = *loaded.simulation;
 
   // OBJ files live in the `_3D` folder beside the model (10.4).
   const std::string objDir =
@@ -320,7 +326,6 @@ int runRender(const std::vector<std::string>& args) {
     sink.setVideo(ffmpeg);
   }
 
-  sim::Simulation simulation(*model, *semantics, o.sim);
   simulation.addListener(&sink);
   sim::RunStatus status = simulation.init();
   while (status == sim::RunStatus::Running && !sink.done() && !sink.failed())

@@ -13,7 +13,7 @@
 
 #include "app/cli/command.h"
 #include "core/sim/hypotheses.h"
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/semantics_reference.h"
 #include "core/sim/simulation.h"
 #include "core/sim/snapshots.h"
@@ -61,7 +61,7 @@ bool parseNumber(const std::string& s, double& out) {
 }
 
 int runRun(const std::vector<std::string>& args) {
-  std::string file, semanticsId = "traditional", tracePath, format = "csv";
+  std::string file, semanticsId, tracePath, format = "csv";
   bool finalJson = false, snapshots = false, kernels = true, native = true;
   sim::SimulationOptions opts;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -116,20 +116,28 @@ int runRun(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) return usageError("run: no model file");
-  const sim::Semantics* semantics = sim::registry().find(semanticsId);
-  if (!semantics)
+  // No --semantics: the model's own choice or the default (chooseSemantics, pipeline.h).
+  const sim::Semantics* requested =
+      semanticsId.empty() ? nullptr : sim::registry().find(semanticsId);
+  if (!semanticsId.empty() && !requested)
     return usageError("run: unknown semantics '" + semanticsId + "' (see 'acumen-cli semantics')");
 
-  SourceFile source;
+  auto loadedSource = std::make_shared<SourceFile>();
   std::string err;
-  if (!SourceFile::load(file, source, &err)) {
+  if (!SourceFile::load(file, *loadedSource, &err)) {
     std::cerr << "acumen-cli: error: " << err << "\n";
     return 2;
   }
-  Diagnostics diags;
-  std::optional<CompiledModel> model = compile(source, diags);
-  if (!diags.all().empty()) std::cerr << renderDiagnostics(source, diags.all());
-  if (!model) return 1;
+  RunRequest request;
+  request.semantics = requested;
+  request.simulation = opts;
+  LoadedModel loaded = load(loadedSource, request);
+  if (!loaded.diags.all().empty()) std::cerr << loaded.rendered();
+  if (!loaded) return 1;
+  const SourceFile& source = *loaded.file;
+  const CompiledModel* model = loaded.model.get();
+  sim::Simulation& simulation = *loaded.simulation;
+  const sim::Semantics* semantics = &simulation.semantics();
 
   std::unique_ptr<sim::RowListener> writer;
   if (!tracePath.empty()) {
@@ -150,7 +158,6 @@ int runRun(const std::vector<std::string>& args) {
     }
   }
 
-  sim::Simulation simulation(*model, *semantics, opts);
   if (!kernels) simulation.state().machine.useKernels = false;
   if (!native) simulation.state().machine.jitThreshold = Machine::kNoJit;
   if (writer) simulation.addListener(writer.get());

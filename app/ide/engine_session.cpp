@@ -2,7 +2,7 @@
 // Store::slots (core/eval/store.h).
 #include "core/eval/store.h"
 #include "core/scene/scene.h"
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/semantics.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
@@ -175,12 +175,11 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
 
 class CoreSession final : public EngineSession {
  public:
-  CoreSession(SourceFile file, CompiledModel model, const sim::Semantics& semantics,
-              QString objDirectory)
-      : m_file(std::move(file)),
-        m_model(std::move(model)),
-        m_columns(std::move(objDirectory)),
-        m_sim(m_model, semantics) {
+  CoreSession(LoadedModel loaded, QString objDirectory)
+      : m_columns(std::move(objDirectory)),
+        m_loaded(std::move(loaded)),
+        m_file(*m_loaded.file),
+        m_sim(*m_loaded.simulation) {
     m_sim.addListener(&m_columns);
   }
 
@@ -208,10 +207,10 @@ class CoreSession final : public EngineSession {
   const TraceAccess& access() const override { return m_columns; }
 
  private:
-  SourceFile m_file;
-  CompiledModel m_model;
-  TraceColumns m_columns;
-  sim::Simulation m_sim;
+  TraceColumns m_columns;  // outlives the simulation that feeds it
+  LoadedModel m_loaded;
+  const SourceFile& m_file;
+  sim::Simulation& m_sim;
   bool m_started = false;
   sim::RunStatus m_status = sim::RunStatus::Running;
 };
@@ -221,21 +220,22 @@ class CoreSession final : public EngineSession {
 std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const QString& fileName,
                                                      const QString& semanticsId,
                                                      QVector<RunDiagnostic>& diagnostics) {
-  const sim::Semantics* semantics = sim::registry().find(semanticsId.toStdString());
-  if (!semantics) semantics = &sim::registry().defaultSemantics();
+  RunRequest request;
+  request.semantics = sim::registry().find(semanticsId.toStdString());  // null: the default
   QByteArray utf8 = text.toUtf8();
-  SourceFile file(fileName.toStdString(),
-                  std::string(utf8.constData(), static_cast<size_t>(utf8.size())));
-  Diagnostics diags;
-  std::optional<CompiledModel> model = compile(file, diags);
-  for (const Diagnostic& d : diags.all())
-    if (d.severity != Severity::Note) diagnostics.push_back(toRunDiagnostic(file, d));
-  if (!model) return nullptr;
+  LoadedModel loaded =
+      load(std::make_shared<const SourceFile>(
+               fileName.toStdString(),
+               std::string(utf8.constData(), static_cast<size_t>(utf8.size()))),
+           request);
+  for (const Diagnostic& d : loaded.diags.all())
+    if (d.severity != Severity::Note) diagnostics.push_back(toRunDiagnostic(*loaded.file, d));
+  if (!loaded) return nullptr;
   // OBJ files live in the folder _3D beside the model (10.4).
   QFileInfo where(fileName);
   QString objDir =
       where.exists() ? where.absolutePath() + QStringLiteral("/_3D") : QStringLiteral("_3D");
-  return std::make_unique<CoreSession>(std::move(file), std::move(*model), *semantics, objDir);
+  return std::make_unique<CoreSession>(std::move(loaded), objDir);
 }
 
 QVector<SemanticsEntry> RunController::semanticsList() {

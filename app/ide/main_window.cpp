@@ -106,6 +106,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     }
     m_checker->last = std::move(r);
     m_editor->setDiagnostics(m_checker->last.diagnostics);
+    emit checked();
   });
   connect(m_runner, &RunController::stateChanged, this, &MainWindow::updateRunState);
   connect(m_runner, &RunController::progress, this, [this](double t, double end) {

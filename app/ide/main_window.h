@@ -84,6 +84,10 @@ class MainWindow : public QMainWindow {
   void stop();
   void reset();
 
+ signals:
+  // A live check finished and the editor shows its diagnostics (underlines, gutter marks).
+  void checked();
+
  protected:
   void closeEvent(QCloseEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;

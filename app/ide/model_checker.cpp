@@ -1,11 +1,12 @@
-#include "app/ide/model_checker.h"
-
-#include "app/ide/text_positions.h"
+// The core headers come before any Qt header: Qt's `slots` macro would otherwise rewrite
+// Store::slots (core/eval/store.h, reached through the pipeline's header).
 #include "core/lang/lexer.h"
-#include "core/lang/parser.h"
-#include "core/lang/resolve.h"
 #include "core/lang/token.h"
+#include "core/sim/pipeline.h"
 #include "core/support/source.h"
+
+#include "app/ide/model_checker.h"
+#include "app/ide/text_positions.h"
 
 namespace acumen::ide {
 
@@ -37,16 +38,13 @@ QStringList completionWords() {
 CheckResult checkModel(const QString& text, const QString& fileName) {
   CheckResult out;
   QByteArray utf8 = text.toUtf8();
-  SourceFile file(fileName.isEmpty() ? std::string("[Untitled]") : fileName.toStdString(),
-                  std::string(utf8.constData(), static_cast<size_t>(utf8.size())));
-  Diagnostics diags;
-  ParseResult parsed = parseProgram(file, diags);
-  if (parsed.ok()) {
-    ResolvedProgram resolved;
-    resolve(parsed.program, diags, resolved);
-  }
+  // The same front end as `acumen-cli check` and a run: parse, symbolic pass, resolve.
+  CheckedProgram checked = check(std::make_shared<const SourceFile>(
+      fileName.isEmpty() ? std::string("[Untitled]") : fileName.toStdString(),
+      std::string(utf8.constData(), static_cast<size_t>(utf8.size()))));
+  const SourceFile& file = *checked.file;
   Utf8Index index(text, utf8);
-  for (const Diagnostic& d : diags.all()) {
+  for (const Diagnostic& d : checked.diags.all()) {
     if (d.severity == Severity::Note) continue;
     bool error = d.severity == Severity::Error;
     out.diagnostics.push_back({index.toChar(d.range.begin), index.toChar(d.range.end), error,
@@ -54,7 +52,7 @@ CheckResult checkModel(const QString& text, const QString& fileName) {
     out.rendered << QString::fromStdString(renderDiagnostic(file, d));
     (error ? out.errors : out.warnings)++;
   }
-  for (const ClassDecl& c : parsed.program.classes) {
+  for (const ClassDecl& c : checked.program.classes) {
     ClassInfo info;
     info.name = QString::fromStdString(c.name);
     info.begin = index.toChar(c.range.begin);

@@ -1,5 +1,6 @@
-// Re-checking the editor text with the core front end (lexer, parser, resolver) for the
-// underlines, gutter marks and completion. Runs off the GUI thread; the result is plain data.
+// Re-checking the editor text with the core front end (core/sim/pipeline.h: parse, symbolic
+// pass, resolve, as `acumen-cli check` does) for the underlines, gutter marks and completion.
+// Runs off the GUI thread; the result is plain data.
 #pragma once
 
 #include <QString>

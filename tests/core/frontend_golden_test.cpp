@@ -21,10 +21,10 @@
 
 #include "core/lang/lexer.h"
 #include "core/lang/parser.h"
+#include "core/sim/pipeline.h"
 #include "core/lang/pretty.h"
 #include "core/lang/resolve.h"
 #include "core/support/diagnostics.h"
-#include "core/sym/expand.h"
 #include "tests/core/golden_support.h"
 
 using namespace acumen;
@@ -198,11 +198,11 @@ TEST(Examples, EveryExampleParsesResolvesAndRoundTrips) {
     EXPECT_TRUE(equalProgram(r.program, r2.program)) << p.filename();
     EXPECT_EQ(printed, printProgram(r2.program)) << p.filename();
     EXPECT_EQ(printed.find(" '"), std::string::npos) << "a space before a prime";
-    // The static passes that `acumen-cli check` runs after parsing accept it too.
-    EXPECT_TRUE(expandSymbolic(r.program, d)) << renderDiagnostics(f, d.all());
-    ResolvedProgram resolved;
-    EXPECT_TRUE(resolve(r.program, d, resolved)) << renderDiagnostics(f, d.all());
-    EXPECT_GE(resolved.mainClass, 0) << p.filename();
+    // The whole front end (core/sim/pipeline.h, as `acumen-cli check` runs it) accepts it too.
+    CheckedProgram checked = check(f);
+    EXPECT_TRUE(checked.ok()) << checked.rendered();
+    EXPECT_TRUE(checked.diags.all().empty()) << checked.rendered();
+    EXPECT_GE(checked.resolved.mainClass, 0) << p.filename();
   }
 }
 

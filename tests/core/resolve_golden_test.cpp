@@ -13,6 +13,7 @@
 
 #include "core/lang/parser.h"
 #include "core/lang/resolve.h"
+#include "core/sim/pipeline.h"
 #include "core/support/diagnostics.h"
 #include "core/sym/expand.h"
 #include "tests/core/golden_support.h"
@@ -22,20 +23,9 @@ using namespace acumen::golden;
 
 namespace {
 
-struct Resolved {
-  Diagnostics diags;
-  ResolvedProgram program;
-  bool parsed = false;
-  bool ok = false;
-};
-
-Resolved resolveText(const SourceFile& f) {
-  Resolved r;
-  ParseResult parsed = parseProgram(f, r.diags);
-  r.parsed = parsed.ok();
-  if (r.parsed && expandSymbolic(parsed.program, r.diags))
-    r.ok = resolve(parsed.program, r.diags, r.program);
-  return r;
+// The front end every caller uses (core/sim/pipeline.h): parse, symbolic pass, resolve.
+CheckedProgram resolveText(const SourceFile& f) {
+  return check(f);
 }
 
 }  // namespace
@@ -45,11 +35,10 @@ TEST(ResolveGolden, EveryFileMatchesItsExpectations) {
   ASSERT_GE(files.size(), 15u);
   for (const auto& p : files) {
     SourceFile f(p.filename().string(), readFile(p));
-    Resolved r = resolveText(f);
-    ASSERT_TRUE(r.parsed) << p.filename() << " must parse:\n"
-                          << renderDiagnostics(f, r.diags.all());
+    CheckedProgram r = resolveText(f);
+    ASSERT_TRUE(r.parsed) << p.filename() << " must parse:\n" << r.rendered();
     expectSameDiagnostics(p, readExpectations(f.text()), actual(f, r.diags));
-    EXPECT_EQ(r.ok, !isFailFile(p)) << p.filename();
+    EXPECT_EQ(r.ok(), !isFailFile(p)) << p.filename();
   }
 }
 
@@ -72,11 +61,11 @@ TEST(ResolveGolden, SimulatorParametersOfOtherSemanticsAreDeletedUnlessFiltering
   // simulator_assigned.acm turns the filtering off, so its minTimeStep write stays.
   auto countWrites = [](const std::string& file, const std::string& param) {
     SourceFile f(file, readFile(kData / "resolve" / file));
-    Resolved r = resolveText(f);
-    EXPECT_TRUE(r.ok) << renderDiagnostics(f, r.diags.all());
+    CheckedProgram r = resolveText(f);
+    EXPECT_TRUE(r.ok()) << r.rendered();
     int n = 0;
-    if (r.program.mainClass < 0) return -1;
-    for (const StmtPtr& s : r.program.classes[static_cast<size_t>(r.program.mainClass)].body)
+    if (r.resolved.mainClass < 0) return -1;
+    for (const StmtPtr& s : r.resolved.classes[static_cast<size_t>(r.resolved.mainClass)].body)
       if (s->kind == StmtKind::Assign && s->exprs[0]->kind == ExprKind::Field &&
           s->exprs[0]->name.id == param)
         ++n;

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/semantics.h"
 #include "core/sim/simulation.h"
 #include "tests/core/golden_support.h"

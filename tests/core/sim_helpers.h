@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/sim/engine.h"
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
 

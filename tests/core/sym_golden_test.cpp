@@ -1,5 +1,5 @@
 // Golden files of the symbolic pass (tests/data/sym/, conventions of tests/data/README.md):
-// each file is parsed and expanded; its diagnostics must equal the expect-error comments, a
+// each file goes through the front end (parse, expand, resolve); its diagnostics must equal the expect-error comments, a
 // fail_ file must have at least one error, and every EXT kind of Appendix B must appear.
 #include <gtest/gtest.h>
 
@@ -10,9 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "core/lang/parser.h"
+#include "core/sim/pipeline.h"
 #include "core/support/diagnostics.h"
-#include "core/sym/expand.h"
 
 using namespace acumen;
 namespace fs = std::filesystem;
@@ -53,10 +52,11 @@ TEST(SymGolden, DiagnosticsMatchTheirAnnouncements) {
     ++files;
     std::string name = entry.path().filename().string();
     SourceFile file(name, readFile(entry.path()));
-    Diagnostics diags;
-    ParseResult parsed = parseProgram(file, diags);
-    ASSERT_TRUE(parsed.ok()) << renderDiagnostics(file, diags.all());
-    expandSymbolic(parsed.program, diags);
+    // The whole front end (core/sim/pipeline.h): a file that passes the symbolic pass is
+    // resolved too, so its expansion must also be a valid program.
+    CheckedProgram checked = check(file);
+    const Diagnostics& diags = checked.diags;
+    ASSERT_TRUE(checked.parsed) << checked.rendered();
     std::multiset<std::string> got;
     for (const Diagnostic& d : diags.all()) {
       LineCol lc = file.lineCol(d.range.begin);

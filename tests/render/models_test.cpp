@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "core/scene/frames.h"
-#include "core/sim/model.h"
+#include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
 #include "tests/render/render_test_util.h"

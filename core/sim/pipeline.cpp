@@ -1,0 +1,73 @@
+// The front-end pipeline facade (pipeline.h).
+#include "core/sim/pipeline.h"
+
+#include "core/lang/source_parser.h"
+
+namespace acumen {
+
+CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptions& options) {
+  CheckedProgram out;
+  out.file = std::move(file);
+  ParseOptions po;
+  po.ext = options.ext;
+  po.strict2013 = options.strict2013;
+  ParseResult parsed = parseSource(*out.file, out.diags, po);
+  out.program = std::move(parsed.program);
+  out.parsed = parsed.ok() && !out.diags.hasErrors();
+  if (!out.parsed) return out;
+  sym::ExpandOptions eo;
+  eo.share = options.shareSubexpressions;
+  if (options.collectDerived) eo.derived = &out.derived;
+  out.expanded = sym::expandSymbolic(out.program, out.diags, eo) && !out.diags.hasErrors();
+  if (!out.expanded) return out;
+  resolve(out.program, out.diags, out.resolved);
+  return out;
+}
+
+CheckedProgram check(const SourceFile& file, const FrontEndOptions& options) {
+  return check(std::make_shared<const SourceFile>(file), options);
+}
+
+std::string CheckedProgram::rendered() const {
+  return renderDiagnostics(*file, diags.all());
+}
+
+std::optional<CompiledModel> compile(const CheckedProgram& checked) {
+  if (!checked.ok()) return std::nullopt;
+  return compileProgram(checked.resolved, checked.file);
+}
+
+std::optional<CompiledModel> compile(const SourceFile& file, Diagnostics& diags,
+                                     const FrontEndOptions& options) {
+  CheckedProgram checked = check(file, options);
+  std::optional<CompiledModel> model = compile(checked);
+  for (Diagnostic& d : checked.diags.all()) diags.add(std::move(d));
+  return model;
+}
+
+const sim::Semantics& chooseSemantics(const CompiledModel&, const sim::Semantics* requested) {
+  return requested ? *requested : sim::registry().defaultSemantics();
+}
+
+std::string LoadedModel::rendered() const {
+  return renderDiagnostics(*file, diags.all());
+}
+
+LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& request) {
+  CheckedProgram checked = check(std::move(file), request.frontEnd);
+  LoadedModel out;
+  out.file = checked.file;
+  std::optional<CompiledModel> model = compile(checked);
+  out.diags = std::move(checked.diags);
+  if (!model) return out;
+  out.model = std::make_unique<const CompiledModel>(std::move(*model));
+  out.simulation = std::make_unique<sim::Simulation>(
+      *out.model, chooseSemantics(*out.model, request.semantics), request.simulation);
+  return out;
+}
+
+LoadedModel load(const SourceFile& file, const RunRequest& request) {
+  return load(std::make_shared<const SourceFile>(file), request);
+}
+
+}  // namespace acumen

@@ -1,0 +1,90 @@
+// THE front-end pipeline: the one way every caller (CLI commands, the IDE's live checker and
+// its runs, tests, benches, sweeps) turns a source file into diagnostics, a compiled model
+// or a ready simulation. No caller assembles the stages itself.
+//
+//   check   SourceFile -> parse (parseSource: the file's dialect, `#include`)
+//                      -> symbolic pass (EXT, core/sym/expand.h) -> resolve (spec 4)
+//   compile check -> compileProgram -> CompiledModel
+//   load    compile -> the semantics chosen -> sim::Simulation (engine options applied)
+//
+// Each stage runs only on a complete product of the one before: after a lexical or syntax
+// error neither the symbolic pass nor the resolver runs (they would report follow-on
+// errors), and the resolver does not run after a symbolic error. Model mistakes are returned
+// as diagnostics, never thrown.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/eval/program.h"
+#include "core/lang/ast.h"
+#include "core/lang/resolve.h"
+#include "core/sim/semantics.h"
+#include "core/sim/simulation.h"
+#include "core/support/diagnostics.h"
+#include "core/support/source.h"
+#include "core/sym/expand.h"
+
+namespace acumen {
+
+struct FrontEndOptions {
+  bool ext = true;                  // accept the EXT syntax (partial, ddt, implicit, lagrange)
+  bool strict2013 = false;          // FIX-1 / FIX-2 warnings become errors
+  bool shareSubexpressions = true;  // the symbolic pass binds shared subexpressions by let
+  bool collectDerived = false;      // keep the systems derived from implicit/lagrange
+};
+using CompileOptions = FrontEndOptions;
+
+// What `check` produces: every diagnostic of the front end and each stage's product.
+// Move-only; `resolved` points into `program`, whose classes do not move with it.
+struct CheckedProgram {
+  std::shared_ptr<const SourceFile> file;
+  Diagnostics diags;
+  Program program;                          // after the symbolic pass; partial after syntax errors
+  ResolvedProgram resolved;                 // complete only when ok()
+  std::vector<sym::DerivedSystem> derived;  // with FrontEndOptions::collectDerived
+  bool parsed = false;                      // no lexical or syntax error: the later stages ran
+  bool expanded = false;                    // the symbolic pass succeeded: the resolver ran
+
+  bool ok() const { return parsed && expanded && !diags.hasErrors(); }
+  // Every diagnostic, clang-style (file:line:col: error: ..., source line, caret).
+  std::string rendered() const;
+};
+
+CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptions& options = {});
+CheckedProgram check(const SourceFile& file, const FrontEndOptions& options = {});
+
+// The compiled model of a checked program; nullopt when it has errors.
+std::optional<CompiledModel> compile(const CheckedProgram& checked);
+// check + compile; the diagnostics (warnings too) are appended to `diags`.
+std::optional<CompiledModel> compile(const SourceFile& file, Diagnostics& diags,
+                                     const FrontEndOptions& options = {});
+
+// The semantics a run uses: the one asked for (the command line, the Semantics menu) when
+// not null, else the model's own choice (`#semantics`, when the dialect has it), else the
+// registry's default.
+const sim::Semantics& chooseSemantics(const CompiledModel& model, const sim::Semantics* requested);
+
+struct RunRequest {
+  FrontEndOptions frontEnd;
+  const sim::Semantics* semantics = nullptr;  // null: chooseSemantics decides
+  sim::SimulationOptions simulation;          // end time, limits, engine switches
+};
+
+// A model ready to run. The simulation refers to the model, so both live here together.
+struct LoadedModel {
+  std::shared_ptr<const SourceFile> file;
+  Diagnostics diags;  // of the front end (warnings when it loaded)
+  std::unique_ptr<const CompiledModel> model;
+  std::unique_ptr<sim::Simulation> simulation;  // null when the model has errors
+
+  explicit operator bool() const { return simulation != nullptr; }
+  std::string rendered() const;
+};
+
+LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& request = {});
+LoadedModel load(const SourceFile& file, const RunRequest& request = {});
+
+}  // namespace acumen

@@ -1,0 +1,196 @@
+// The front-end pipeline facade (core/sim/pipeline.h): check, compile and load report exactly
+// the diagnostics the stages gave when each caller assembled them by hand, for every golden
+// file and every example; each stage runs only on a complete product of the one before; the
+// symbolic pass is never skipped (the IDE's old checker skipped it and marked every lagrange
+// line red); a loaded model runs bit for bit like one built stage by stage.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "core/lang/parser.h"
+#include "core/lang/resolve.h"
+#include "core/sim/pipeline.h"
+#include "core/sym/expand.h"
+#include "tests/core/golden_support.h"
+
+using namespace acumen;
+using namespace acumen::golden;
+
+namespace {
+
+// The stages as `acumen-cli check` assembled them before the facade existed: the oracle.
+Diagnostics byHand(const SourceFile& f) {
+  Diagnostics d;
+  ParseResult parsed = parseProgram(f, d);
+  if (parsed.ok() && expandSymbolic(parsed.program, d)) {
+    ResolvedProgram resolved;
+    resolve(parsed.program, d, resolved);
+  }
+  return d;
+}
+
+std::string describe(const SourceFile& f, const Diagnostics& d) {
+  std::string out;
+  for (const Diagnostic& x : d.all()) {
+    out += std::string(diagKindName(x.kind)) + " " + std::to_string(x.range.begin) + "-" +
+           std::to_string(x.range.end) + " " + x.message;
+    for (const DiagNote& n : x.notes)
+      out += " [note " + std::to_string(n.range.begin) + " " + n.message + "]";
+    out += "\n";
+  }
+  return out + renderDiagnostics(f, d.all());
+}
+
+std::vector<fs::path> everyModel() {
+  std::vector<fs::path> out;
+  for (const char* dir : {"lex", "parse", "sym", "resolve", "run"})
+    for (const auto& p : filesIn(kData / dir, ".acm")) out.push_back(p);
+  for (const auto& p : filesIn(fs::path(ACUMEN_SOURCE_DIR) / "examples", ".acm")) out.push_back(p);
+  return out;
+}
+
+constexpr const char* kLagrangePendulum = R"(
+class Pendulum(m, l, g)
+  private a := 0.5; a' := 0; a'' := 0; L := 0 end
+  L = 0.5*m*(l*a')^2 + m*g*l*cos(a);
+  lagrange L over a
+end
+class Main(simulator)
+  private p := create Pendulum(1, 2, 9.81) end
+  simulator.endTime := 1
+end
+)";
+
+}  // namespace
+
+TEST(Pipeline, ReportsTheSameDiagnosticsAsTheStagesByHandForEveryGoldenFileAndExample) {
+  auto files = everyModel();
+  ASSERT_GE(files.size(), 80u);
+  size_t withErrors = 0;
+  for (const auto& p : files) {
+    SourceFile f(p.filename().string(), readFile(p));
+    Diagnostics want = byHand(f);
+    CheckedProgram got = check(f);
+    EXPECT_EQ(describe(f, got.diags), describe(f, want)) << p;
+    EXPECT_EQ(got.ok(), !want.hasErrors()) << p;
+    // compile() on the same file: a model exactly when check found no error, same messages.
+    Diagnostics compiled;
+    std::optional<CompiledModel> model = compile(f, compiled);
+    EXPECT_EQ(model.has_value(), got.ok()) << p;
+    EXPECT_EQ(describe(f, compiled), describe(f, want)) << p;
+    if (want.hasErrors()) ++withErrors;
+  }
+  EXPECT_GE(withErrors, 30u);  // the fail_ files of every stage are among them
+}
+
+TEST(Pipeline, RunsTheSymbolicPassBeforeResolving) {
+  SourceFile f("pendulum.acm", kLagrangePendulum);
+  // Without the symbolic pass the resolver rejects the lagrange statement's primed names.
+  Diagnostics skipped;
+  ParseResult parsed = parseProgram(f, skipped);
+  ASSERT_TRUE(parsed.ok());
+  ResolvedProgram rp;
+  ASSERT_FALSE(resolve(parsed.program, skipped, rp)) << "the test model needs the symbolic pass";
+  CheckedProgram c = check(f);
+  EXPECT_TRUE(c.ok()) << c.rendered();
+  EXPECT_TRUE(c.diags.all().empty()) << c.rendered();
+  EXPECT_GE(c.resolved.mainClass, 0);
+}
+
+TEST(Pipeline, StopsAfterASyntaxErrorSoNoFollowOnErrorsAppear) {
+  // `y` is undeclared, but the resolver must not run on a tree with a syntax error.
+  SourceFile f("bad.acm", "class Main(simulator) private x := 1 end\n  x = y +;\nend\n");
+  CheckedProgram c = check(f);
+  EXPECT_FALSE(c.parsed);
+  EXPECT_FALSE(c.expanded);
+  EXPECT_FALSE(c.ok());
+  ASSERT_EQ(c.diags.all().size(), 1u) << c.rendered();
+  EXPECT_EQ(c.diags.all()[0].kind, DiagKind::Expected);
+  EXPECT_FALSE(compile(c).has_value());
+  // The classes that could be parsed stay available (the IDE completes their fields).
+  ASSERT_EQ(c.program.classes.size(), 1u);
+  EXPECT_EQ(c.program.classes[0].name, "Main");
+}
+
+TEST(Pipeline, StopsAfterASymbolicError) {
+  // Two unknowns, one equation: a symbolic error; the undeclared `q` would be a static one.
+  SourceFile f("bad.acm",
+               "class Main(simulator) private x := 0; x' := 0; x'' := 0; y := 0; y' := 0; "
+               "y'' := 0 end\n  implicit x'', y'' x'' + y'' = q end\nend\n");
+  CheckedProgram c = check(f);
+  EXPECT_TRUE(c.parsed);
+  EXPECT_FALSE(c.expanded);
+  ASSERT_FALSE(c.diags.all().empty());
+  for (const Diagnostic& d : c.diags.all())
+    EXPECT_NE(d.kind, DiagKind::UndeclaredVariable) << c.rendered();
+}
+
+TEST(Pipeline, OptionsReachTheStages) {
+  // strict2013: FIX-1's warning (missing ';' after an inner 'end') becomes an error.
+  const char* fix1 =
+      "class Main(simulator) private x := 0 end\n  if x > 1 x = 0 end\n  x = 1\nend\n";
+  SourceFile f("fix1.acm", fix1);
+  CheckedProgram lenient = check(f);
+  EXPECT_TRUE(lenient.ok()) << lenient.rendered();
+  ASSERT_EQ(lenient.diags.all().size(), 1u) << lenient.rendered();
+  EXPECT_EQ(lenient.diags.all()[0].kind, DiagKind::MissingSemicolonAccepted);
+  FrontEndOptions strict;
+  strict.strict2013 = true;
+  EXPECT_FALSE(check(f, strict).ok());
+
+  // collectDerived: the systems of implicit/lagrange (acumen-cli derive).
+  SourceFile p("pendulum.acm", kLagrangePendulum);
+  EXPECT_TRUE(check(p).derived.empty());
+  FrontEndOptions derive;
+  derive.collectDerived = true;
+  CheckedProgram d = check(p, derive);
+  ASSERT_EQ(d.derived.size(), 1u);
+  EXPECT_EQ(d.derived[0].className, "Pendulum");
+  ASSERT_EQ(d.derived[0].unknowns.size(), 1u);
+  EXPECT_EQ(d.derived[0].unknowns[0].str(), "a''");
+
+  // ext = false: `lagrange` and `over` are ordinary names, so the statement is a syntax error.
+  FrontEndOptions noExt;
+  noExt.ext = false;
+  EXPECT_FALSE(check(p, noExt).parsed);
+}
+
+TEST(Pipeline, LoadRunsBitForBitLikeTheStagesByHand) {
+  SourceFile f("pendulum.acm", kLagrangePendulum);
+  Diagnostics d;
+  std::optional<CompiledModel> model = compile(f, d);
+  ASSERT_TRUE(model) << renderDiagnostics(f, d.all());
+  sim::Simulation byHandSim(*model, *sim::registry().find("traditional"));
+  ASSERT_EQ(byHandSim.run(), sim::RunStatus::Finished);
+
+  LoadedModel loaded = load(f);
+  ASSERT_TRUE(loaded) << loaded.rendered();
+  EXPECT_EQ(&loaded.simulation->semantics(), &sim::registry().defaultSemantics());
+  ASSERT_EQ(loaded.simulation->run(), sim::RunStatus::Finished);
+  EXPECT_EQ(sim::finalStoreJson(*loaded.model, loaded.simulation->state().store(),
+                                loaded.simulation->time(), 0),
+            sim::finalStoreJson(*model, byHandSim.state().store(), byHandSim.time(), 0));
+  EXPECT_EQ(loaded.simulation->stepCount(), byHandSim.stepCount());
+}
+
+TEST(Pipeline, LoadHonoursTheRequestedSemanticsAndOptions) {
+  RunRequest r;
+  r.semantics = sim::registry().find("rk4");
+  ASSERT_NE(r.semantics, nullptr);
+  r.simulation.endTime = 0.25;
+  LoadedModel loaded = load(SourceFile("pendulum.acm", kLagrangePendulum), r);
+  ASSERT_TRUE(loaded) << loaded.rendered();
+  EXPECT_EQ(&loaded.simulation->semantics(), r.semantics);
+  ASSERT_EQ(loaded.simulation->run(), sim::RunStatus::Finished);
+  EXPECT_DOUBLE_EQ(loaded.simulation->time(), 0.25);
+}
+
+TEST(Pipeline, LoadOfABrokenModelGivesDiagnosticsAndNoSimulation) {
+  LoadedModel loaded = load(SourceFile("bad.acm", "class Main(simulator) x = 1 end\n"));
+  EXPECT_FALSE(loaded);
+  EXPECT_EQ(loaded.model, nullptr);
+  ASSERT_TRUE(loaded.diags.hasErrors());
+  EXPECT_EQ(loaded.diags.all()[0].kind, DiagKind::UndeclaredVariable) << loaded.rendered();
+  EXPECT_EQ(loaded.rendered().rfind("bad.acm:1:", 0), 0u) << loaded.rendered();
+}
