@@ -94,10 +94,17 @@ void Machine::initialStore() {
   selfClass_ = m_->mainClass;
   frame_ = 0;
   setFrameFor(m_->mainClass);
+  initPath_.clear();
+  initPathOn_ = initOverrides || initRecords;
+  createVia_ = -1;
+  struct PathOff {
+    bool& on;
+    ~PathOff() { on = false; }
+  } pathOff{initPathOn_};
   try {
     for (size_t i = 0; i < mainCls.inits.size(); ++i) {
       curField_ = mainCls.inits[i].first;
-      Value v = eval(mainCls.inits[i].second);
+      Value v = runInit(mainCls.inits[i].first, mainCls.inits[i].second);
       store.slot(mainObj, mainCls.inits[i].first) = std::move(v);
     }
   } catch (Located& l) {
@@ -105,6 +112,30 @@ void Machine::initialStore() {
   }
   curField_ = -1;
   ensureScratch();
+}
+
+Value Machine::runInit(int32_t slot, int32_t node) {
+  const Node& n = m_->nodes[static_cast<size_t>(node)];
+  if (!initPathOn_) return eval(node);
+  Value v;
+  bool overridden = false;
+  if (initOverrides)
+    for (const InitOverride& o : *initOverrides)
+      if (o.slot == slot && o.path == initPath_) {
+        v = o.value;
+        overridden = true;
+      }
+  if (!overridden) {
+    createVia_ = n.op == NodeOp::Create ? slot : -1;
+    v = eval(node);
+    createVia_ = -1;
+  }
+  recordInit(slot, v, n.range);
+  return v;
+}
+
+void Machine::recordInit(int32_t slot, const Value& v, SourceRange r) {
+  if (initRecords) initRecords->push_back({initPath_, selfClass_, slot, v, r});
 }
 
 // --- traversal (8.3) ------------------------------------------------------------------------
@@ -762,11 +793,13 @@ Value Machine::readField(const Value& o, int32_t name, const Node& n) {
 }
 
 Value Machine::createObject(const Node& n) {
+  int32_t via = createVia_;  // this create is the initialiser of self's slot `via`
+  createVia_ = -1;           // creates inside its arguments are not
   int32_t cls = createClass(n);
   ValueVec args;
   args.reserve(n.argCount);
   for (uint32_t i = 0; i < n.argCount; ++i) args.push_back(eval(m_->argPool[n.argBegin + i]));
-  return instantiate(cls, std::move(args), n.range);
+  return instantiate(cls, std::move(args), n.range, via);
 }
 
 // The class a Create node names, or the class value its class expression evaluates to.
@@ -786,7 +819,7 @@ int32_t Machine::createClass(const Node& n) {
 }
 
 // 7.5 steps 4 to 8: a child of self_ of class cls with these arguments.
-Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range) {
+Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range, int32_t via) {
   const ClassInfo& ci = m_->classes[static_cast<size_t>(cls)];
   if (args.size() != ci.paramCount)
     fail(std::string(args.size() > ci.paramCount ? "too many" : "not enough") +
@@ -807,6 +840,24 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range) {
   id.push_back(store.objects[parent].nextChild++);
   uint32_t obj = store.add(cls, parent, ci.fields.size(), std::move(id));
   ensureScratch();
+  // The new object is reachable by an override path when its create is a private initialiser
+  // of an object that is (InitOverride).
+  bool onPath = initPathOn_ && via >= 0;
+  bool savedPathOn = initPathOn_;
+  if (onPath) initPath_.push_back(via);
+  struct PathGuard {
+    Machine& m;
+    bool on, saved;
+    ~PathGuard() {
+      if (on) m.initPath_.pop_back();
+      m.initPathOn_ = saved;
+    }
+  } pathGuard{*this, onPath, savedPathOn};
+  initPathOn_ = onPath;
+  if (onPath && initOverrides)
+    for (const InitOverride& o : *initOverrides)
+      if (o.slot >= 0 && static_cast<size_t>(o.slot) < args.size() && o.path == initPath_)
+        args[static_cast<size_t>(o.slot)] = o.value;
   for (size_t i = 0; i < args.size(); ++i)
     store.slot(obj, static_cast<int32_t>(i)) = std::move(args[i]);
   created = true;
@@ -823,9 +874,12 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range) {
     int& d;
     ~DepthGuard() { --d; }
   } guard{createDepth_};
+  if (onPath && initRecords)
+    for (size_t i = 0; i < ci.paramCount; ++i)
+      recordInit(static_cast<int32_t>(i), store.slot(obj, static_cast<int32_t>(i)), range);
   for (const auto& [slot, node] : ci.inits) {
     curField_ = slot;
-    Value v = eval(node);
+    Value v = runInit(slot, node);
     store.slot(obj, slot) = std::move(v);
   }
   self_ = savedSelf;

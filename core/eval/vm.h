@@ -91,6 +91,26 @@ struct GuardSample {
   double value;
 };
 
+// A value set at creation instead of the model's own (parameter sweeps, core/sim/sweep.h): field
+// `slot` of the object reached from Main through `path`, each entry the slot (in its parent's
+// class) of a private field whose initialiser is exactly `create C(...)`; an empty path is Main.
+// For a parameter slot the value replaces that create's argument, for a private field its
+// initialiser (which is then not evaluated).
+struct InitOverride {
+  std::vector<int32_t> path;
+  int32_t slot = -1;
+  Value value;
+};
+
+// A value initialStore gave a field of an object reachable that way (what a sweep can set).
+struct InitRecord {
+  std::vector<int32_t> path;
+  int32_t cls = -1;
+  int32_t slot = -1;
+  Value value;
+  SourceRange range;  // the argument or the initialiser
+};
+
 class Machine {
  public:
   // ACUMEN_NO_KERNELS=1 in the environment runs everything through the tree walk (for
@@ -118,6 +138,10 @@ class Machine {
   uint64_t jitThreshold = 200;
   static uint64_t defaultJitThreshold();
   bool useBatches = true;  // siblings of one class run as lanes of one batch (tests: false)
+  // Creation-time overrides and records (InitOverride, InitRecord); null: none. Read only by
+  // initialStore; the overrides must outlive it.
+  const std::vector<InitOverride>* initOverrides = nullptr;
+  std::vector<InitRecord>* initRecords = nullptr;
 
   // Builds #0.0 and Main and runs Main's private section (7.3).
   void initialStore();
@@ -201,6 +225,15 @@ class Machine {
   uint32_t visits_ = 0;
   int32_t curField_ = -1;  // slot of the field being assigned, for messages
   int createDepth_ = 0;    // nesting of create inside private initialisers
+  // The path (InitOverride) of the object whose private section runs, while initialStore
+  // builds objects reachable by one; initPathOn_ false elsewhere. createVia_: the slot whose
+  // initialiser is the create about to run, or -1.
+  std::vector<int32_t> initPath_;
+  bool initPathOn_ = false;
+  int32_t createVia_ = -1;
+  // The private initialiser `node` of self's field `slot` (an override, or evaluated), recorded.
+  Value runInit(int32_t slot, int32_t node);
+  void recordInit(int32_t slot, const Value& v, SourceRange r);
   static constexpr int kMaxCreateDepth = 1000;
 
   void runBody(uint32_t obj, Phase ph);
@@ -415,7 +448,8 @@ class Machine {
   Value evalBinary(const Node& n);
   Value readField(const Value& o, int32_t name, const Node& n);
   Value createObject(const Node& n);
-  Value instantiate(int32_t cls, ValueVec args, SourceRange range);
+  // `via`: the slot of self whose private initialiser this create is (InitOverride paths), or -1.
+  Value instantiate(int32_t cls, ValueVec args, SourceRange range, int32_t via = -1);
   int32_t createClass(const Node& n);
   uint32_t evalObject(int32_t node, bool checkAccess);
   void checkAccess(uint32_t obj);

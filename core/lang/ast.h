@@ -63,7 +63,7 @@ enum class ExprKind : uint8_t {
   Vector,     // [args...]
   Interval,   // [args[0] .. args[1]]
   TypeOf,     // type(name.id)
-  Field,      // args[0] . name
+  Field,      // args[0] . name (ParseOptions::pathAccess: then indexed by args[1..])
   Neg,        // - args[0]
   Binary,     // args[0] op args[1]
   Range,      // args[0] : args[1]  or  args[0] : args[1] : args[2]

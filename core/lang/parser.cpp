@@ -833,8 +833,25 @@ class Parser {
   }
 
   // Postfix = Primary [ "." VarName ] ;
+  // With ParseOptions::pathAccess:  Postfix = Primary { "." VarName [ "(" Expr { "," Expr } ")" ] }
+  // ;
   ExprPtr parsePostfix() {
     ExprPtr e = parsePrimary();
+    if (opts_.pathAccess) {
+      while (at(Tok::Dot)) {
+        take();
+        auto f = std::make_unique<Expr>(ExprKind::Field, e->range);
+        f->name = parseVarName();
+        f->args.push_back(std::move(e));
+        if (at(Tok::LParen)) {
+          take();
+          parseArgs(f->args, Tok::RParen);
+        }
+        f->range.end = prevEnd_;
+        e = std::move(f);
+      }
+      return e;
+    }
     if (at(Tok::Dot)) {
       take();
       auto f = std::make_unique<Expr>(ExprKind::Field, e->range);

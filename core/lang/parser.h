@@ -50,6 +50,10 @@ struct ParseOptions {
   // After this many syntax errors the parser stops ("too many errors; stopping here"), and so
   // does the lexer after this many lexical errors.
   unsigned maxErrors = 100;
+  // Expressions read from outside any class (sweep measures, core/sim/sweep.h): field access
+  // chains `a.b.c` and indexing after a field `a.p(0)` (a Field node with the indices after
+  // args[0]). Never set for programs: 2013 rejects both (3.4).
+  bool pathAccess = false;
 };
 
 struct ParseResult {
