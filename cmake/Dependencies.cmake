@@ -9,6 +9,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   find_package(asmjit REQUIRED CONFIG)
 endif()
 
+# oneTBB: the parallel runs of parameter sweeps (core/sim/sweep.h).
+find_package(TBB REQUIRED)
+
 # SUNDIALS (CVODE) for the stiff BDF semantics.
 find_library(SUNDIALS_CVODE_LIB sundials_cvode REQUIRED)
 find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)

@@ -27,6 +27,8 @@ endif()
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/eval/vm_kernel.cpp PROPERTIES
                             COMPILE_OPTIONS "-O3")
 acumen_core_part(acumen_sim sim acumen_eval nlohmann_json::nlohmann_json acumen_sundials)
+# oneTBB runs the runs of a parameter sweep in parallel (sim/sweep.cpp).
+target_link_libraries(acumen_sim PRIVATE TBB::tbb)
 acumen_core_part(acumen_scene scene acumen_sim acumen_eval)
 
 add_library(acumen_core INTERFACE)

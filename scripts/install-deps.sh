@@ -6,7 +6,7 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev libgl-dev
   libopenscenegraph-dev openscenegraph libosmesa6-dev
-  libeigen3-dev nlohmann-json3-dev libsundials-dev libasmjit-dev
+  libeigen3-dev nlohmann-json3-dev libsundials-dev libasmjit-dev libtbb-dev
   googletest libgtest-dev libgmock-dev
   xvfb xauth imagemagick fonts-dejavu-core ffmpeg
   dpkg-dev desktop-file-utils shared-mime-info libxml2-utils man-db

@@ -1,0 +1,176 @@
+// Runs the real acumen-cli binary: `sweep` rows, summary, exit statuses and bad input.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "tests/cli/cli_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using cli_test::Result;
+using cli_test::slurp;
+
+const fs::path kTmp = cli_test::tmpDir("sweep");
+
+Result run(const std::string& args) {
+  return cli_test::runCli(kTmp, args);
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+  fs::create_directories(kTmp);
+  fs::path p = kTmp / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+std::string q(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+const std::string kBall = R"(class Ball(h0)
+  private h := h0; h' := 0; h'' := 0; e := 0.9 end
+  h'' = -9.81;
+  if h < 0 && h' < 0  h' := -e * h'  end
+end
+class Main(simulator)
+  private b := create Ball(2); v := [1, 2, 3]; n := 0 end
+  simulator.endTime := 2
+end
+)";
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+TEST(CliSweep, RowsSummaryAndJson) {
+  auto m = write("ball.acm", kBall);
+  fs::path csv = kTmp / "runs.csv", json = kTmp / "runs.jsonl";
+  Result r = run("sweep " + q(m) + " --set b.h0=1,2 --set b.e=0.5,0.9 --measure peak='max(b.h)'" +
+                 " --measure bounces=\"count(b.h' > 0.5)\" --out " + q(csv) + " --out " + q(json) +
+                 " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto rows = lines(slurp(csv));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0], "run,b.h0,b.e,peak,bounces,status,message,end_time,wall_s");
+  EXPECT_EQ(rows[1].rfind("0,1,0.5,1,", 0), 0u) << rows[1];  // the peak is the drop height
+  EXPECT_EQ(rows[4].rfind("3,2,0.9,2,", 0), 0u) << rows[4];
+  EXPECT_NE(rows[1].find(",pass,,"), std::string::npos);
+  auto js = lines(slurp(json));
+  ASSERT_EQ(js.size(), 4u);
+  EXPECT_EQ(
+      js[3].rfind("{\"run\":3,\"params\":{\"b.h0\":2,\"b.e\":0.9},\"measures\":{\"peak\":2", 0), 0u)
+      << js[3];
+  EXPECT_NE(r.out.find("runs: 4 of 4, passed 4, failed 0, errors 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("peak (max(b.h)): max 2 (run 2: b.h0=2, b.e=0.5)"), std::string::npos)
+      << r.out;
+  // --list names what --set accepts.
+  r = run("sweep " + q(m) + " --list");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("b.h0 = 2  (create argument, line 7)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("b.e = 0.9  (initial value, line 2)"), std::string::npos) << r.out;
+}
+
+TEST(CliSweep, FailedRunsSetTheExitStatus) {
+  auto m = write("fails.acm", kBall);
+  fs::path csv = kTmp / "fails.csv";
+  // Index 3 of a vector of three: a run-time error for n = 3 only.
+  Result r = run("sweep " + q(m) + " --set Main.n=0:1:3 --measure x='v(n)' --require 'b.h < 3'" +
+                 " --out " + q(csv));
+  EXPECT_EQ(r.code, 64 + 1) << r.err;
+  EXPECT_NE(r.err.find("1 of 4 runs failed"), std::string::npos) << r.err;
+  auto rows = lines(slurp(csv));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_NE(rows[3].find(",pass,"), std::string::npos) << rows[3];
+  EXPECT_NE(rows[4].find(",error,measure x ('v(n)') does not evaluate: index 3 out of bounds"),
+            std::string::npos)
+      << rows[4];
+  r = run("sweep " + q(m) + " --set Main.n=0:1:2 --require 'b.h > 5'");
+  EXPECT_EQ(r.code, 64 + 3);
+  EXPECT_NE(r.out.find("--require 'b.h > 5' is false"), std::string::npos) << r.out;
+}
+
+TEST(CliSweep, BadInputIsAUsageError) {
+  auto m = write("bad.acm", kBall);
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {"--set b.mass=1", "the model sets no such value at creation; it can set:\n  b.h0 = 2"},
+      {"--set Main.v=3", "the model gives it a vector of 3 ([1, 2, 3]), not a number (3)"},
+      {"--set b.e=1:0:2", "the step of '1:0:2' is zero"},
+      {"--set b.e=3:1:1", "the range '3:1:1' is empty"},
+      {"--set b.e=0:1:1000 --set b.h0=0:1:1000", "more than 10^6; add --yes"},
+      {"--set 'b.e=uniform(0,1)'", "a distribution needs --samples N"},
+      {"--measure p='max(b.hh)'", "measure p ('max(b.hh)'): #0.1 : Ball has no field hh"},
+      {"--measure 'max(b.h)'", "--measure needs NAME=EXPR"},
+      {"--threads 0", "--threads needs a positive integer"},
+      {"--frobnicate", "unknown option '--frobnicate'"},
+  };
+  for (const Case& c : cases) {
+    Result r = run("sweep " + q(m) + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+  }
+  Result r = run("sweep " + q(write("broken.acm", "class Main(simulator) x = end")));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("broken.acm:1:"), std::string::npos) << r.err;
+}
+
+// Ctrl-C: the rows of the runs finished so far are in the file, each complete.
+TEST(CliSweep, InterruptKeepsCompleteRows) {
+  auto m = write("long.acm", R"(class Main(simulator)
+  private x := 0; x' := 0; x'' := 0; k := 1 end
+  x'' = -k * x;
+  simulator.endTime := 20
+end
+)");
+  fs::path csv = kTmp / "long.csv";
+  std::string cmd = std::string("exec '") + ACUMEN_CLI + "' sweep " + q(m) +
+                    " --set Main.k=1:1:100000 --threads 2 --no-native --out " + q(csv) +
+                    " >/dev/null 2>" + q(kTmp / "long.err");
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for some rows, then interrupt.
+  for (int i = 0; i < 200 && lines(slurp(csv)).size() < 5; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::string text = slurp(csv);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  auto rows = lines(text);
+  ASSERT_GE(rows.size(), 5u);
+  EXPECT_LT(rows.size(), 100001u);
+  long last = -1;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    long run = std::stol(rows[i]);
+    EXPECT_GT(run, last) << rows[i];  // in run order
+    last = run;
+    EXPECT_NE(rows[i].find(",pass,,20."), std::string::npos) << rows[i];  // whole rows
+    EXPECT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), 5) << rows[i];
+  }
+  EXPECT_NE(slurp(kTmp / "long.err").find("interrupted after"), std::string::npos);
+}
