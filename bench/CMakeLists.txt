@@ -7,3 +7,8 @@ foreach(src ${BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE acumen::render acumen::core)
   target_compile_definitions(${name} PRIVATE ACUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# sweep_bench starts acumen-cli processes against the in-process sweep.
+if(TARGET acumen-cli)
+  add_dependencies(sweep_bench acumen-cli)
+  target_compile_definitions(sweep_bench PRIVATE ACUMEN_CLI="$<TARGET_FILE:acumen-cli>")
+endif()
