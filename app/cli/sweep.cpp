@@ -1,5 +1,6 @@
 // acumen-cli sweep FILE: run one model over many parameter values (core/sim/sweep.h), in
 // parallel on every core; rows to CSV / JSON lines, a summary on stdout, progress on stderr.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -7,11 +8,14 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "app/cli/command.h"
 #include "core/sim/model.h"
@@ -49,6 +53,14 @@ constexpr const char* kSweepHelp =
     "\n"
     "Running:\n"
     "  --threads N           worker threads (default: every core)\n"
+    "\n"
+    "Clusters (the rows and summary are the same as a local sweep's):\n"
+    "  --slurm [--partition P] [--chunks K] [--plan DIR]\n"
+    "                        write the plan to DIR (default sweep-plan), submit one Slurm job\n"
+    "                        array of K tasks (default 16) with sbatch\n"
+    "  --plan DIR            without --slurm: only write the plan\n"
+    "  --plan DIR --chunk I  run chunk I of a plan (what each array task does)\n"
+    "  --collect DIR         merge the chunks' rows: --out, the summary, the exit status\n"
     "  --semantics ID  --end-time T  --time-step H  --no-kernels  --no-native   as for 'run'\n"
     "\n"
     "Exit status: 0 every run passed, 1 error in the model, 2 usage error, 130 interrupted\n"
@@ -76,127 +88,154 @@ struct Output {
   std::ofstream file;
 };
 
-int runSweep(const std::vector<std::string>& args) {
+// The command line, parsed. `planArgs` are the arguments that define the sweep (the model,
+// parameters, measures, engine options): a plan directory stores them, and each chunk and the
+// collection rebuild the same sweep from them.
+struct Args {
   std::string file, semanticsId = "traditional";
   std::vector<std::string> sets, measures, requireTexts, outs;
+  std::vector<std::string> planArgs;
   sim::PlanOptions plan;
   sim::SweepRunOptions run;
-  bool list = false, quiet = false;
+  bool list = false, quiet = false, slurm = false;
+  std::string planDir, collectDir, partition;
+  long chunk = -1;
+  size_t chunks = 0;
+};
+
+// 0 when parsed; otherwise the exit status (help printed, or a usage error).
+int parseArgs(const std::vector<std::string>& args, Args& out, bool& done) {
+  done = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     std::string v;
-    auto value = [&](std::string& out) {
+    auto value = [&](std::string& o) {
       if (i + 1 >= args.size()) return false;
-      out = args[++i];
+      o = args[++i];
       return true;
+    };
+    auto keep = [&](size_t n) {  // a plan argument, with its n values
+      for (size_t k = i - n; k <= i; ++k) out.planArgs.push_back(args[k]);
     };
     double d = 0;
     if (a == "--help" || a == "-h") {
       std::cout << kSweepHelp;
+      done = true;
       return 0;
     } else if (a == "--set" || a == "--measure" || a == "--require" || a == "--out") {
       if (!value(v)) return usageError("sweep: " + a + " needs an argument");
-      (a == "--set"       ? sets
-       : a == "--measure" ? measures
-       : a == "--require" ? requireTexts
-                          : outs)
+      (a == "--set"       ? out.sets
+       : a == "--measure" ? out.measures
+       : a == "--require" ? out.requireTexts
+                          : out.outs)
           .push_back(v);
-    } else if (a == "--zip") {
-      plan.zip = true;
-    } else if (a == "--yes") {
-      plan.allowLarge = true;
+      if (a != "--out") keep(1);
+    } else if (a == "--zip" || a == "--yes" || a == "--no-kernels" || a == "--no-native") {
+      if (a == "--zip") out.plan.zip = true;
+      if (a == "--yes") out.plan.allowLarge = true;
+      if (a == "--no-kernels") out.run.kernels = false;
+      if (a == "--no-native") out.run.native = false;
+      keep(0);
     } else if (a == "--list") {
-      list = true;
+      out.list = true;
     } else if (a == "--quiet") {
-      quiet = true;
-    } else if (a == "--samples" || a == "--seed" || a == "--threads") {
-      if (!value(v) || !parseNumber(v, d) || d < (a == "--seed" ? 0 : 1) || d != std::floor(d))
-        return usageError("sweep: " + a + " needs a " +
-                          (a == "--seed" ? "non-negative" : "positive") + " integer");
-      if (a == "--samples")
-        plan.samples = static_cast<size_t>(d);
-      else if (a == "--seed")
-        plan.seed = static_cast<uint64_t>(d);
-      else
-        run.threads = static_cast<unsigned>(d);
+      out.quiet = true;
+    } else if (a == "--slurm") {
+      out.slurm = true;
+    } else if (a == "--plan" || a == "--collect" || a == "--partition") {
+      if (!value(v)) return usageError("sweep: " + a + " needs an argument");
+      (a == "--plan" ? out.planDir : a == "--collect" ? out.collectDir : out.partition) = v;
+    } else if (a == "--samples" || a == "--seed" || a == "--threads" || a == "--chunk" ||
+               a == "--chunks") {
+      bool zeroOk = a == "--seed" || a == "--chunk";
+      if (!value(v) || !parseNumber(v, d) || d < (zeroOk ? 0 : 1) || d != std::floor(d))
+        return usageError("sweep: " + a + " needs a " + (zeroOk ? "non-negative" : "positive") +
+                          " integer");
+      if (a == "--samples") out.plan.samples = static_cast<size_t>(d);
+      if (a == "--seed") out.plan.seed = static_cast<uint64_t>(d);
+      if (a == "--threads") out.run.threads = static_cast<unsigned>(d);
+      if (a == "--chunk") out.chunk = static_cast<long>(d);
+      if (a == "--chunks") out.chunks = static_cast<size_t>(d);
+      if (a == "--samples" || a == "--seed") keep(1);
     } else if (a == "--semantics" || a == "-i") {
-      if (!value(semanticsId)) return usageError("sweep: " + a + " needs a semantics id");
+      if (!value(out.semanticsId)) return usageError("sweep: " + a + " needs a semantics id");
+      keep(1);
     } else if (a == "--end-time" || a == "--time-step") {
       if (!value(v) || !parseNumber(v, d)) return usageError("sweep: " + a + " needs a number");
       if (a == "--end-time")
-        run.simulation.endTime = d;
+        out.run.simulation.endTime = d;
       else if (!(d > 0))
         return usageError("sweep: --time-step must be positive");
       else
-        run.simulation.timeStep = d;
-    } else if (a == "--no-kernels") {
-      run.kernels = false;
-    } else if (a == "--no-native") {
-      run.native = false;
+        out.run.simulation.timeStep = d;
+      keep(1);
     } else if (a.size() > 1 && a[0] == '-') {
       return usageError("sweep: unknown option '" + a + "'");
-    } else if (file.empty()) {
-      file = a;
+    } else if (out.file.empty()) {
+      out.file = a;
     } else {
       return usageError("sweep: more than one model file");
     }
   }
-  if (file.empty()) return usageError("sweep: no model file");
-  run.semantics = sim::registry().find(semanticsId);
-  if (!run.semantics)
-    return usageError("sweep: unknown semantics '" + semanticsId +
-                      "' (see 'acumen-cli semantics')");
+  return 0;
+}
 
+// The model compiled and the sweep built from Args.
+struct Loaded {
   SourceFile source;
+  std::optional<CompiledModel> model;
+  std::vector<sim::SweepParam> known;
+  std::unique_ptr<sim::Sweep> sweep;
+};
+
+int load(Args& a, Loaded& l, bool paramsOnly = false) {
+  if (a.file.empty()) return usageError("sweep: no model file");
+  a.run.semantics = sim::registry().find(a.semanticsId);
+  if (!a.run.semantics)
+    return usageError("sweep: unknown semantics '" + a.semanticsId +
+                      "' (see 'acumen-cli semantics')");
   std::string err;
-  if (!SourceFile::load(file, source, &err)) {
+  if (!SourceFile::load(a.file, l.source, &err)) {
     std::cerr << "acumen-cli: error: " << err << "\n";
     return 2;
   }
   Diagnostics diags;
-  std::optional<CompiledModel> model = compile(source, diags);
-  if (!diags.all().empty()) std::cerr << renderDiagnostics(source, diags.all());
-  if (!model) return 1;
-
-  std::vector<sim::SweepParam> known;
-  if (!sim::sweepParameters(*model, known, err)) {
-    std::cerr << "acumen-cli: error: " << file << ": " << err << "\n";
+  l.model = compile(l.source, diags);
+  if (!diags.all().empty()) std::cerr << renderDiagnostics(l.source, diags.all());
+  if (!l.model) return 1;
+  if (!sim::sweepParameters(*l.model, l.known, err)) {
+    std::cerr << "acumen-cli: error: " << a.file << ": " << err << "\n";
     return 1;
   }
-  if (list) {
-    for (const sim::SweepParam& p : known) {
-      LineCol lc = source.lineCol(p.range.begin);
-      std::cout << p.name << " = " << formatValue(p.defaultValue) << "  ("
-                << (p.isParameter ? "create argument" : "initial value") << ", line " << lc.line
-                << ")\n";
-    }
-    return 0;
-  }
+  if (paramsOnly) return 0;
   std::vector<sim::ParamSpec> specs;
-  for (const std::string& s : sets) {
+  for (const std::string& s : a.sets) {
     sim::ParamSpec p;
     if (!sim::parseParamSpec(s, p, err)) return usageError("sweep: " + err);
     specs.push_back(std::move(p));
   }
-  sim::SweepPlan thePlan;
-  if (!sim::makePlan(known, specs, plan, thePlan, err)) return usageError("sweep: " + err);
+  sim::SweepPlan plan;
+  if (!sim::makePlan(l.known, specs, a.plan, plan, err)) return usageError("sweep: " + err);
   std::vector<sim::Measure> ms, reqs;
-  for (const std::string& s : measures) {
+  for (const std::string& s : a.measures) {
     sim::Measure m;
-    if (!sim::parseMeasure(s, false, *model, m, err)) return usageError("sweep: " + err);
+    if (!sim::parseMeasure(s, false, *l.model, m, err)) return usageError("sweep: " + err);
     for (const sim::Measure& o : ms)
       if (o.name == m.name) return usageError("sweep: two measures are named " + m.name);
     ms.push_back(std::move(m));
   }
-  for (const std::string& s : requireTexts) {
+  for (const std::string& s : a.requireTexts) {
     sim::Measure m;
-    if (!sim::parseMeasure(s, true, *model, m, err)) return usageError("sweep: " + err);
+    if (!sim::parseMeasure(s, true, *l.model, m, err)) return usageError("sweep: " + err);
     reqs.push_back(std::move(m));
   }
-  sim::Sweep sweep(*model, std::move(thePlan), std::move(ms), std::move(reqs));
+  l.sweep = std::make_unique<sim::Sweep>(*l.model, std::move(plan), std::move(ms), std::move(reqs));
+  return 0;
+}
 
-  std::vector<std::unique_ptr<Output>> outputs;
-  for (const std::string& path : outs) {
+int openOutputs(const std::vector<std::string>& paths, const sim::Sweep& sweep,
+                std::vector<std::unique_ptr<Output>>& outputs) {
+  for (const std::string& path : paths) {
     auto o = std::make_unique<Output>();
     o->path = path;
     o->json = endsWith(path, ".jsonl") || endsWith(path, ".json");
@@ -208,30 +247,18 @@ int runSweep(const std::vector<std::string>& args) {
     if (!o->json) o->file << sim::csvHeader(sweep) << std::flush;
     outputs.push_back(std::move(o));
   }
+  return 0;
+}
 
-  const bool progress = isatty(STDERR_FILENO);
-  const auto start = std::chrono::steady_clock::now();
-  size_t failed = 0;
-  run.onResult = [&](const sim::RunResult& r) {
-    for (auto& o : outputs)  // one whole row at a time, flushed: an interruption keeps it
-      o->file << (o->json ? sim::jsonRow(sweep, r) : sim::csvRow(sweep, r)) << std::flush;
-    if (r.status != sim::RunResult::Status::Pass) ++failed;
-  };
-  if (progress)
-    run.onProgress = [&](size_t done, size_t total) {
-      double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      double eta = done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0;
-      std::fprintf(stderr, "\r[%zu/%zu] %3.0f%%  %.0f s elapsed, ETA %.0f s, %zu failed   ", done,
-                   total, 100.0 * static_cast<double>(done) / static_cast<double>(total), el, eta,
-                   failed);
-      if (done == total) std::fputc('\n', stderr);
-    };
-  gStop.store(false);
-  run.cancel = &gStop;
-  auto previous = std::signal(SIGINT, onSweepSigint);
-  std::vector<sim::RunResult> results = sweep.run(run);
-  std::signal(SIGINT, previous);
-  if (!quiet) std::cout << sim::summaryText(sweep, results);
+void writeRow(std::vector<std::unique_ptr<Output>>& outputs, const sim::Sweep& sweep,
+              const sim::RunResult& r) {
+  for (auto& o : outputs)  // one whole row at a time, flushed: an interruption keeps it
+    o->file << (o->json ? sim::jsonRow(sweep, r) : sim::csvRow(sweep, r)) << std::flush;
+}
+
+// The exit status of a finished sweep (and the summary, the message on stderr).
+int finish(const Args& a, const sim::Sweep& sweep, const std::vector<sim::RunResult>& results) {
+  if (!a.quiet) std::cout << sim::summaryText(sweep, results);
   if (gStop.load()) {
     size_t finished = 0;
     for (const auto& r : results) finished += r.status != sim::RunResult::Status::Cancelled;
@@ -246,6 +273,293 @@ int runSweep(const std::vector<std::string>& args) {
     return 64 + static_cast<int>(std::min<size_t>(bad, 60));
   }
   return 0;
+}
+
+// Runs `indices` (all when empty) with rows to `outputs`, progress when stderr is a terminal.
+std::vector<sim::RunResult> runRuns(Args& a, const sim::Sweep& sweep,
+                                    std::vector<std::unique_ptr<Output>>& outputs,
+                                    const std::vector<size_t>& indices) {
+  const bool progress = isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  size_t failed = 0;
+  a.run.onResult = [&](const sim::RunResult& r) {
+    writeRow(outputs, sweep, r);
+    if (r.status != sim::RunResult::Status::Pass) ++failed;
+  };
+  if (progress)
+    a.run.onProgress = [&](size_t done, size_t total) {
+      double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      double eta = done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0;
+      std::fprintf(stderr, "\r[%zu/%zu] %3.0f%%  %.0f s elapsed, ETA %.0f s, %zu failed   ", done,
+                   total, 100.0 * static_cast<double>(done) / static_cast<double>(total), el, eta,
+                   failed);
+      if (done == total) std::fputc('\n', stderr);
+    };
+  gStop.store(false);
+  a.run.cancel = &gStop;
+  auto previous = std::signal(SIGINT, onSweepSigint);
+  std::vector<sim::RunResult> results = sweep.run(a.run, indices);
+  std::signal(SIGINT, previous);
+  return results;
+}
+
+// --- plan directories (Slurm and other schedulers) ------------------------------------------
+
+namespace fs = std::filesystem;
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Reads DIR/plan.json into `a` (the stored plan arguments) and checks the model is the version
+// the plan was made for. 0 or an exit status.
+int readPlan(const std::string& dir, Args& a, nlohmann::json& plan) {
+  plan = nlohmann::json::parse(readText(fs::path(dir) / "plan.json"), nullptr, false);
+  if (plan.is_discarded() || !plan.contains("args") || !plan.contains("fingerprint")) {
+    std::cerr << "acumen-cli: error: " << dir << " holds no sweep plan (plan.json)\n";
+    return 2;
+  }
+  std::vector<std::string> args = plan["args"].get<std::vector<std::string>>();
+  Args stored;
+  bool done = false;
+  if (int rc = parseArgs(args, stored, done)) return rc;
+  stored.quiet = a.quiet;
+  stored.outs = a.outs;
+  stored.run.threads = a.run.threads;
+  a = std::move(stored);
+  std::string text = readText(a.file);
+  std::string now = sim::modelFingerprint(text);
+  if (text.empty() || now != plan["fingerprint"].get<std::string>()) {
+    std::cerr << "acumen-cli: error: " << dir << " was planned for another version of " << a.file
+              << " (fingerprint " << plan["fingerprint"].get<std::string>() << ", the file now "
+              << (text.empty() ? std::string("cannot be read") : "has " + now)
+              << "); plan the sweep again\n";
+    return 1;
+  }
+  return 0;
+}
+
+int writePlan(const Args& a, const Loaded& l, const std::string& dir, size_t chunks) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (fs::exists(fs::path(dir) / "plan.json")) {
+    std::cerr << "acumen-cli: error: " << dir << " already holds a plan\n";
+    return 2;
+  }
+  std::vector<std::string> args = {fs::absolute(a.file).string()};
+  args.insert(args.end(), a.planArgs.begin(), a.planArgs.end());
+  nlohmann::ordered_json plan;
+  plan["model"] = args[0];
+  plan["fingerprint"] = sim::modelFingerprint(l.source.text());
+  plan["runs"] = l.sweep->runCount();
+  plan["chunks"] = chunks;
+  plan["args"] = args;
+  std::ofstream out(fs::path(dir) / "plan.json", std::ios::binary);
+  out << plan.dump(2) << "\n";
+  if (!out) {
+    std::cerr << "acumen-cli: error: cannot write " << dir << "/plan.json\n";
+    return 2;
+  }
+  return 0;
+}
+
+int runChunk(Args& a) {
+  nlohmann::json plan;
+  size_t chunk = static_cast<size_t>(a.chunk);
+  std::string dir = a.planDir;
+  if (int rc = readPlan(dir, a, plan)) return rc;
+  Loaded l;
+  if (int rc = load(a, l)) return rc;
+  size_t chunks = plan.value("chunks", size_t{1});
+  if (l.sweep->runCount() != plan.value("runs", size_t{0}) || chunk >= chunks) {
+    std::cerr << "acumen-cli: error: " << dir << ": chunk " << chunk << " is not in the plan ("
+              << chunks << " chunks of " << l.sweep->runCount() << " runs)\n";
+    return 2;
+  }
+  std::vector<std::unique_ptr<Output>> outputs;
+  const fs::path base = fs::path(dir) / ("chunk-" + std::to_string(chunk));
+  const std::string part = base.string() + ".part.jsonl", whole = base.string() + ".jsonl";
+  std::vector<std::string> paths = a.outs;
+  paths.push_back(part);
+  if (int rc = openOutputs(paths, *l.sweep, outputs)) return rc;
+  std::vector<size_t> idx = sim::chunkIndices(l.sweep->runCount(), chunks, chunk);
+  std::vector<sim::RunResult> results;
+  if (!idx.empty()) results = runRuns(a, *l.sweep, outputs, idx);
+  outputs.clear();
+  if (!gStop.load()) fs::rename(part, whole);  // complete chunks only
+  a.quiet = true;
+  int rc = finish(a, *l.sweep, results);
+  return rc == 130 ? 130 : 0;  // failed runs are rows, not a failed chunk
+}
+
+int collect(Args& a) {
+  nlohmann::json plan;
+  std::string dir = a.collectDir;
+  if (int rc = readPlan(dir, a, plan)) return rc;
+  Loaded l;
+  if (int rc = load(a, l)) return rc;
+  size_t chunks = plan.value("chunks", size_t{1});
+  std::vector<sim::RunResult> results(l.sweep->runCount());
+  std::vector<char> have(results.size(), 0);
+  std::vector<size_t> missing;
+  for (size_t c = 0; c < chunks; ++c) {
+    std::ifstream in(fs::path(dir) / ("chunk-" + std::to_string(c) + ".jsonl"));
+    if (!in) {
+      missing.push_back(c);
+      continue;
+    }
+    std::string err;
+    for (std::string line; std::getline(in, line);) {
+      sim::RunResult r;
+      if (!sim::parseJsonRow(line, *l.sweep, r, err)) {
+        std::cerr << "acumen-cli: error: " << dir << "/chunk-" << c << ".jsonl: " << err << "\n";
+        return 1;
+      }
+      have[r.index] = 1;
+      results[r.index] = std::move(r);
+    }
+  }
+  if (!missing.empty()) {
+    std::cerr << "acumen-cli: error: " << dir << ": " << missing.size() << " of " << chunks
+              << " chunks have not finished (chunk " << missing[0]
+              << (missing.size() > 1 ? ", ..." : "") << ")\n";
+    return 1;
+  }
+  for (size_t i = 0; i < results.size(); ++i)
+    if (!have[i]) {
+      std::cerr << "acumen-cli: error: " << dir << ": no row for run " << i << "\n";
+      return 1;
+    }
+  std::vector<std::unique_ptr<Output>> outputs;
+  if (int rc = openOutputs(a.outs, *l.sweep, outputs)) return rc;
+  for (const sim::RunResult& r : results) writeRow(outputs, *l.sweep, r);
+  gStop.store(false);
+  return finish(a, *l.sweep, results);
+}
+
+// Finds `tool` in PATH.
+std::string which(const std::string& tool) {
+  const char* path = std::getenv("PATH");
+  std::string p = path ? path : "";
+  for (size_t b = 0; b <= p.size();) {
+    size_t e = p.find(':', b);
+    if (e == std::string::npos) e = p.size();
+    fs::path cand = fs::path(p.substr(b, e - b)) / tool;
+    if (e > b && access(cand.c_str(), X_OK) == 0) return cand.string();
+    b = e + 1;
+  }
+  return "";
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs a command, its standard output returned; the exit status in `status`.
+std::string capture(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* f = popen(cmd.c_str(), "r");
+  if (!f) {
+    status = -1;
+    return out;
+  }
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) out.append(buf, n);
+  int rc = pclose(f);
+  status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return out;
+}
+
+int submitSlurm(const Args& a, const Loaded& l) {
+  std::string sbatch = which("sbatch"), sinfo = which("sinfo");
+  if (sbatch.empty() || sinfo.empty()) {
+    std::cerr << "acumen-cli: error: Slurm is not installed (no sbatch/sinfo in PATH); nothing "
+                 "submitted\n";
+    return 1;
+  }
+  int status = 0;
+  std::string info = capture(shellQuote(sinfo) + " -h -o %P 2>&1", status);
+  if (status != 0) {
+    std::cerr << "acumen-cli: error: Slurm is not reachable (sinfo: " << info.substr(0, 300)
+              << "); nothing submitted\n";
+    return 1;
+  }
+  const size_t runs = l.sweep->runCount();
+  const size_t chunks = std::min(a.chunks ? a.chunks : size_t{16}, runs);
+  std::string dir = a.planDir.empty() ? "sweep-plan" : a.planDir;
+  if (int rc = writePlan(a, l, dir, chunks)) return rc;
+  fs::path absDir = fs::absolute(dir);
+  char self[4096];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  std::string cli = n > 0 ? std::string(self, static_cast<size_t>(n)) : "acumen-cli";
+  std::ofstream job(absDir / "job.sh", std::ios::binary);
+  job << "#!/bin/sh\n"
+      << "#SBATCH --job-name=acumen-sweep\n"
+      << "#SBATCH --array=0-" << chunks - 1 << "\n"
+      << "#SBATCH --output=" << (absDir / "slurm-%A_%a.out").string() << "\n"
+      << (a.partition.empty() ? "" : "#SBATCH --partition=" + a.partition + "\n") << "exec "
+      << shellQuote(cli) << " sweep --plan " << shellQuote(absDir.string())
+      << " --chunk \"$SLURM_ARRAY_TASK_ID\""
+      << (a.run.threads ? " --threads " + std::to_string(a.run.threads) : "") << "\n";
+  job.close();
+  std::string out = capture(
+      shellQuote(sbatch) + " --parsable " + shellQuote((absDir / "job.sh").string()) + " 2>&1",
+      status);
+  if (status != 0) {
+    std::cerr << "acumen-cli: error: sbatch failed: " << out << "\n";
+    return 1;
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  std::cout << "submitted job " << out << ": " << runs << " runs in " << chunks
+            << " array tasks; plan in " << absDir.string() << "\n"
+            << "collect with: acumen-cli sweep --collect " << shellQuote(absDir.string())
+            << " --out runs.csv\n";
+  return 0;
+}
+
+int runSweep(const std::vector<std::string>& argv) {
+  Args a;
+  bool done = false;
+  if (int rc = parseArgs(argv, a, done); rc || done) return rc;
+  if (!a.collectDir.empty()) {
+    if (!a.file.empty() || !a.sets.empty())
+      return usageError("sweep: --collect DIR takes the sweep from DIR's plan");
+    return collect(a);
+  }
+  if (a.chunk >= 0) {
+    if (a.planDir.empty()) return usageError("sweep: --chunk I needs --plan DIR");
+    if (!a.file.empty() || !a.sets.empty())
+      return usageError("sweep: --plan DIR --chunk I takes the sweep from DIR's plan");
+    return runChunk(a);
+  }
+  Loaded l;
+  if (int rc = load(a, l, a.list)) return rc;
+  if (a.list) {
+    for (const sim::SweepParam& p : l.known) {
+      LineCol lc = l.source.lineCol(p.range.begin);
+      std::cout << p.name << " = " << formatValue(p.defaultValue) << "  ("
+                << (p.isParameter ? "create argument" : "initial value") << ", line " << lc.line
+                << ")\n";
+    }
+    return 0;
+  }
+  if (a.slurm) return submitSlurm(a, l);
+  if (!a.planDir.empty()) {  // only the plan, for running the chunks elsewhere
+    size_t chunks =
+        std::min(a.chunks ? a.chunks : size_t{16}, std::max<size_t>(l.sweep->runCount(), 1));
+    if (int rc = writePlan(a, l, a.planDir, chunks)) return rc;
+    std::cout << "plan of " << l.sweep->runCount() << " runs in " << chunks << " chunks written to "
+              << a.planDir << "; run each with: acumen-cli sweep --plan " << a.planDir
+              << " --chunk I (I = 0.." << chunks - 1 << "), then --collect " << a.planDir << "\n";
+    return 0;
+  }
+  std::vector<std::unique_ptr<Output>> outputs;
+  if (int rc = openOutputs(a.outs, *l.sweep, outputs)) return rc;
+  std::vector<sim::RunResult> results = runRuns(a, *l.sweep, outputs, {});
+  return finish(a, *l.sweep, results);
 }
 
 const RegisterCommand reg{

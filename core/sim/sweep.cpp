@@ -1063,6 +1063,67 @@ std::string jsonRow(const Sweep& s, const RunResult& r) {
   return j.dump() + "\n";
 }
 
+namespace {
+
+Value valueOfJson(const nlohmann::json& j) {
+  if (j.is_number_integer()) return Value::integer(j.get<int32_t>());
+  if (j.is_number()) return Value::real(j.get<double>());
+  if (j.is_boolean()) return Value::boolean(j.get<bool>());
+  if (j.is_string()) {
+    const std::string& t = j.get_ref<const std::string&>();
+    if (t == "nan" || t == "-nan") return Value::real(std::nan(""));
+    if (t == "inf") return Value::real(HUGE_VAL);
+    if (t == "-inf") return Value::real(-HUGE_VAL);
+    return Value::string(t);
+  }
+  ValueVec v;
+  if (j.is_array())
+    for (const auto& e : j) v.push_back(valueOfJson(e));
+  return Value::vector(std::move(v));
+}
+
+}  // namespace
+
+bool parseJsonRow(const std::string& line, const Sweep& s, RunResult& out, std::string& error) {
+  nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned()) {
+    error = "not a row of a sweep";
+    return false;
+  }
+  out = RunResult{};
+  out.index = j["run"].get<size_t>();
+  if (out.index >= s.runCount()) {
+    error = "run " + std::to_string(out.index) + " is not in the plan";
+    return false;
+  }
+  const std::string st = j.value("status", "");
+  out.status = st == "pass"    ? RunResult::Status::Pass
+               : st == "fail"  ? RunResult::Status::Fail
+               : st == "error" ? RunResult::Status::Error
+                               : RunResult::Status::Cancelled;
+  out.message = j.value("message", "");
+  out.endTime = j.value("end_time", 0.0);
+  out.wallSeconds = j.value("wall_s", 0.0);
+  out.measures.resize(s.measures().size());
+  const auto& ms = j["measures"];
+  for (size_t k = 0; k < s.measures().size(); ++k)
+    if (ms.is_object() && ms.contains(s.measures()[k].name) && !ms[s.measures()[k].name].is_null())
+      out.measures[k] = valueOfJson(ms[s.measures()[k].name]);
+  return true;
+}
+
+std::string modelFingerprint(const std::string& text) {
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
+  return buf;
+}
+
+std::vector<size_t> chunkIndices(size_t runs, size_t chunks, size_t i) {
+  std::vector<size_t> out;
+  for (size_t r = i * runs / chunks; r < (i + 1) * runs / chunks; ++r) out.push_back(r);
+  return out;
+}
+
 std::string summaryText(const Sweep& s, const std::vector<RunResult>& results) {
   size_t pass = 0, fail = 0, err = 0, cancelled = 0;
   for (const RunResult& r : results) switch (r.status) {

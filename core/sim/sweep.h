@@ -179,6 +179,16 @@ std::string csvRow(const Sweep& s, const RunResult& r);
 // "message", "end_time", "wall_s"}.
 std::string jsonRow(const Sweep& s, const RunResult& r);
 
+// Reads a line jsonRow wrote back (measures as JSON holds them: integers, doubles, booleans,
+// strings, vectors; "nan", "inf", "-inf" as doubles). False with a message.
+bool parseJsonRow(const std::string& line, const Sweep& s, RunResult& out, std::string& error);
+
+// A fingerprint of a model's text (FNV-1a, 16 hex digits): a plan directory records it and
+// refuses to run or collect for another version of the model.
+std::string modelFingerprint(const std::string& text);
+// Chunk i of k of a sweep of n runs: the run indices i*n/k .. (i+1)*n/k - 1.
+std::vector<size_t> chunkIndices(size_t runs, size_t chunks, size_t i);
+
 // The summary: runs, passed, failed, and per measure the largest and smallest value with the
 // run and parameters that gave them (the worst case, whichever way is worse for it).
 std::string summaryText(const Sweep& s, const std::vector<RunResult>& results);

@@ -174,3 +174,84 @@ end
   }
   EXPECT_NE(slurp(kTmp / "long.err").find("interrupted after"), std::string::npos);
 }
+
+// A plan directory run chunk by chunk and collected gives the local sweep's rows, bit for bit;
+// a plan for another version of the model is refused.
+TEST(CliSweep, PlanChunksAndCollectEqualTheLocalSweep) {
+  auto m = write("plan.acm", kBall);
+  const std::string sweepArgs = " --set b.h0=1:0.5:3 --set b.e=0.5,0.9 --measure peak='max(b.h)'" +
+                                std::string(" --measure n=\"count(b.h' > 0.5)\"");
+  fs::path dir = kTmp / "plan";
+  fs::remove_all(dir);
+  Result r = run("sweep " + q(m) + sweepArgs + " --plan " + q(dir) + " --chunks 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("sweep --collect " + q(dir));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("3 of 3 chunks have not finished"), std::string::npos) << r.err;
+  for (int i = 0; i < 3; ++i) {
+    r = run("sweep --plan " + q(dir) + " --chunk " + std::to_string(i));
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  r = run("sweep --plan " + q(dir) + " --chunk 3");
+  EXPECT_EQ(r.code, 2);
+  fs::path merged = kTmp / "merged.csv", local = kTmp / "local.csv";
+  r = run("sweep --collect " + q(dir) + " --out " + q(merged));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("runs: 10 of 10"), std::string::npos) << r.out;
+  ASSERT_EQ(run("sweep " + q(m) + sweepArgs + " --quiet --out " + q(local)).code, 0);
+  auto a = lines(slurp(merged)), b = lines(slurp(local));
+  ASSERT_EQ(a.size(), 11u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i)  // all but the wall time
+    EXPECT_EQ(a[i].substr(0, a[i].rfind(',')), b[i].substr(0, b[i].rfind(',')));
+  std::ofstream(m, std::ios::app) << "// edited\n";
+  r = run("sweep --plan " + q(dir) + " --chunk 0");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("was planned for another version of"), std::string::npos) << r.err;
+  r = run("sweep --collect " + q(dir));
+  EXPECT_EQ(r.code, 1);
+}
+
+TEST(CliSweep, SlurmNotInstalledSubmitsNothing) {
+  auto m = write("slurm.acm", kBall);
+  fs::path dir = kTmp / "slurm-plan";
+  fs::remove_all(dir);
+  std::string cmd = "env PATH=/nonexistent '" + std::string(ACUMEN_CLI) + "' sweep " + q(m) +
+                    " --set b.e=0.5,0.9 --slurm --plan " + q(dir) + " 2>" + q(kTmp / "s.err");
+  int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(slurp(kTmp / "s.err").find("Slurm is not installed"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir));  // nothing written, nothing submitted
+}
+
+// The README's "Virtual testing" commands, and what physics says of their results.
+TEST(CliSweep, ReadmeExamples) {
+  const std::string ex = std::string(ACUMEN_SOURCE_DIR) + "/examples/";
+  fs::path csv = kTmp / "bounces.csv";
+  Result r = run("sweep '" + ex + "bouncing_ball_restitution.acm' --set b.e=0.5:0.05:0.95" +
+                 " --measure bounces=\"count(b.h' > 0.5)\" --measure rebound='max(b.apex)'" +
+                 " --require 'max(b.h) <= 2' --out " + q(csv));
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto rows = lines(slurp(csv));
+  ASSERT_EQ(rows.size(), 11u);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    double e = std::stod(rows[i].substr(rows[i].find(',') + 1));
+    std::vector<std::string> cells;
+    std::istringstream in(rows[i]);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    // The first rebound of a drop from 2 m reaches 2 e^2 (a little less: the apex is sampled
+    // every 10 ms and the impact is seen a step late).
+    double rebound = std::stod(cells[3]);
+    EXPECT_GT(rebound, 0.85 * 2 * e * e) << rows[i];
+    EXPECT_LT(rebound, 2 * e * e) << rows[i];
+    EXPECT_GE(std::stoi(cells[2]), 3) << rows[i];
+  }
+  fs::path pid = kTmp / "pid.csv";
+  r = run("sweep '" + ex + "quadcopter.acm' --set q.pid.k_p=2:1:6 --set q.pid.k_d=1:1:4" +
+          " --measure overshoot='max(q.quad.P(2)) - 1.5'" +
+          " --measure settling='last(abs(q.quad.P(2) - 1.5) > 0.03)' --out " + q(pid));
+  ASSERT_EQ(r.code, 0) << r.err;
+  rows = lines(slurp(pid));
+  ASSERT_EQ(rows.size(), 21u);
+  EXPECT_NE(r.out.find("overshoot (max(q.quad.P(2)) - 1.5): max "), std::string::npos) << r.out;
+}

@@ -317,12 +317,16 @@ end
   std::vector<size_t> shuffled(27);
   for (size_t i = 0; i < 27; ++i) shuffled[i] = i;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(42));
-  std::string two = rows(2, {}, &ids2);
-  std::string mixed = rows(2, shuffled, &ids2);
+  // Both threads must have run runs; on a loaded machine the second thread may join late, so
+  // the two-thread sweeps are repeated (each compared) until it has.
+  for (int attempt = 0; attempt < 6 && (attempt < 1 || ids2.size() < 2); ++attempt) {
+    std::string two = rows(2, {}, &ids2);
+    std::string mixed = rows(2, shuffled, &ids2);
+    EXPECT_EQ(one, two);
+    EXPECT_EQ(one, mixed);
+  }
   EXPECT_EQ(ids1.size(), 1u);
-  EXPECT_EQ(ids2.size(), 2u);  // both threads ran runs (over the two sweeps)
-  EXPECT_EQ(one, two);
-  EXPECT_EQ(one, mixed);
+  EXPECT_EQ(ids2.size(), 2u);
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 27);
   // Each row is the model run alone with those values (here: run 13 on its own).
   SweepRunOptions o;
