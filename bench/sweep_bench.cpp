@@ -7,6 +7,7 @@
 // and the final height of every sweep run equals, bit for bit, the one its process printed.
 //
 // Usage: sweep_bench [RUNS]   (default 200)
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -7,6 +7,7 @@ PACKAGES=(
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev libgl-dev
   libopenscenegraph-dev openscenegraph libosmesa6-dev
   libeigen3-dev nlohmann-json3-dev libsundials-dev libasmjit-dev libtbb-dev
+  slurmctld slurmd slurm-client munge
   googletest libgtest-dev libgmock-dev
   xvfb xauth imagemagick fonts-dejavu-core ffmpeg
   dpkg-dev desktop-file-utils shared-mime-info libxml2-utils man-db

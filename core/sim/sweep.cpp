@@ -952,6 +952,7 @@ std::vector<RunResult> Sweep::run(const SweepRunOptions& options,
       results[pos].index = which[pos];
       results[pos].status = RunResult::Status::Cancelled;
     } else {
+      if (options.onStart) options.onStart(which[pos]);
       results[pos] = runOne(which[pos], options);
     }
     std::lock_guard<std::mutex> lock(mu);

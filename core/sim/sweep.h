@@ -144,6 +144,8 @@ struct SweepRunOptions {
   // Called with each finished run, in run order, one at a time (any thread). Cancelled runs
   // are not passed on.
   std::function<void(const RunResult&)> onResult;
+  // Called on the run's thread as run `index` starts (not serialised: may be concurrent).
+  std::function<void(size_t index)> onStart;
   // Called after each run finishes (done counts finished runs), one at a time.
   std::function<void(size_t done, size_t total)> onProgress;
 };

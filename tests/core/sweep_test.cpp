@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <mutex>
 #include <random>
 #include <set>
@@ -304,9 +306,15 @@ end
       out += line.substr(0, line.rfind(','));  // without the wall time
       out += "\n";
     };
-    o.onProgress = [&](size_t, size_t) {
-      std::lock_guard<std::mutex> l(mu);
-      if (ids) ids->insert(std::this_thread::get_id());
+    // The first run waits (up to 20 s, the machine may be loaded) until a second thread has
+    // started one: with two threads both must take runs, concurrently.
+    std::condition_variable cv;
+    o.onStart = [&](size_t) {
+      std::unique_lock<std::mutex> l(mu);
+      if (!ids) return;
+      ids->insert(std::this_thread::get_id());
+      cv.notify_all();
+      if (threads > 1) cv.wait_for(l, std::chrono::seconds(20), [&] { return ids->size() >= 2; });
     };
     std::vector<RunResult> rs = s.run(o);
     for (const RunResult& r : rs) EXPECT_EQ(r.status, RunResult::Status::Pass) << r.message;
@@ -317,14 +325,10 @@ end
   std::vector<size_t> shuffled(27);
   for (size_t i = 0; i < 27; ++i) shuffled[i] = i;
   std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(42));
-  // Both threads must have run runs; on a loaded machine the second thread may join late, so
-  // the two-thread sweeps are repeated (each compared) until it has.
-  for (int attempt = 0; attempt < 6 && (attempt < 1 || ids2.size() < 2); ++attempt) {
-    std::string two = rows(2, {}, &ids2);
-    std::string mixed = rows(2, shuffled, &ids2);
-    EXPECT_EQ(one, two);
-    EXPECT_EQ(one, mixed);
-  }
+  std::string two = rows(2, {}, &ids2);
+  std::string mixed = rows(2, shuffled, nullptr);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, mixed);
   EXPECT_EQ(ids1.size(), 1u);
   EXPECT_EQ(ids2.size(), 2u);
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 27);
