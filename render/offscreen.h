@@ -1,5 +1,7 @@
 // Offscreen rendering without a display: an OSMesa context (llvmpipe) hosting
-// osgViewer::GraphicsWindowEmbedded with a single-threaded viewer.
+// osgViewer::GraphicsWindowEmbedded with a single-threaded viewer. Edges are antialiased with
+// 4 samples per pixel (a 2x2 supersampled buffer averaged on read-back; OSMesa offers no
+// multisampled buffers).
 #pragma once
 
 #include <memory>
@@ -18,7 +20,9 @@ namespace acumen::render {
 class OffscreenRenderer {
  public:
   // Creates the OSMesa context and the viewer. Check ok(); error() says why it failed.
-  OffscreenRenderer(int width, int height);
+  // `samples` >= 2: antialiasing with 4 samples per pixel (the default); 1: none.
+  OffscreenRenderer(int width, int height, int samples = kDefaultSamples);
+  static constexpr int kDefaultSamples = 4;
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
@@ -28,10 +32,13 @@ class OffscreenRenderer {
   int width() const;
   int height() const;
 
-  // Draws `node` seen by `camera` and returns the frame (valid until the next call).
-  const Image& render(osg::Node* node, const scene::Camera& camera);
+  // Draws `node` seen by `camera` (framed by `fit` when given, see applyCamera) and returns
+  // the frame (valid until the next call).
+  const Image& render(osg::Node* node, const scene::Camera& camera,
+                      const scene::Framing* fit = nullptr);
   // Updates `graph` to `s`, then draws it with the scene's camera.
-  const Image& render(SceneGraph& graph, const scene::Scene& s);
+  const Image& render(SceneGraph& graph, const scene::Scene& s,
+                      const scene::Framing* fit = nullptr);
 
   // Draws one more frame of whatever was drawn last, without reading it back (benchmarks).
   void drawOnly();

@@ -31,17 +31,50 @@ osg::Matrixd viewMatrix(const scene::Camera& c) {
   return osg::Matrixd::translate(-p.eye[0], -p.eye[1], -p.eye[2]) * rot;
 }
 
+double horizontalHalfFov(double aspect) {
+  // 45 degrees across a 4:3 (or narrower) viewport, as 10.7 says; a wider viewport keeps the
+  // vertical field of a 4:3 one and sees more at the sides ("Hor+"), so that a wide 3D pane
+  // does not cut the top and bottom off a scene that a 4:3 frame shows whole.
+  const double base = 22.5 * 3.14159265358979323846 / 180.0;
+  const double a = aspect > 0 ? aspect : 1.0;
+  return a <= 4.0 / 3.0 ? base : std::atan(std::tan(base) * a / (4.0 / 3.0));
+}
+
 osg::Matrixd projectionMatrix(double aspect, double zNear, double zFar) {
-  // 45 degrees horizontally, whatever the shape of the viewport (10.7).
-  const double halfW = std::tan(22.5 * 3.14159265358979323846 / 180.0) * zNear;
+  const double halfW = std::tan(horizontalHalfFov(aspect)) * zNear;
   const double halfH = halfW / (aspect > 0 ? aspect : 1.0);
   return osg::Matrixd::frustum(-halfW, halfW, -halfH, halfH, zNear, zFar);
 }
 
-void applyCamera(osg::Camera& cam, const scene::Camera& c, int width, int height) {
+double fitDistance(const scene::Framing& fit, double aspect) {
+  const double halfH = horizontalHalfFov(aspect);
+  const double halfV = std::atan(std::tan(halfH) / (aspect > 0 ? aspect : 1.0));
+  // 8 % margin: the sphere's outline stays clear of the frame's edge.
+  return 1.08 * fit.radius / std::sin(std::min(halfH, halfV));
+}
+
+osg::Matrixd viewMatrix(const scene::Camera& c, const scene::Framing* fit, double aspect) {
+  if (c.custom || !fit || !fit->ok) return viewMatrix(c);
+  const scene::CameraPose p = cameraPose(c);
+  const double d = fitDistance(*fit, aspect);
+  osg::Matrixd rot(p.right[0], p.up[0], p.back[0], 0,  //
+                   p.right[1], p.up[1], p.back[1], 0,  //
+                   p.right[2], p.up[2], p.back[2], 0,  //
+                   0, 0, 0, 1);
+  const osg::Vec3d eye(fit->centre[0] + d * p.back[0], fit->centre[1] + d * p.back[1],
+                       fit->centre[2] + d * p.back[2]);
+  return osg::Matrixd::translate(-eye) * rot;
+}
+
+void applyCamera(osg::Camera& cam, const scene::Camera& c, int width, int height,
+                 const scene::Framing* fit) {
+  const double aspect = height > 0 ? double(width) / height : 1.0;
   cam.setClearColor(backgroundColour());
-  cam.setViewMatrix(viewMatrix(c));
-  cam.setProjectionMatrix(projectionMatrix(height > 0 ? double(width) / height : 1.0));
+  cam.setViewMatrix(viewMatrix(c, fit, aspect));
+  // Near and far planes scale with the framed scene (the default camera is ~6.9 units away).
+  const double k =
+      !c.custom && fit && fit->ok ? std::max(1e-4, fitDistance(*fit, aspect) / 6.9) : 1;
+  cam.setProjectionMatrix(projectionMatrix(aspect, 0.05 * k, 500.0 * k));
   cam.setViewport(0, 0, width, height);
 }
 
@@ -138,8 +171,14 @@ SceneGraph::SceneGraph()
   ss->setMode(GL_NORMALIZE, osg::StateAttribute::ON);  // unit shapes are scaled per shape
   ss->setMode(GL_DEPTH_TEST, osg::StateAttribute::ON);
   root_->addChild(makeLights(ss).get());
-  fixed_->addChild(factory_->fixedElements().get(), true);
+  axesScale_ = new osg::MatrixTransform;
+  axesScale_->addChild(factory_->axes().get());
+  fixed_->addChild(axesScale_.get(), true);
+  fixed_->addChild(factory_->unitCube().get(), true);
   root_->addChild(fixed_.get());
+  grid_ = new osg::Switch;
+  grid_->setNewChildDefaultValue(false);  // the grid is optional, off until asked for
+  root_->addChild(grid_.get());
   root_->addChild(shapes_.get());
 }
 
@@ -154,6 +193,38 @@ void SceneGraph::setAxesVisible(bool on) {
 
 bool SceneGraph::axesVisible() const {
   return fixed_->getValue(0);
+}
+
+void SceneGraph::setExtent(const scene::Framing& fit) {
+  double reach = 0;
+  if (fit.ok)
+    for (int i = 0; i < 3; ++i) reach = std::max(reach, std::fabs(fit.centre[i]) + fit.radius);
+  axesLength_ = fit.ok && 1.25 * reach > 10 ? 1.25 * reach : 10.0;
+  axesScale_->setMatrix(osg::Matrixd::scale(osg::Vec3d(1, 1, 1) * (axesLength_ / 10.0)));
+  const bool on = gridVisible();
+  grid_->removeChildren(0, grid_->getNumChildren());
+  if (!fit.ok) return;
+  // About ten lines across the scene: 1, 2 or 5 times a power of ten.
+  const double raw = 2 * fit.radius / 10;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  gridSpacing_ = raw / p < 2 ? p : raw / p < 5 ? 2 * p : 5 * p;
+  // On the ground (z = 0) when the scene reaches down to it, else just under the scene.
+  const double lowest = fit.centre[2] - fit.radius;
+  const double z = lowest <= 0 && fit.centre[2] + fit.radius >= 0 ? 0.0 : lowest;
+  grid_->addChild(factory_->grid(fit.centre[0], fit.centre[1], z, fit.radius * 1.5, gridSpacing_),
+                  on);
+}
+
+void SceneGraph::setGridVisible(bool on) {
+  grid_->setNewChildDefaultValue(on);
+  if (on)
+    grid_->setAllChildrenOn();
+  else
+    grid_->setAllChildrenOff();
+}
+
+bool SceneGraph::gridVisible() const {
+  return grid_->getNewChildDefaultValue();
 }
 
 const osg::MatrixTransform* SceneGraph::nodeOf(scene::ShapeId id) const {

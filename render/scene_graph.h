@@ -22,6 +22,7 @@
 #include <osg/Matrixd>
 #include <osg/Switch>
 
+#include "core/scene/bounds.h"
 #include "core/scene/scene.h"
 
 namespace acumen::render {
@@ -33,10 +34,22 @@ osg::Vec4 backgroundColour();
 // Model -> eye transform of the frame's camera (10.7). For the default camera this is the
 // rigid equivalent of q = Rx(-3.5pi/8) * 0.35 * Rz(pi/10) * p with the eye at q = (0,0,2.414).
 osg::Matrixd viewMatrix(const scene::Camera& c);
+// The camera that frames the run (issue 14): for the default camera (no `_3DView`), the same
+// viewing direction, looking at the centre of `fit` from the distance at which its sphere fits
+// the narrower field of view with a margin. `_3DView` cameras and a `fit` that is not ok are
+// left as they are.
+osg::Matrixd viewMatrix(const scene::Camera& c, const scene::Framing* fit, double aspect);
+// How far the fitted eye is from the fit's centre, for a width/height ratio.
+double fitDistance(const scene::Framing& fit, double aspect);
+// Half the horizontal field of view: 22.5 degrees up to 4:3; wider viewports keep the
+// vertical field of 4:3 (see scene_graph.cpp).
+double horizontalHalfFov(double aspect);
 // Perspective with a 45-degree horizontal field of view for the given width/height ratio.
 osg::Matrixd projectionMatrix(double aspect, double zNear = 0.05, double zFar = 500.0);
-// Sets view, projection and clear colour of `cam` for a viewport of width x height pixels.
-void applyCamera(osg::Camera& cam, const scene::Camera& c, int width, int height);
+// Sets view, projection and clear colour of `cam` for a viewport of width x height pixels
+// (framed by `fit` when given, see above).
+void applyCamera(osg::Camera& cam, const scene::Camera& c, int width, int height,
+                 const scene::Framing* fit = nullptr);
 
 class SceneGraph {
  public:
@@ -56,6 +69,14 @@ class SceneGraph {
 
   void setAxesVisible(bool on);
   bool axesVisible() const;
+  // Axes long enough for the scene (1.25 times its farthest reach from the origin, at least
+  // the 10 of 10.8 for scenes within it) and a ground grid under it, spaced 1, 2 or 5 times a
+  // power of ten so that about ten lines cross the scene. A fit that is not ok restores 10.8.
+  void setExtent(const scene::Framing& fit);
+  void setGridVisible(bool on);
+  bool gridVisible() const;
+  double axesLength() const { return axesLength_; }
+  double gridSpacing() const { return gridSpacing_; }
 
   size_t shapeCount() const { return nodes_.size(); }
   // The node of a shape currently shown (nullptr if none), for tests that check node reuse.
@@ -70,6 +91,9 @@ class SceneGraph {
 
   osg::ref_ptr<osg::Group> root_;
   osg::ref_ptr<osg::Switch> fixed_;
+  osg::ref_ptr<osg::MatrixTransform> axesScale_;
+  osg::ref_ptr<osg::Switch> grid_;
+  double axesLength_ = 10, gridSpacing_ = 1;
   osg::ref_ptr<osg::Group> shapes_;
   std::unique_ptr<ShapeFactory> factory_;
   std::unordered_map<uint64_t, std::unique_ptr<Slot>> nodes_;

@@ -1,5 +1,6 @@
 #include "render/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -158,9 +159,7 @@ osg::Node* ShapeFactory::obj(const std::string& path) {
   return fitted.get();
 }
 
-osg::ref_ptr<osg::Node> ShapeFactory::fixedElements() {
-  osg::ref_ptr<osg::Group> g = new osg::Group;
-
+osg::ref_ptr<osg::Node> ShapeFactory::axes() {
   // Three axis lines from -10 to +10, unlit and translucent.
   osg::ref_ptr<osg::Geometry> axes = new osg::Geometry;
   osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
@@ -182,8 +181,38 @@ osg::ref_ptr<osg::Node> ShapeFactory::fixedElements() {
   as->setAttributeAndModes(new osg::LineWidth(1.5f));
   as->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
   as->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
-  g->addChild(axes.get());
+  return axes;
+}
 
+osg::ref_ptr<osg::Node> ShapeFactory::grid(double cx, double cy, double z, double half,
+                                           double spacing) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+  const double x0 = std::floor((cx - half) / spacing) * spacing;
+  const double y0 = std::floor((cy - half) / spacing) * spacing;
+  const int n = std::min(400, static_cast<int>(std::ceil(2 * half / spacing)) + 1);
+  const double x1 = x0 + n * spacing, y1 = y0 + n * spacing;
+  for (int i = 0; i <= n; ++i) {
+    const double x = x0 + i * spacing, y = y0 + i * spacing;
+    v->push_back(osg::Vec3(float(x), float(y0), float(z)));
+    v->push_back(osg::Vec3(float(x), float(y1), float(z)));
+    v->push_back(osg::Vec3(float(x0), float(y), float(z)));
+    v->push_back(osg::Vec3(float(x1), float(y), float(z)));
+  }
+  osg::ref_ptr<osg::Vec4Array> c = new osg::Vec4Array;
+  c->push_back(osg::Vec4(0.35f, 0.35f, 0.35f, 0.45f));
+  g->setVertexArray(v.get());
+  g->setColorArray(c.get(), osg::Array::BIND_OVERALL);
+  g->addPrimitiveSet(new osg::DrawArrays(GL_LINES, 0, static_cast<GLsizei>(v->size())));
+  osg::StateSet* ss = g->getOrCreateStateSet();
+  ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::PROTECTED);
+  ss->setAttributeAndModes(new osg::LineWidth(1.0f));
+  ss->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+  ss->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+  return g;
+}
+
+osg::ref_ptr<osg::Node> ShapeFactory::unitCube() {
   // The translucent white cube of edge 1 at the origin.
   osg::ref_ptr<osg::ShapeDrawable> cube = new osg::ShapeDrawable(new osg::Box(osg::Vec3(), 1.0f));
   osg::StateSet* cs = cube->getOrCreateStateSet();
@@ -197,8 +226,7 @@ osg::ref_ptr<osg::Node> ShapeFactory::fixedElements() {
   cs->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
   cs->setMode(GL_CULL_FACE, osg::StateAttribute::OFF);
   cs->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
-  g->addChild(cube.get());
-  return g;
+  return cube;
 }
 
 }  // namespace acumen::render

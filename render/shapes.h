@@ -35,9 +35,13 @@ class ShapeFactory {
   // nullptr (and a warning) when osgDB cannot read it.
   osg::Node* obj(const std::string& path);
 
-  // Axes -10..10 (x dark red, y dark green, z dark blue, translucent) and the translucent
-  // white unit cube at the origin.
-  osg::ref_ptr<osg::Node> fixedElements();
+  // Axes -10..10 (x dark red, y dark green, z dark blue, translucent), 10.8.
+  osg::ref_ptr<osg::Node> axes();
+  // The translucent white unit cube at the origin, 10.8.
+  osg::ref_ptr<osg::Node> unitCube();
+  // A ground grid in the plane z = `z`: lines `spacing` apart covering the square of half
+  // side `half` around (cx, cy), snapped to multiples of `spacing`; unlit, thin, translucent.
+  osg::ref_ptr<osg::Node> grid(double cx, double cy, double z, double half, double spacing);
 
   const std::vector<std::string>& warnings() const { return warnings_; }
 

@@ -1,5 +1,5 @@
 // acumen-cli render FILE: simulate a model and draw its `_3D` scene offscreen (spec 10).
-//   --at T --out frame.png        the latest output row at or before T
+//   --at T --out frame.png        the output row nearest T (scene::nearestRow)
 //   --frames DIR --fps N          numbered PNGs, frame k showing time t0 + k/N
 //   --video out.mp4 --fps N       the same frames piped to ffmpeg
 // Every row up to the last one drawn is turned into a frame and validated (10.10): an invalid
@@ -35,7 +35,7 @@ constexpr const char* kRenderHelp =
     "       acumen-cli render FILE --video out.mp4 --fps N [--from T0] [--to T1] [OPTIONS]\n"
     "\n"
     "Simulates an Acumen model and renders its _3D scene offscreen (no display needed).\n"
-    "A frame at time T shows the latest output row at or before T (spec 8.11, 10.9).\n"
+    "A frame at time T shows the output row nearest T (the last of the rows at that time).\n"
     "\n"
     "Options:\n"
     "  --at T              render one frame at simulated time T (with --out)\n"
@@ -88,10 +88,9 @@ bool onPath(const std::string& exe) {
   return false;
 }
 
-// Row times are sums of time steps (0.1 may be 0.09999999999999999): a row counts as "at or
-// before T" when it is within a relative 1e-9 of T.
+// "At or before T" with the rounding of row times (0.1 may be 0.09999999999999999).
 bool atOrBefore(double rowTime, double t) {
-  return rowTime <= t + 1e-9 * std::max(1.0, std::fabs(t));
+  return rowTime <= t || scene::sameFrameTime(rowTime, t);
 }
 
 struct Options {
@@ -104,34 +103,41 @@ struct Options {
   sim::SimulationOptions sim;
 };
 
-// Receives the rows, keeps the latest frame, and emits the frames whose time has passed.
+// Receives the rows and emits each frame once the row nearest its time is known
+// (scene::nearestRow's rule, streamed): `a_` is the last row of the previous time, `b_` the
+// latest row; a frame between their times is decided when a row of a later time arrives.
 class FrameSink : public sim::RowListener {
  public:
   FrameSink(const CompiledModel& m, const Options& o, std::string objDir)
       : builder_(m, std::move(objDir)), opt_(o), renderer_(o.width, o.height) {
-    current_.showAxes = latest_.showAxes = o.axes;
+    a_.showAxes = b_.showAxes = current_.showAxes = o.axes;
   }
   bool rendererOk() const { return renderer_.ok(); }
   const std::string& rendererError() const { return renderer_.error(); }
 
   void onRow(const sim::RowView& row) override {
     if (failed_ || done_) return;
-    // The frames strictly before this row's time are complete: they show the latest row.
-    while (!done_ && !failed_ && haveLatest_ && !atOrBefore(row.time(), nextTime())) emit();
-    if (done_ || failed_) return;
+    if (haveB_ && !scene::sameFrameTime(row.time(), tb_)) {
+      // The rows at tb_ are complete: the frames up to tb_ can be decided.
+      emitUpTo(tb_);
+      if (done_ || failed_) return;
+      std::swap(a_, b_);
+      ta_ = tb_;
+      haveA_ = true;
+    }
     if (!builder_.build(row, current_, diag_)) {
       failed_ = sceneError_ = true;
       return;
     }
-    std::swap(latest_, current_);
-    haveLatest_ = true;
+    std::swap(b_, current_);
+    tb_ = row.time();
+    haveB_ = true;
   }
 
-  // The run ended: the remaining frames (up to --to) show the final row.
+  // The run ended: the remaining frames (up to --to) show the row nearest them.
   void finish(double endTime) {
-    if (failed_ || !haveLatest_) return;
-    const double last = opt_.at ? *opt_.at : (opt_.to ? *opt_.to : endTime);
-    while (!done_ && !failed_ && atOrBefore(nextTime(), last)) emit();
+    if (failed_ || !haveB_) return;
+    emitUpTo(opt_.at ? *opt_.at : (opt_.to ? *opt_.to : std::max(endTime, tb_)));
     done_ = true;
   }
 
@@ -147,8 +153,19 @@ class FrameSink : public sim::RowListener {
  private:
   double nextTime() const { return opt_.at ? *opt_.at : opt_.from + frames_ / opt_.fps; }
 
+  void emitUpTo(double limit) {
+    while (!done_ && !failed_ && atOrBefore(nextTime(), limit)) emit();
+  }
+
+  // The row nearest the next frame's time, of the two candidates.
+  const scene::Scene& pick() const {
+    const double t = nextTime();
+    if (!haveA_ || atOrBefore(tb_, t) || scene::laterRowIsNearer(ta_, tb_, t)) return b_;
+    return a_;
+  }
+
   void emit() {
-    const render::Image& img = renderer_.render(graph_, latest_);
+    const render::Image& img = renderer_.render(graph_, pick());
     if (opt_.at) {
       std::string err;
       if (!render::writePng(img, opt_.out, &err)) fail(err);
@@ -179,8 +196,9 @@ class FrameSink : public sim::RowListener {
   const Options& opt_;
   render::OffscreenRenderer renderer_;
   render::SceneGraph graph_;
-  scene::Scene current_, latest_;
-  bool haveLatest_ = false, done_ = false, failed_ = false, sceneError_ = false;
+  scene::Scene a_, b_, current_;
+  double ta_ = 0, tb_ = 0;
+  bool haveA_ = false, haveB_ = false, done_ = false, failed_ = false, sceneError_ = false;
   Diagnostic diag_;
   std::string ioError_;
   size_t frames_ = 0;
@@ -345,7 +363,7 @@ int runRender(const std::vector<std::string>& args) {
     std::cerr << "acumen-cli: error: " << sink.ioError() << "\n";
     rc = 2;
   } else if (sink.framesWritten() == 0) {
-    std::cerr << "acumen-cli: error: no output row at or before the requested time\n";
+    std::cerr << "acumen-cli: error: the run produced no output row to draw\n";
     rc = 1;
   }
   if (ffmpeg && pclose(ffmpeg) != 0 && rc == 0) {

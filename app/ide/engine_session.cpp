@@ -1,6 +1,8 @@
 // The core headers come before any Qt header: Qt's `slots` macro would otherwise rewrite
 // Store::slots (core/eval/store.h).
 #include "core/eval/store.h"
+#include "core/scene/bounds.h"
+#include "core/scene/frames.h"
 #include "core/scene/scene.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/semantics.h"
@@ -29,17 +31,30 @@ RunDiagnostic toRunDiagnostic(const SourceFile& file, const Diagnostic& d) {
 }
 
 // The core trace seen as table columns: vector fields of numbers split into one column per
-// element, by the length of their first value (as the CLI's CSV does).
+// element, by the length of their first value (as the CLI's CSV does). Each row's `_3D` is
+// turned into its frame as it arrives (scene::FrameBuilder, as acumen-cli render does): an
+// invalid `_3D` stops the run with its source position (10.10), and the frames' bounds are
+// gathered for the camera that frames the run.
 class TraceColumns final : public TraceAccess, public sim::RowListener {
  public:
-  explicit TraceColumns(QString objDirectory) : m_objDirectory(objDirectory.toStdString()) {}
+  TraceColumns(const CompiledModel& model, QString objDirectory)
+      : m_frames(model, objDirectory.toStdString()), m_display(model, objDirectory.toStdString()) {}
 
-  // Called by the simulation on the worker thread; the views' lock is held around it.
+  // Called by the simulation on the worker thread; the views' lock is taken only to append.
   void onRow(const sim::RowView& row) override {
+    if (!m_sceneFailed) {
+      if (m_frames.build(row, m_rowScene, m_sceneDiag))
+        scene::addScene(m_rowScene, m_nextBounds);
+      else
+        m_sceneFailed = true;
+    }
     std::lock_guard<std::mutex> g(*m_lock);
     m_trace.onRow(row);
+    m_bounds = m_nextBounds;
     sync();
   }
+  bool sceneFailed() const { return m_sceneFailed; }
+  const Diagnostic& sceneDiagnostic() const { return m_sceneDiag; }
   void setLock(std::mutex* m) { m_lock = m; }
 
   int rowCount() const override { return static_cast<int>(m_trace.rowCount()); }
@@ -82,31 +97,15 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
   bool hasScene() const override { return m_hasScene; }
 
   bool sceneAt(int row, scene::Scene& out, std::string* error) const override {
-    out.clear();
-    out.time = m_trace.time(static_cast<size_t>(row));
-    m_items.clear();
-    m_trace.sceneValues(static_cast<size_t>(row), m_items);
-    scene::SceneContext ctx;
-    ctx.time = out.time;
-    ctx.objDirectory = m_objDirectory;
     Diagnostic diag;
-    for (const sim::Trace::SceneItem& item : m_items) {
-      const sim::Trace::ObjectInfo& o = m_trace.objects()[item.object];
-      ctx.objectName = o.id + " (" + o.className + ")";
-      if (!scene::appendShapes(*item.value, o.storeIndex, ctx, out.shapes, diag)) {
-        if (error) *error = diag.message;
-        return false;
-      }
-    }
-    if (const Value* view = m_trace.view3D(static_cast<size_t>(row))) {
-      ctx.objectName = "#0 (Main)";
-      if (!scene::parseView(*view, ctx, out.camera, diag)) {
-        if (error) *error = diag.message;
-        return false;
-      }
-    }
-    return true;
+    const bool axes = out.showAxes;
+    if (m_display.build(m_trace, static_cast<size_t>(row), out, diag)) return true;
+    out.showAxes = axes;
+    if (error) *error = diag.message;
+    return false;
   }
+
+  scene::Bounds sceneBounds() const override { return m_bounds; }
 
   const sim::Trace& trace() const { return m_trace; }
 
@@ -169,14 +168,19 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
   size_t m_seen = 0;
   bool m_hasScene = false;
   std::unordered_map<uint32_t, std::string> m_idOfStore;
-  std::string m_objDirectory;
-  mutable std::vector<sim::Trace::SceneItem> m_items;
+  scene::FrameBuilder m_frames;           // worker thread: validation and bounds
+  mutable scene::FrameBuilder m_display;  // GUI thread, under the lock: the shown frame
+  scene::Scene m_rowScene;
+  scene::Bounds m_nextBounds, m_bounds;  // m_bounds is read under the lock
+  bool m_sceneFailed = false;
+  Diagnostic m_sceneDiag;
 };
 
 class CoreSession final : public EngineSession {
  public:
   CoreSession(LoadedModel loaded, QString objDirectory)
-      : m_columns(std::move(objDirectory)),
+      // The compiled model lives on the heap (unique_ptr): the reference survives the move.
+      : m_columns(*loaded.model, std::move(objDirectory)),
         m_loaded(std::move(loaded)),
         m_file(*m_loaded.file),
         m_sim(*m_loaded.simulation) {
@@ -192,6 +196,7 @@ class CoreSession final : public EngineSession {
       st = m_sim.init();
     }
     if (st == sim::RunStatus::Running) st = m_sim.stepToNextRow();
+    if (m_columns.sceneFailed()) st = sim::RunStatus::Error;  // 10.10: an invalid _3D stops it
     m_status = st;
     return st == sim::RunStatus::Running;
   }
@@ -202,6 +207,8 @@ class CoreSession final : public EngineSession {
   QVector<RunDiagnostic> diagnostics() const override {
     QVector<RunDiagnostic> out;
     if (const Diagnostic* d = m_sim.error()) out.push_back(toRunDiagnostic(m_file, *d));
+    if (m_columns.sceneFailed())
+      out.push_back(toRunDiagnostic(m_file, m_columns.sceneDiagnostic()));
     return out;
   }
   const TraceAccess& access() const override { return m_columns; }

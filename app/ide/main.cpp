@@ -1,15 +1,20 @@
-// acumen: the IDE. `acumen [FILE] [--run] [--semantics ID] [--screenshot OUT.png --at T]`.
-// With --screenshot it opens FILE, runs it, seeks the 3D view to T, grabs the whole window to
-// OUT.png and quits (exit 0 on success, 1 when the model failed, 2 on a usage error).
+// acumen: the IDE. `acumen [FILE] [--run] [--semantics ID] [--screenshot OUT.png --at T
+// --size WxH]`. With --screenshot it opens FILE, runs it, seeks the 3D view to the frame
+// nearest T, grabs the whole window (the screen's size, or WxH) to OUT.png and quits (exit 0 on
+// success, 1 when the model failed, including an invalid _3D, 2 on a usage error). It leaves
+// recent files, settings and backups untouched.
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
 #include <QFileInfo>
+#include <QScreen>
 #include <QTimer>
+#include <algorithm>
 #include <cstdio>
 
 #include "app/ide/main_window.h"
 #include "app/ide/plot_view.h"
+#include "app/ide/run_controller.h"
 #include "app/ide/scene_view.h"
 
 using acumen::ide::MainWindow;
@@ -35,7 +40,10 @@ int main(int argc, char** argv) {
   QCommandLineOption at(QStringLiteral("at"),
                         QStringLiteral("Simulated time shown in the 3D view for --screenshot."),
                         QStringLiteral("T"));
-  cli.addOptions({run, semantics, shot, at});
+  QCommandLineOption size(QStringLiteral("size"),
+                          QStringLiteral("Window size for --screenshot (default: the screen's)."),
+                          QStringLiteral("WxH"));
+  cli.addOptions({run, semantics, shot, at, size});
   cli.process(app);
 
   const QStringList files = cli.positionalArguments();
@@ -50,15 +58,32 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "acumen: --at needs a number, not '%s'\n", qPrintable(cli.value(at)));
     return 2;
   }
+  QSize windowSize;
+  if (cli.isSet(size)) {
+    const QStringList wh = cli.value(size).split(QLatin1Char('x'));
+    bool okW = false, okH = false;
+    if (wh.size() == 2) windowSize = QSize(wh[0].toInt(&okW), wh[1].toInt(&okH));
+    if (!okW || !okH || windowSize.width() < 200 || windowSize.height() < 150 ||
+        windowSize.width() > 8192 || windowSize.height() > 8192) {
+      std::fprintf(stderr, "acumen: --size needs WxH between 200x150 and 8192x8192, not '%s'\n",
+                   qPrintable(cli.value(size)));
+      return 2;
+    }
+  }
   if (scripted) qputenv("ACUMEN_NO_DIALOGS", "1");
 
   MainWindow window;
+  window.setScripted(scripted);
+  if (scripted) {
+    QScreen* screen = QGuiApplication::primaryScreen();
+    window.resize(windowSize.isValid() ? windowSize
+                  : screen             ? screen->availableGeometry().size()
+                                       : QSize(1600, 1000));
+  }
   if (cli.isSet(semantics) && !window.selectSemantics(cli.value(semantics))) {
     std::fprintf(stderr, "acumen: unknown semantics '%s'\n", qPrintable(cli.value(semantics)));
     return 2;
   }
-  // The picture shows editor, plot and 3D scene together.
-  if (scripted) window.setSceneBesidePlot(true);
   window.show();
   if (!files.isEmpty() && !window.loadFile(files.first())) {
     if (scripted) {
@@ -72,9 +97,17 @@ int main(int argc, char** argv) {
   QTimer::singleShot(0, &window, [&] {
     window.runToEnd([&](bool ok) {
       if (!scripted) return;
-      if (!ok) exitCode = 1;
+      if (!ok) {
+        exitCode = 1;
+        for (const auto& d : window.runner()->outcome().diagnostics)
+          std::fprintf(stderr, "%s\n", qPrintable(d.rendered.trimmed()));
+      }
+      // The picture shows editor, plot and 3D scene together when there is a scene.
+      if (window.sceneView()->hasFrames()) window.setSceneBesidePlot(true);
       if (atTime >= 0) window.sceneView()->seekTime(atTime);
-      window.plotView()->setTimeCursor(atTime >= 0 ? atTime : window.sceneView()->currentTime());
+      const bool frames = window.sceneView()->hasFrames();
+      window.plotView()->setTimeCursor(frames ? window.sceneView()->currentTime()
+                                              : std::max(0.0, atTime));
       // Let the layout settle and the views repaint before grabbing.
       QTimer::singleShot(300, &window, [&] {
         QString out = cli.value(shot);

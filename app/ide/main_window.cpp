@@ -17,6 +17,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QScreen>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -400,15 +401,26 @@ QString MainWindow::locateExamples() {
 
 // --- settings ------------------------------------------------------------------------------
 
+void MainWindow::setScripted(bool on) {
+  m_scripted = on;
+}
+
 void MainWindow::readSettings() {
   QSettings s;
-  resize(1024, 768);
+  // Without a saved geometry: most of the screen the window opens on.
+  if (QScreen* screen = QGuiApplication::primaryScreen()) {
+    QRect avail = screen->availableGeometry();
+    resize(std::max(800, avail.width() * 9 / 10), std::max(600, avail.height() * 9 / 10));
+    move(avail.center() - rect().center());
+  } else {
+    resize(1024, 768);
+  }
   restoreGeometry(s.value(QStringLiteral("geometry")).toByteArray());
   restoreState(s.value(QStringLiteral("windowState")).toByteArray());
   if (!m_mainSplitter->restoreState(s.value(QStringLiteral("mainSplitter")).toByteArray()))
-    m_mainSplitter->setSizes({480, 544});
+    m_mainSplitter->setSizes({width() * 45 / 100, width() * 55 / 100});
   if (!m_leftSplitter->restoreState(s.value(QStringLiteral("leftSplitter")).toByteArray()))
-    m_leftSplitter->setSizes({520, 180});
+    m_leftSplitter->setSizes({height() * 7 / 10, height() * 3 / 10});
   QFont f = m_editor->font();
   f.setPointSize(
       s.value(QStringLiteral("editor/pointSize"), CodeEditor::kDefaultPointSize).toInt());
@@ -533,6 +545,9 @@ bool MainWindow::loadFile(const QString& path) {
   m_editor->setPlainText(text);
   QGuiApplication::restoreOverrideCursor();
   m_runner->clearResults();
+  m_scene->reset();
+  // A new model opens on its plot; a run with _3D data switches to the 3D tab (10.9).
+  m_results->setCurrentWidget(m_plot);
   setCurrentFile(path);
   statusBar()->showMessage(tr("Loaded %1").arg(QFileInfo(path).fileName()), 2000);
   if (text.size() <= kMaxLiveCheckChars) checkNow();
@@ -578,7 +593,7 @@ void MainWindow::setCurrentFile(const QString& path) {
   m_currentFile = path.isEmpty() ? QString() : QFileInfo(path).absoluteFilePath();
   m_editor->document()->setModified(false);
   m_highlighter->setEnabled(isModelFile(m_currentFile));
-  if (!m_currentFile.isEmpty()) {
+  if (!m_currentFile.isEmpty() && !m_scripted) {
     QSettings s;
     QStringList files = s.value(QStringLiteral("recentFiles")).toStringList();
     files.removeAll(m_currentFile);
@@ -600,7 +615,7 @@ void MainWindow::updateTitle() {
 }
 
 void MainWindow::mirrorBuffer() {
-  if (isModified()) m_autosave.mirror(m_editor->toPlainText(), m_currentFile);
+  if (isModified() && !m_scripted) m_autosave.mirror(m_editor->toPlainText(), m_currentFile);
 }
 
 void MainWindow::offerRecovery() {
@@ -666,6 +681,10 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (m_scripted) {  // a scripted window leaves the user's settings and backups alone
+    event->accept();
+    return;
+  }
   if (m_runner->isActive()) {
     auto answer = qEnvironmentVariableIsSet("ACUMEN_NO_DIALOGS") || m_testChoice != SaveChoice::Ask
                       ? QMessageBox::Yes
@@ -764,7 +783,7 @@ void MainWindow::reset() {
 
 void MainWindow::startRun(bool stepOnly) {
   QString text = m_editor->toPlainText();
-  m_autosave.writeBackup(text);
+  if (!m_scripted) m_autosave.writeBackup(text);
   m_console->dimOlderMessages();
   m_console->log(tr("Starting..."));
   m_stopRequested = false;
@@ -801,7 +820,7 @@ void MainWindow::onRunFinished() {
   }
   m_plot->runFinished();
   m_table->refresh();
-  m_scene->refresh();
+  m_scene->runFinished();
   // 10.9: a completed run with _3D data switches to the 3D tab and plays it.
   if (out.ran && out.completed && !m_stopRequested && m_scene->hasFrames() && !m_runDone) {
     if (m_results->indexOf(m_scene) >= 0) m_results->setCurrentWidget(m_scene);

@@ -65,6 +65,10 @@ class MainWindow : public QMainWindow {
   QAction* stopAction() const { return m_stopAct; }
   QAction* resetAction() const { return m_resetAct; }
   void checkNow();  // re-check the editor text at once (tests)
+  // Scripted use (--screenshot): recent files, settings, backups and mirrors are left as they
+  // were; nothing the user has is touched.
+  void setScripted(bool on);
+  bool isScripted() const { return m_scripted; }
   // The 3D view in its own pane under the Plot/Table tabs instead of in the _3D tab.
   void setSceneBesidePlot(bool on);
 
@@ -163,6 +167,7 @@ class MainWindow : public QMainWindow {
   QString m_currentFile;
   QString m_lastRunText;
   bool m_stopRequested = false;
+  bool m_scripted = false;
   bool m_closeAfterStop = false;
   SaveChoice m_testChoice = SaveChoice::Ask;
   std::function<void(bool)> m_runDone;

@@ -1,5 +1,7 @@
 #include "app/ide/plot_view.h"
 
+#include "app/ide/icons.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
@@ -86,7 +88,9 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
     if (icon != QStyle::SP_CustomBase) b->setIcon(style()->standardIcon(icon));
     return b;
   };
-  QToolButton* home = tool(tr("Reset"), tr("Reset zoom (Home)"), QStyle::SP_DirHomeIcon);
+  QToolButton* home = tool(tr("Reset"), tr("Reset zoom (Home)"), QStyle::SP_CustomBase);
+  home->setIcon(drawnIcon(DrawnIcon::Home));
+  home->setObjectName(QStringLiteral("resetZoomButton"));
   QToolButton* back =
       tool(tr("Undo"), tr("Back to the previous view (Backspace)"), QStyle::SP_ArrowBack);
   QToolButton* zin = tool(QStringLiteral("+"), tr("Zoom in"), QStyle::SP_CustomBase);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scene/bounds.h"
 #include "core/scene/scene.h"
 
 namespace acumen::ide {
@@ -43,6 +44,8 @@ class TraceAccess {
   // Frames for the 3D view (10.9): frame k is output row k.
   virtual bool hasScene() const = 0;
   virtual bool sceneAt(int row, scene::Scene& out, std::string* error) const = 0;
+  // The union of the shapes of every frame so far, for the camera that frames the run.
+  virtual scene::Bounds sceneBounds() const = 0;
 };
 
 class RunData {

@@ -2,8 +2,12 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMessageBox>
@@ -11,6 +15,7 @@
 #include <QPainter>
 #include <QProcess>
 #include <QProgressDialog>
+#include <QShortcut>
 #include <QSlider>
 #include <QStandardPaths>
 #include <QTimer>
@@ -21,7 +26,9 @@
 
 #include <osg/MatrixTransform>
 
+#include "app/ide/icons.h"
 #include "app/ide/run_controller.h"
+#include "core/scene/frame_time.h"
 #include "render/offscreen.h"
 #include "render/scene_graph.h"
 
@@ -39,7 +46,9 @@ SceneCanvas::SceneCanvas(SceneView* owner) : QWidget(owner), m_owner(owner) {
   setMinimumSize(160, 120);
   setAttribute(Qt::WA_OpaquePaintEvent);
   setCursor(Qt::OpenHandCursor);
-  setToolTip(tr("Drag: orbit   Right or Shift drag: pan   Wheel: zoom   Double-click: reset"));
+  setFocusPolicy(Qt::StrongFocus);
+  setToolTip(
+      tr("Drag: orbit   Right or Shift drag: pan   Wheel: zoom   Double-click or Home: fit"));
 }
 
 SceneCanvas::~SceneCanvas() {
@@ -54,7 +63,8 @@ void SceneCanvas::resetCamera() {
   m_yaw = m_pitch = m_dolly = m_panX = m_panY = 0;
 }
 
-QImage SceneCanvas::draw(const scene::Scene& s, QSize size, std::string* error) {
+QImage SceneCanvas::draw(const scene::Scene& s, QSize size, const scene::Framing& fit,
+                         std::string* error) {
   size = size.expandedTo(QSize(16, 16));
   if (!m_renderer || m_renderer->width() != size.width() || m_renderer->height() != size.height()) {
     // A new context for a new size; the graph's GL objects belong to the old one, so the
@@ -72,20 +82,34 @@ QImage SceneCanvas::draw(const scene::Scene& s, QSize size, std::string* error) 
     m_user = new osg::MatrixTransform;
     m_user->ref();
     m_user->addChild(m_graph->root());
+    m_extent = scene::Framing{};
   }
   if (!m_graph->update(s) && error && !m_graph->warnings().empty())
     *error = m_graph->warnings().back();
   m_graph->setAxesVisible(s.showAxes);
-  // The user's orbit, pan and zoom act on the world, seen by the frame's own camera.
+  m_graph->setGridVisible(m_owner->gridVisible());
+  if (fit.ok != m_extent.ok || fit.centre != m_extent.centre || fit.radius != m_extent.radius) {
+    m_graph->setExtent(fit);
+    m_extent = fit;
+  }
+  // The user's orbit, pan and zoom act on the world, seen by the frame's own camera; the orbit
+  // turns about the framed centre (the origin for `_3DView` cameras, as in 2013).
+  const bool fitted = fit.ok && !s.camera.custom;
+  const double aspect = double(size.width()) / size.height();
   scene::CameraPose pose = scene::cameraPose(s.camera);
   osg::Vec3d right(pose.right[0], pose.right[1], pose.right[2]);
   osg::Vec3d up(pose.up[0], pose.up[1], pose.up[2]);
   osg::Vec3d back(pose.back[0], pose.back[1], pose.back[2]);
-  osg::Matrixd m = osg::Matrixd::rotate(m_yaw, osg::Vec3d(0, 0, 1)) *
-                   osg::Matrixd::rotate(m_pitch, right) *
+  osg::Vec3d pivot =
+      fitted ? osg::Vec3d(fit.centre[0], fit.centre[1], fit.centre[2]) : osg::Vec3d();
+  m_distance = fitted ? render::fitDistance(fit, aspect)
+                      : osg::Vec3d(pose.eye[0], pose.eye[1], pose.eye[2]).length();
+  osg::Matrixd m = osg::Matrixd::translate(-pivot) *
+                   osg::Matrixd::rotate(m_yaw, osg::Vec3d(0, 0, 1)) *
+                   osg::Matrixd::rotate(m_pitch, right) * osg::Matrixd::translate(pivot) *
                    osg::Matrixd::translate(right * m_panX + up * m_panY + back * m_dolly);
   m_user->setMatrix(m);
-  const render::Image& img = m_renderer->render(m_user, s.camera);
+  const render::Image& img = m_renderer->render(m_user, s.camera, &fit);
   // RGBX: the frame is opaque; blended translucent shapes leave alpha < 1 in the buffer,
   // which must not let stale widget contents show through.
   QImage out(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBX8888);
@@ -122,13 +146,15 @@ void SceneCanvas::mouseMoveEvent(QMouseEvent* e) {
   QPoint d = e->position().toPoint() - m_last;
   m_last = e->position().toPoint();
   if (m_pan) {
-    double scale = 2.4 / std::max(1, height());
+    // World units per pixel in the plane of the orbit centre (45 degrees across the width).
+    double scale = 2 * std::max(1e-9, m_distance - m_dolly) * 0.41421356 / std::max(1, width());
     m_panX += d.x() * scale;
     m_panY -= d.y() * scale;
   } else {
     m_yaw += d.x() * 0.01;
     m_pitch = std::clamp(m_pitch + d.y() * 0.01, -1.5, 1.5);
   }
+  m_owner->m_userMoved = true;
   m_owner->renderFrame();
 }
 
@@ -137,19 +163,17 @@ void SceneCanvas::mouseReleaseEvent(QMouseEvent*) {
 }
 
 void SceneCanvas::wheelEvent(QWheelEvent* e) {
-  // Moves the world toward the eye (dolly); stops short of passing through it.
+  // Moves the world toward the eye (dolly); stops short of passing through the orbit centre.
   double step = e->angleDelta().y() / 120.0 * 0.15;
-  scene::CameraPose pose = scene::cameraPose(m_owner->m_scene.camera);
-  double dist =
-      std::sqrt(pose.eye[0] * pose.eye[0] + pose.eye[1] * pose.eye[1] + pose.eye[2] * pose.eye[2]);
-  m_dolly = std::clamp(m_dolly + step * std::max(0.5, dist - m_dolly), -50.0 * std::max(1.0, dist),
-                       std::max(0.0, dist - 0.2));
+  double dist = m_distance;
+  m_dolly =
+      std::clamp(m_dolly + step * std::max(0.05 * dist, dist - m_dolly), -50.0 * dist, 0.97 * dist);
+  m_owner->m_userMoved = true;
   m_owner->renderFrame();
 }
 
 void SceneCanvas::mouseDoubleClickEvent(QMouseEvent*) {
-  resetCamera();
-  m_owner->renderFrame();
+  m_owner->resetCamera();
 }
 
 // --- SceneView -------------------------------------------------------------------------------
@@ -162,7 +186,7 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
   auto tool = [this](const QString& tip, QStyle::StandardPixmap icon) {
     auto* b = new QToolButton;
     b->setToolTip(tip);
-    b->setIcon(style()->standardIcon(icon));
+    if (icon != QStyle::SP_CustomBase) b->setIcon(style()->standardIcon(icon));
     b->setAutoRaise(true);
     return b;
   };
@@ -170,12 +194,19 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
   m_playButton->setShortcut(QKeySequence(Qt::Key_Space));
   QToolButton* stopButton =
       tool(tr("Stop playback and go back to the first frame"), QStyle::SP_MediaStop);
-  QToolButton* home = tool(tr("Reset view (Home)"), QStyle::SP_DirHomeIcon);
-  home->setShortcut(QKeySequence(Qt::Key_Home));
+  QToolButton* home = tool(tr("Fit: frame the whole run and undo orbit, pan and zoom (Home)"),
+                           QStyle::SP_CustomBase);
+  home->setIcon(drawnIcon(DrawnIcon::FitScene));
+  // Home frames the scene while the 3D view has the focus (in the editor it is Home).
+  auto* fitKey = new QShortcut(QKeySequence(Qt::Key_Home), this, nullptr, nullptr,
+                               Qt::WidgetWithChildrenShortcut);
+  connect(fitKey, &QShortcut::activated, this, &SceneView::resetCamera);
+  home->setObjectName(QStringLiteral("fitButton"));
   QToolButton* png = tool(tr("Export this frame as PNG"), QStyle::SP_DialogSaveButton);
-  QToolButton* all =
-      tool(tr("Export all frames (PNG sequence, and a video when ffmpeg is installed)"),
-           QStyle::SP_DirIcon);
+  QToolButton* all = tool(
+      tr("Export frames at a chosen rate (PNG sequence, and a video when ffmpeg is installed)"),
+      QStyle::SP_CustomBase);
+  all->setIcon(drawnIcon(DrawnIcon::FilmStrip));
   m_speedBox = new QComboBox;
   for (double s : kSpeeds) m_speedBox->addItem(QStringLiteral("%1x").arg(s), s);
   m_speedBox->setCurrentIndex(3);
@@ -183,6 +214,8 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
   m_loop = new QCheckBox(tr("Loop"));
   m_axes = new QCheckBox(tr("Axis"));
   m_axes->setChecked(true);
+  m_grid = new QCheckBox(tr("Grid"));
+  m_grid->setToolTip(tr("A ground grid under the scene, spaced to its size"));
   m_timeLabel = new QLabel;
   m_timeLabel->setMinimumWidth(110);
   m_info = new QLabel;
@@ -191,6 +224,7 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
   auto* bar = new QHBoxLayout;
   bar->setContentsMargins(2, 0, 2, 0);
   bar->addWidget(m_axes);
+  bar->addWidget(m_grid);
   bar->addWidget(m_playButton);
   bar->addWidget(stopButton);
   bar->addWidget(m_speedBox);
@@ -226,6 +260,7 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
     updateLabels();
   });
   connect(m_axes, &QCheckBox::toggled, this, [this] { renderFrame(); });
+  connect(m_grid, &QCheckBox::toggled, this, [this] { renderFrame(); });
   updateLabels();
 }
 
@@ -249,6 +284,9 @@ void SceneView::reset() {
   m_error.clear();
   m_canvas->m_image = QImage();
   m_slider->setRange(0, 0);
+  m_fit = scene::Framing{};
+  m_userMoved = false;
+  m_canvas->resetCamera();
   refresh();
   m_canvas->update();
 }
@@ -276,10 +314,42 @@ void SceneView::refresh() {
   m_slider->setRange(0, std::max(0, frames - 1));
   m_slider->setValue(m_frame);
   m_slider->blockSignals(false);
-  m_info->setText(frames ? tr("%1 frames").arg(frames) : QString());
+  if (frames == 0 || m_fit.ok || m_fit.why.empty())
+    m_info->setText(frames ? tr("%1 frames").arg(frames) : QString());
+  if (first) updateFraming();  // the first frames framed at once; all of them at the end
   if (first || (frames > 0 && m_canvas->m_image.isNull())) renderFrame();
   if (frames == 0) m_canvas->update();
   updateLabels();
+}
+
+void SceneView::runFinished() {
+  refresh();
+  if (!m_userMoved && m_frames > 0) {
+    updateFraming();
+    renderFrame();
+  }
+}
+
+void SceneView::updateFraming() {
+  scene::Bounds b;
+  {
+    RunData::Reader r(m_runner->data());
+    if (!r) return;
+    b = r->sceneBounds();
+  }
+  m_fit = scene::framingOf(b);
+  if (!m_fit.ok) {
+    m_info->setText(
+        tr("%1 frames. Default camera: %2.").arg(m_frames).arg(QString::fromStdString(m_fit.why)));
+  }
+}
+
+void SceneView::setGridVisible(bool on) {
+  m_grid->setChecked(on);
+}
+
+bool SceneView::gridVisible() const {
+  return m_grid->isChecked();
 }
 
 void SceneView::seekFrame(int frame) {
@@ -296,17 +366,10 @@ void SceneView::seekTime(double t) {
   int frame = 0;
   {
     RunData::Reader r(m_runner->data());
-    if (!r) return;
-    // Rows are in time order; several discrete rows may share one time: take the last.
-    int lo = 0, hi = r->rowCount();
-    while (lo < hi) {
-      int mid = (lo + hi) / 2;
-      if (r->time(mid) <= t)
-        lo = mid + 1;
-      else
-        hi = mid;
-    }
-    frame = std::max(0, lo - 1);
+    if (!r || r->rowCount() == 0) return;
+    frame =
+        static_cast<int>(scene::nearestRow(static_cast<size_t>(r->rowCount()), t,
+                                           [&](size_t k) { return r->time(static_cast<int>(k)); }));
   }
   seekFrame(frame);
 }
@@ -333,7 +396,7 @@ void SceneView::renderFrame() {
   m_scene.showAxes = m_axes->isChecked();
   QSize px = m_canvas->size() * m_canvas->devicePixelRatioF();
   std::string renderError;
-  m_canvas->m_image = m_canvas->draw(m_scene, px, &renderError);
+  m_canvas->m_image = m_canvas->draw(m_scene, px, m_fit, &renderError);
   if (m_canvas->m_image.isNull()) m_error = QString::fromStdString(renderError);
   m_canvas->update();
   updateLabels();
@@ -362,6 +425,8 @@ void SceneView::setSpeed(double factor) {
 
 void SceneView::resetCamera() {
   m_canvas->resetCamera();
+  m_userMoved = false;
+  updateFraming();
   renderFrame();
 }
 
@@ -404,40 +469,114 @@ void SceneView::exportFrame() {
     QMessageBox::warning(this, tr("Acumen"), tr("Cannot write %1").arg(path));
 }
 
-void SceneView::exportAll() {
-  if (m_frames == 0) return;
-  QString dir = QFileDialog::getExistingDirectory(this, tr("Folder for the frames"));
-  if (dir.isEmpty()) return;
+int SceneView::exportFrames(const QString& dir, double fps, bool video, QString* error) {
+  auto fail = [&](const QString& why) {
+    if (error) *error = why;
+    return -1;
+  };
+  if (m_frames == 0) return fail(tr("there are no frames"));
+  if (!(fps > 0) || fps > 10000) return fail(tr("the frame rate must be between 0 and 10000"));
+  if (!QDir().mkpath(dir)) return fail(tr("cannot create %1").arg(dir));
+  QString ffmpeg = video ? QStandardPaths::findExecutable(QStringLiteral("ffmpeg")) : QString();
+  if (video && ffmpeg.isEmpty())
+    return fail(tr("a video needs ffmpeg (Debian package ffmpeg); the PNG frames need not"));
+  double t0 = 0, t1 = 0;
+  {
+    RunData::Reader r(m_runner->data());
+    if (!r || r->rowCount() == 0) return fail(tr("there are no frames"));
+    t0 = r->time(0);
+    t1 = r->time(r->rowCount() - 1);
+  }
   pause();
-  QProgressDialog progress(tr("Writing frames..."), tr("Cancel"), 0, m_frames, this);
-  progress.setWindowModality(Qt::WindowModal);
-  int keep = m_frame;
+  const int keep = m_frame;
+  // As acumen-cli render --fps: frame k at t0 + k/fps, up to the end of the run.
+  const int count = static_cast<int>(std::floor((t1 - t0) * fps + 1e-9)) + 1;
+  std::unique_ptr<QProgressDialog> progress;
+  if (!qEnvironmentVariableIsSet("ACUMEN_NO_DIALOGS")) {
+    progress =
+        std::make_unique<QProgressDialog>(tr("Writing frames..."), tr("Cancel"), 0, count, this);
+    progress->setWindowModality(Qt::WindowModal);
+  }
   int written = 0;
-  for (int k = 0; k < m_frames && !progress.wasCanceled(); ++k) {
-    seekFrame(k);
-    if (!m_canvas->image().save(
-            QDir(dir).filePath(QStringLiteral("frame_%1.png").arg(k, 5, 10, QLatin1Char('0')))))
+  QString why;
+  for (int k = 0; k < count; ++k) {
+    if (progress && progress->wasCanceled()) {
+      why = tr("cancelled");
       break;
+    }
+    seekTime(t0 + k / fps);
+    QString file =
+        QDir(dir).filePath(QStringLiteral("frame_%1.png").arg(k, 5, 10, QLatin1Char('0')));
+    if (m_canvas->image().isNull() || !m_canvas->image().save(file, "PNG")) {
+      why = m_canvas->image().isNull() ? m_error : tr("cannot write %1").arg(file);
+      break;
+    }
     ++written;
-    progress.setValue(k + 1);
+    if (progress) progress->setValue(k + 1);
   }
   seekFrame(keep);
-  QString ffmpeg = QStandardPaths::findExecutable(QStringLiteral("ffmpeg"));
-  QString note = tr("Wrote %1 frames to %2.").arg(written).arg(dir);
-  if (written == m_frames && !ffmpeg.isEmpty()) {
-    double fps = std::clamp((m_frames - 1) / std::max(1e-9, m_endTime), 1.0, 60.0);
+  if (written < count)
+    return fail(tr("wrote %1 of %2 frames: %3").arg(written).arg(count).arg(why));
+  if (video) {
     int rc = QProcess::execute(
         ffmpeg, {QStringLiteral("-y"), QStringLiteral("-loglevel"), QStringLiteral("error"),
-                 QStringLiteral("-framerate"), QString::number(fps), QStringLiteral("-i"),
+                 QStringLiteral("-framerate"), QString::number(fps, 'g', 10), QStringLiteral("-i"),
                  QDir(dir).filePath(QStringLiteral("frame_%05d.png")), QStringLiteral("-pix_fmt"),
                  QStringLiteral("yuv420p"), QStringLiteral("-vf"),
                  QStringLiteral("pad=ceil(iw/2)*2:ceil(ih/2)*2"),
                  QDir(dir).filePath(QStringLiteral("video.mp4"))});
-    note += rc == 0 ? tr(" Video: video.mp4.") : tr(" ffmpeg failed to make a video.");
-  } else if (ffmpeg.isEmpty()) {
-    note += tr(" (Install ffmpeg to get a video too.)");
+    if (rc != 0) return fail(tr("ffmpeg failed to make the video (exit %1)").arg(rc));
   }
-  QMessageBox::information(this, tr("Acumen"), note);
+  return written;
+}
+
+void SceneView::exportAll() {
+  if (m_frames == 0) return;
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Export frames"));
+  auto* form = new QFormLayout(&dialog);
+  auto* fps = new QDoubleSpinBox;
+  fps->setRange(0.1, 240);
+  fps->setDecimals(1);
+  fps->setValue(25);
+  fps->setSuffix(tr(" frames per simulated second"));
+  form->addRow(tr("Rate:"), fps);
+  auto* video = new QCheckBox(tr("Also make video.mp4 (ffmpeg)"));
+  const bool haveFfmpeg = !QStandardPaths::findExecutable(QStringLiteral("ffmpeg")).isEmpty();
+  video->setEnabled(haveFfmpeg);
+  video->setChecked(haveFfmpeg);
+  if (!haveFfmpeg) video->setToolTip(tr("Install ffmpeg (Debian package ffmpeg) to get a video"));
+  form->addRow(video);
+  auto* count = new QLabel;
+  auto updateCount = [this, fps, count] {
+    RunData::Reader r(m_runner->data());
+    if (!r || r->rowCount() == 0) return;
+    double span = r->time(r->rowCount() - 1) - r->time(0);
+    count->setText(tr("%1 frames; at %2 fps the video lasts as long as the run (%3 s)")
+                       .arg(static_cast<int>(std::floor(span * fps->value() + 1e-9)) + 1)
+                       .arg(fps->value())
+                       .arg(span, 0, 'g', 4));
+  };
+  updateCount();
+  connect(fps, &QDoubleSpinBox::valueChanged, &dialog, updateCount);
+  form->addRow(count);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  form->addRow(buttons);
+  if (dialog.exec() != QDialog::Accepted) return;
+  QString dir = QFileDialog::getExistingDirectory(this, tr("Folder for the frames"));
+  if (dir.isEmpty()) return;
+  QString error;
+  int n = exportFrames(dir, fps->value(), video->isChecked(), &error);
+  if (n < 0)
+    QMessageBox::warning(this, tr("Acumen"), tr("Export failed: %1").arg(error));
+  else
+    QMessageBox::information(this, tr("Acumen"),
+                             tr("Wrote %1 frames to %2%3.")
+                                 .arg(n)
+                                 .arg(dir)
+                                 .arg(video->isChecked() ? tr(" and video.mp4") : QString()));
 }
 
 }  // namespace acumen::ide

@@ -1,8 +1,9 @@
 // The _3D tab (spec 10.9, 11.10): the frame of the current output row drawn by the same render
 // layer as the CLI (render/scene_graph.h + render/offscreen.h, OSMesa), shown in a widget, with
-// orbit (left drag), pan (right or Shift drag), zoom (wheel), reset view, and a playback bar:
-// play/pause, stop, speed 0.1x-10x, loop, axes, a slider that scrubs to any frame, time label,
-// export of the current frame (PNG) and of all frames (numbered PNGs, or a video with ffmpeg).
+// orbit (left drag), pan (right or Shift drag), zoom (wheel), Fit (Home), and a playback bar:
+// play/pause, stop, speed 0.1x-10x, loop, axes, grid, a slider that scrubs to any frame, time
+// label, export of the current frame (PNG) and of frames at a chosen rate (PNGs and a video).
+// Without `_3DView` the camera frames everything the run shows (issue 14).
 #pragma once
 
 #include <QElapsedTimer>
@@ -10,6 +11,7 @@
 #include <QWidget>
 #include <memory>
 
+#include "core/scene/bounds.h"
 #include "core/scene/scene.h"
 
 class QCheckBox;
@@ -38,20 +40,31 @@ class SceneView : public QWidget {
   explicit SceneView(RunController* runner, QWidget* parent = nullptr);
   ~SceneView() override;
 
-  void reset();    // a new run
-  void refresh();  // more rows arrived
+  void reset();        // a new run
+  void refresh();      // more rows arrived
+  void runFinished();  // the run ended: frame everything it showed (unless the user moved)
   bool hasFrames() const;
   int frameCount() const { return m_frames; }
   int currentFrame() const { return m_frame; }
   double currentTime() const { return m_time; }
   void seekFrame(int frame);
-  void seekTime(double t);  // the last frame at or before t
+  void seekTime(double t);  // the frame nearest t (scene::nearestRow)
   void play();
   void pause();
   bool isPlaying() const;
   void setSpeed(double factor);
   double speed() const { return m_speed; }
-  void resetCamera();
+  void resetCamera();  // Fit (Home): the user's orbit/pan/zoom undone, the run framed again
+  // The sphere the default camera frames (over every frame of the run); not ok (with a reason
+  // shown under the view) when there is nothing finite to frame or `_3DView` sets the camera.
+  const scene::Framing& framing() const { return m_fit; }
+  void setGridVisible(bool on);
+  bool gridVisible() const;
+  // Frame-exact export (as acumen-cli render --frames/--video): frame k shows the row nearest
+  // t0 + k/fps, up to the end of the run, drawn at the view's size. Writes frame_00000.png...
+  // into `dir`, and `dir`/video.mp4 when `video` (needs ffmpeg). Returns the frames written;
+  // -1 with `error` on failure.
+  int exportFrames(const QString& dir, double fps, bool video, QString* error);
   // The frame as drawn now (what Export PNG writes). Empty if nothing could be drawn.
   QImage currentImage() const;
   QString lastError() const { return m_error; }
@@ -68,6 +81,7 @@ class SceneView : public QWidget {
   void renderFrame();
   void advance();
   void updateLabels();
+  void updateFraming();
   void exportFrame();
   void exportAll();
 
@@ -78,6 +92,7 @@ class SceneView : public QWidget {
   QComboBox* m_speedBox;
   QCheckBox* m_loop;
   QCheckBox* m_axes;
+  QCheckBox* m_grid;
   QLabel* m_timeLabel;
   QLabel* m_info;
   QTimer* m_timer;
@@ -90,6 +105,8 @@ class SceneView : public QWidget {
   double m_speed = 1;
   QString m_error;
   scene::Scene m_scene;
+  scene::Framing m_fit;
+  bool m_userMoved = false;  // orbit/pan/zoom since the last fit: the end of a run keeps it
 };
 
 // Draws the image and turns mouse drags into camera moves.
@@ -98,7 +115,7 @@ class SceneCanvas : public QWidget {
  public:
   explicit SceneCanvas(SceneView* owner);
   ~SceneCanvas() override;
-  QImage draw(const scene::Scene& s, QSize size, std::string* error);
+  QImage draw(const scene::Scene& s, QSize size, const scene::Framing& fit, std::string* error);
   void resetCamera();
   const QImage& image() const { return m_image; }
   size_t shapeCount() const;
@@ -123,7 +140,9 @@ class SceneCanvas : public QWidget {
   Qt::MouseButtons m_buttons;
   bool m_pan = false;
   double m_yaw = 0, m_pitch = 0, m_dolly = 0;
-  double m_panX = 0, m_panY = 0;
+  double m_panX = 0, m_panY = 0;  // world units
+  double m_distance = 6.9;        // eye to orbit centre in the last frame drawn
+  scene::Framing m_extent;        // what the axes and the grid were last sized for
 };
 
 }  // namespace acumen::ide

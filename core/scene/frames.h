@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/eval/program.h"
+#include "core/scene/frame_time.h"
 #include "core/scene/scene.h"
 #include "core/sim/trace.h"
 

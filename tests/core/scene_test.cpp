@@ -2,10 +2,13 @@
 // without any GL.
 #include "core/scene/scene.h"
 
+#include "core/scene/frames.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace acumen::scene {
 namespace {
@@ -320,6 +323,34 @@ TEST(SceneCamera, ViewAnglesPitchTurnRoll) {
 TEST(SceneDescribe, ValuesLookLikeSource) {
   EXPECT_EQ(describeValue(vec({i(1), num(2.5), str("a"), Value::boolean(true)})),
             "[1, 2.5, \"a\", true]");
+}
+
+// The frame at t shows the row nearest t; of rows at one time the last; ties go later.
+TEST(NearestRow, PicksTheRowNearestTheTimeNotTheOneBefore) {
+  // Times as a 0.01 step sums them, with a discrete step (two rows) at 0.02.
+  std::vector<double> times;
+  double t = 0;
+  for (int k = 0; k < 300; ++k) {
+    times.push_back(t);
+    if (k == 2) times.push_back(t);
+    t += 0.01;
+  }
+  auto at = [&](double x) {
+    return nearestRow(times.size(), x, [&](size_t k) { return times[k]; });
+  };
+  // 2.0 is reached as a sum of 0.01s, slightly off; "at or before" would give 1.99.
+  EXPECT_NEAR(times[at(2.0)], 2.0, 1e-9);
+  EXPECT_NEAR(times[at(2.004)], 2.0, 1e-9);
+  EXPECT_NEAR(times[at(2.006)], 2.01, 1e-9);
+  EXPECT_EQ(at(0.02), 3u);  // the last of the two rows at 0.02
+  EXPECT_EQ(at(0.021), 3u);
+  EXPECT_EQ(at(-1), 0u);
+  EXPECT_EQ(at(100), times.size() - 1);
+  std::vector<double> halves{0, 0.5, 1.0};  // an exact tie goes to the later row
+  EXPECT_EQ(nearestRow(3, 0.25, [&](size_t k) { return halves[k]; }), 1u);
+  std::vector<double> one{5};
+  EXPECT_EQ(nearestRow(1, 0.0, [&](size_t k) { return one[k]; }), 0u);
+  EXPECT_EQ(nearestRow(1, 9.0, [&](size_t k) { return one[k]; }), 0u);
 }
 
 }  // namespace

@@ -50,12 +50,9 @@ std::unique_ptr<ModelRun> simulate(const std::string& name) {
   return r;
 }
 
-// The latest row at or before t (same tolerance as acumen-cli render).
+// The row a frame at t shows (the rule acumen-cli render and the IDE use).
 size_t rowAt(const sim::Trace& tr, double t) {
-  size_t row = 0;
-  for (size_t k = 0; k < tr.rowCount(); ++k)
-    if (tr.time(k) <= t + 1e-9 * std::max(1.0, t)) row = k;
-  return row;
+  return scene::nearestRow(tr.rowCount(), t, [&](size_t k) { return tr.time(k); });
 }
 
 class Models : public ::testing::Test {

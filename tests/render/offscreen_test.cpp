@@ -33,6 +33,41 @@ TEST(Offscreen, EmptySceneIsTheGreyBackground) {
     }
 }
 
+// Antialiasing: a white box's edge on the grey background has in-between shades with 4
+// samples per pixel, and only the two colours without (unlit flat faces compare cleanly: the
+// box is seen face on, head-on light).
+TEST(Offscreen, EdgesAreAntialiased) {
+  auto edgeShades = [](int samples) {
+    OffscreenRenderer r(120, 90, samples);
+    EXPECT_TRUE(r.ok()) << r.error();
+    SceneGraph g;
+    scene::Scene s;
+    s.showAxes = false;
+    // A box turned 0.3 rad about z and x: slanted edges, which aliasing turns into stairs.
+    s.shapes.push_back(
+        shape(scene::ShapeKind::Box, {0, 0, 0}, {1.4, 1.4, 1.4}, {1, 0, 0}, {0.3, 0, 0.3}));
+    const Image& img = r.render(g, s);
+    // Pixels that are neither background nor close to a face colour: red channel strictly
+    // between the background's and the faces' while green/blue lie between the two as well.
+    long mixed = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 1; x < img.width; ++x) {
+        const uint8_t* p = img.pixel(x, y);
+        const uint8_t* q = img.pixel(x - 1, y);
+        const bool bgP = std::abs(p[0] - 204) + std::abs(p[1] - 204) + std::abs(p[2] - 204) < 6;
+        const bool bgQ = std::abs(q[0] - 204) + std::abs(q[1] - 204) + std::abs(q[2] - 204) < 6;
+        // At a background/box boundary, a pixel whose green is between the box's and the
+        // background's is a blend.
+        if (bgQ && !bgP && p[1] > 40 && p[1] < 190) ++mixed;
+      }
+    return mixed;
+  };
+  const long aliased = edgeShades(1);
+  const long smooth = edgeShades(4);
+  EXPECT_GT(smooth, 20) << "no blended pixels along the box's left outline";
+  EXPECT_GT(smooth, 4 * std::max(1L, aliased)) << "aliased " << aliased << " smooth " << smooth;
+}
+
 TEST(Offscreen, RejectsSillySizes) {
   OffscreenRenderer r(0, 10);
   EXPECT_FALSE(r.ok());
