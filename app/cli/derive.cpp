@@ -1,8 +1,10 @@
 // acumen-cli derive FILE: runs the symbolic pass (spec 14.3) and prints, for every `implicit`
-// and `lagrange` statement, the derived equations in Acumen notation: the linear system as an
-// `implicit` block (A u + b = 0, row by row) and, for up to three unknowns, the solved form
-// u = -A^-1 b as explicit continuous assignments (Cramer's rule).
+// and `lagrange` statement, the derived system M u = f (for lagrange M(q) q'' = f(q, q')),
+// simplified, and the solved unknowns where every coupled block of M has at most three; in
+// Acumen notation with shared subexpressions as named definitions, as LaTeX (--latex) or as
+// JSON strings for tools (--json). The text itself comes from core/sym/present.h.
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,8 @@
 #include "core/support/diagnostics.h"
 #include "core/support/source.h"
 #include "core/sym/emit.h"
+#include "core/sym/expand.h"
+#include "core/sym/present.h"
 
 namespace acumen::cli {
 namespace {
@@ -19,74 +23,123 @@ constexpr const char* kDeriveHelp =
     "Usage: acumen-cli derive [OPTIONS] FILE\n"
     "\n"
     "Prints the equations that the symbolic pass derives from each 'implicit' and 'lagrange'\n"
-    "statement of an Acumen model (spec 14.3), in Acumen notation: the linear system\n"
-    "A u + b = 0 in the unknowns u, and for at most three unknowns the solved form\n"
-    "u = -A^-1 b. Shared subexpressions are bound by 'let'.\n"
+    "statement of an Acumen model (spec 14.3), simplified: the mass matrix M and the forcing\n"
+    "vector f of M u = f (for lagrange M(q) q'' = f(q, q')) and the solved unknowns u = M^-1 f\n"
+    "when no coupled block of M has more than three. Subexpressions that occur more than once\n"
+    "are printed once as named definitions.\n"
     "\n"
     "Options:\n"
-    "  --matrix     print only the linear system, not the solved form\n"
-    "  --solved     print only the solved form (at most three unknowns)\n"
-    "  --no-share   write shared subexpressions out in full instead of binding them by 'let'\n"
+    "  --matrix     print only M and f, not the solved form\n"
+    "  --solved     print only the solved form\n"
+    "  --latex      print LaTeX (amsmath: align*, pmatrix) instead of Acumen notation\n"
+    "  --json       print JSON: per system the class, position, unknowns, and M, f and the\n"
+    "               solved form as strings in Acumen notation (written out in full)\n"
+    "  --no-share   write shared subexpressions out in full instead of naming them\n"
     "  --help       show this help\n"
     "\n"
     "Exit status: 0 ok, 1 error in the model, 2 usage error.\n";
 
-bool isZero(const Expr& e) {
-  return (e.kind == ExprKind::IntLit && e.ival == 0) ||
-         (e.kind == ExprKind::FloatLit && e.dval == 0.0);
-}
-bool isOne(const Expr& e) {
-  return (e.kind == ExprKind::IntLit && e.ival == 1) ||
-         (e.kind == ExprKind::FloatLit && e.dval == 1.0);
-}
+struct Format {
+  bool matrix = true, solved = true, latex = false, json = false, share = true;
+};
 
-// A coefficient as a factor: parenthesised unless it is a name, a call or a number.
-std::string factor(const Expr& e) {
-  std::string s = sym::printExpr(e);
-  bool atomic = e.kind == ExprKind::Var || e.kind == ExprKind::Call ||
-                ((e.kind == ExprKind::IntLit || e.kind == ExprKind::FloatLit) && s[0] != '-');
-  return atomic ? s : "(" + s + ")";
-}
-
-void printSystem(const SourceFile& src, const sym::DerivedSystem& d, bool matrix, bool solved) {
+std::string header(const SourceFile& src, const sym::DerivedSystem& d) {
   LineCol lc = src.lineCol(d.range.begin);
+  std::string s = "class " + d.className + ", " + src.name() + ":" + std::to_string(lc.line) + ":" +
+                  std::to_string(lc.column) + ": ";
   size_t n = d.unknowns.size();
-  std::cout << "// class " << d.className << ", " << src.name() << ":" << lc.line << ":"
-            << lc.column << ": " << n << (n == 1 ? " equation" : " equations") << " linear in";
-  for (size_t j = 0; j < n; ++j) std::cout << (j ? ", " : " ") << d.unknowns[j].str();
-  std::cout << "\n";
-  if (matrix) {
-    std::cout << "implicit ";
-    for (size_t j = 0; j < n; ++j) std::cout << (j ? ", " : "") << d.unknowns[j].str();
-    std::cout << "\n";
+  s += std::to_string(n) + (n == 1 ? " equation" : " equations") + " linear in";
+  for (size_t j = 0; j < n; ++j) s += (j ? ", " : " ") + d.unknowns[j].str();
+  return s + (d.lagrange ? ", M(q) q'' = f(q, q')" : ", M u = f");
+}
+
+void printAcumen(const SourceFile& src, const sym::DerivedSystem& d, const Format& f) {
+  sym::PresentOptions po;
+  po.share = f.share;
+  po.matrix = f.matrix;
+  po.solved = f.solved;
+  sym::SystemText t = sym::present(d, po);
+  size_t n = d.unknowns.size();
+  std::cout << "// " << header(src, d) << "\n";
+  for (const sym::Definition& def : t.definitions)
+    std::cout << def.name << " = " << def.text << ";\n";
+  if (f.matrix) {
+    std::cout << "M = [";
     for (size_t i = 0; i < n; ++i) {
-      std::string row;
-      for (size_t j = 0; j < n; ++j) {
-        const Expr& a = *d.A[i * n + j];
-        if (isZero(a)) continue;
-        if (!row.empty()) row += " + ";
-        row += isOne(a) ? d.unknowns[j].str() : factor(a) + "*" + d.unknowns[j].str();
-      }
-      if (!isZero(*d.b[i]) || row.empty()) {
-        row += (row.empty() ? "" : " + ") + factor(*d.b[i]);
-      }
-      std::cout << "  " << row << " = 0" << (i + 1 < n ? ";" : "") << "\n";
+      std::cout << (i ? ",\n     [" : "[");
+      for (size_t j = 0; j < n; ++j) std::cout << (j ? ", " : "") << t.mass[i * n + j];
+      std::cout << "]";
     }
-    std::cout << "end\n";
+    std::cout << "];\nf = [";
+    for (size_t i = 0; i < n; ++i) std::cout << (i ? ",\n     " : "") << t.forcing[i];
+    std::cout << "]" << (f.solved && !t.accel.empty() ? ";" : "") << "\n";
   }
-  if (solved && !d.solved.empty()) {
-    if (matrix) std::cout << "// solved:\n";
-    for (size_t j = 0; j < n; ++j) {
-      std::cout << d.unknowns[j].str() << " = " << sym::printExpr(*d.solved[j])
-                << (j + 1 < n ? ";" : "") << "\n";
+  if (f.solved && !t.accel.empty()) {
+    if (f.matrix) std::cout << "// solved:\n";
+    for (size_t j = 0; j < n; ++j)
+      std::cout << t.unknowns[j] << " = " << t.accel[j] << (j + 1 < n ? ";" : "") << "\n";
+  } else if (f.solved && !f.matrix) {
+    std::cout << "// " << n
+              << " unknowns: no closed form printed (a coupled block of more than 3)\n";
+  }
+}
+
+void printLatex(const SourceFile& src, const sym::DerivedSystem& d, const Format& f) {
+  sym::PresentOptions po;
+  po.notation = sym::Notation::Latex;
+  po.share = false;  // a formula is read whole
+  po.matrix = f.matrix;
+  po.solved = f.solved;
+  sym::SystemText t = sym::present(d, po);
+  size_t n = d.unknowns.size();
+  std::cout << "% " << header(src, d) << "\n\\begin{align*}\n";
+  std::vector<std::string> lines;
+  if (f.matrix) {
+    std::string m = "M &= \\begin{pmatrix} ";
+    for (size_t i = 0; i < n; ++i) {
+      if (i) m += " \\\\ ";
+      for (size_t j = 0; j < n; ++j) m += (j ? " & " : "") + t.mass[i * n + j];
     }
-  } else if (solved && !matrix) {
-    std::cout << "// " << n << " unknowns: no closed form printed (more than 3)\n";
+    lines.push_back(m + " \\end{pmatrix}");
+    std::string v = "f &= \\begin{pmatrix} ";
+    for (size_t i = 0; i < n; ++i) v += (i ? " \\\\ " : "") + t.forcing[i];
+    lines.push_back(v + " \\end{pmatrix}");
   }
+  if (f.solved) {
+    for (size_t j = 0; j < t.accel.size(); ++j)
+      lines.push_back(t.unknowns[j] + " &= " + t.accel[j]);
+  }
+  for (size_t k = 0; k < lines.size(); ++k)
+    std::cout << "  " << lines[k] << (k + 1 < lines.size() ? " \\\\" : "") << "\n";
+  std::cout << "\\end{align*}\n";
+}
+
+nlohmann::json toJson(const SourceFile& src, const sym::DerivedSystem& d) {
+  sym::PresentOptions po;
+  po.share = false;  // self-contained strings for tools
+  sym::SystemText t = sym::present(d, po);
+  size_t n = d.unknowns.size();
+  LineCol lc = src.lineCol(d.range.begin);
+  nlohmann::json j;
+  j["class"] = d.className;
+  j["line"] = lc.line;
+  j["column"] = lc.column;
+  j["kind"] = d.lagrange ? "lagrange" : "implicit";
+  j["unknowns"] = t.unknowns;
+  nlohmann::json M = nlohmann::json::array();
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<std::string> row(t.mass.begin() + static_cast<long>(i * n),
+                                 t.mass.begin() + static_cast<long>((i + 1) * n));
+    M.push_back(row);
+  }
+  j["M"] = M;
+  j["f"] = t.forcing;
+  j["solved"] = t.accel.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.accel);
+  return j;
 }
 
 int runDerive(const std::vector<std::string>& args) {
-  bool matrix = true, solved = true;
+  Format fmt;
   FrontEndOptions opts;
   opts.collectDerived = true;
   std::string file;
@@ -95,11 +148,15 @@ int runDerive(const std::vector<std::string>& args) {
       std::cout << kDeriveHelp;
       return 0;
     } else if (a == "--matrix") {
-      solved = false;
+      fmt.solved = false;
     } else if (a == "--solved") {
-      matrix = false;
+      fmt.matrix = false;
+    } else if (a == "--latex") {
+      fmt.latex = true;
+    } else if (a == "--json") {
+      fmt.json = true;
     } else if (a == "--no-share") {
-      opts.shareSubexpressions = false;
+      fmt.share = false;
     } else if (a.size() > 1 && a[0] == '-') {
       return usageError("derive: unknown option '" + a + "'");
     } else if (!file.empty()) {
@@ -109,6 +166,9 @@ int runDerive(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) return usageError("derive: no input file");
+  if (fmt.latex && fmt.json) return usageError("derive: --latex and --json exclude each other");
+  if (!fmt.matrix && !fmt.solved)
+    return usageError("derive: --matrix and --solved exclude each other");
   auto loaded = std::make_shared<SourceFile>();
   std::string err;
   if (!SourceFile::load(file, *loaded, &err)) return usageError("derive: " + err);
@@ -119,19 +179,33 @@ int runDerive(const std::vector<std::string>& args) {
   if (!checked.ok()) return 1;
   const SourceFile& src = *checked.file;
   const std::vector<sym::DerivedSystem>& derived = checked.derived;
+  if (fmt.json) {
+    nlohmann::json out;
+    out["file"] = src.name();
+    out["systems"] = nlohmann::json::array();
+    for (const sym::DerivedSystem& d : derived) out["systems"].push_back(toJson(src, d));
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
   if (derived.empty()) {
-    std::cout << "// " << src.name() << ": no implicit or lagrange statement\n";
+    std::cout << (fmt.latex ? "% " : "// ") << src.name()
+              << ": no implicit or lagrange statement\n";
     return 0;
   }
   for (size_t k = 0; k < derived.size(); ++k) {
     if (k) std::cout << "\n";
-    printSystem(src, derived[k], matrix, solved);
+    if (fmt.latex) {
+      printLatex(src, derived[k], fmt);
+    } else {
+      printAcumen(src, derived[k], fmt);
+    }
   }
   return 0;
 }
 
 const RegisterCommand kDerive{
-    Command{"derive", "derive FILE       print the equations derived from implicit/lagrange (EXT)",
+    Command{"derive",
+            "derive FILE       print the simplified equations derived from implicit/lagrange (EXT)",
             runDerive}};
 
 }  // namespace

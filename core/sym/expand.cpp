@@ -12,6 +12,7 @@
 #include "core/sym/diff.h"
 #include "core/sym/emit.h"
 #include "core/sym/expr.h"
+#include "core/sym/normal.h"
 #include "core/sym/simplify.h"
 
 namespace acumen {
@@ -52,7 +53,13 @@ class ClassExpander {
  public:
   ClassExpander(const std::set<std::string>& classNames, ClassDecl& cls, Diagnostics& diags,
                 const ExpandOptions& opts)
-      : classNames_(classNames), cls_(cls), diags_(diags), opts_(opts), g_(opts.maxNodes) {}
+      : classNames_(classNames),
+        cls_(cls),
+        diags_(diags),
+        opts_(opts),
+        graph_(std::make_shared<Graph>(opts.maxNodes)),
+        g_(*graph_),
+        simp_(g_) {}
 
   static bool needsExpansion(const ClassDecl& cls);
   void run();
@@ -105,7 +112,9 @@ class ClassExpander {
   ClassDecl& cls_;
   Diagnostics& diags_;
   const ExpandOptions& opts_;
-  Graph g_;
+  std::shared_ptr<Graph> graph_;  // shared with the DerivedSystems, which print from it
+  Graph& g_;
+  Simplifier simp_;
 
   std::set<Name> fields_;
   std::set<Name> params_;
@@ -762,7 +771,7 @@ bool ClassExpander::replaceCall(ExprPtr& e) {
   SymVal v;
   bool ok = isPartialCall(*e) ? partialOf(*e, v) : ddtOf(*e, v);
   if (!ok) return false;
-  e = emit(v, e->range);
+  e = emit(simp_.simplify(v), e->range);
   return true;
 }
 
@@ -977,6 +986,7 @@ bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
         if (checkBudget(st.range)) reportDiffFailure(fail, rRange[i]);
         return false;
       }
+      a = simp_.simplify(a);  // the linearity check is syntactic after simplification
       if (!checkBudget(st.range)) return false;
       if (reachesAny(g_, a, unknownSet)) {
         diags_.error(
@@ -986,7 +996,7 @@ bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
       }
       A[i * n + j] = a;
     }
-    b[i] = substitute(g_, r[i], toZero);
+    b[i] = simp_.simplify(substitute(g_, r[i], toZero));
   }
   if (!ok || !checkBudget(st.range)) return false;
 
@@ -1023,18 +1033,52 @@ void ClassExpander::recordDerived(const Stmt& st, const std::vector<Name>& unkno
   DerivedSystem d;
   d.className = cls_.name;
   d.range = st.range;
+  d.lagrange = st.kind == StmtKind::Lagrange;
   d.unknowns = unknowns;
+  d.graph = graph_;
+  d.mass = A;
   size_t n = unknowns.size();
   for (NodeId a : A) d.A.push_back(emit(SymVal::scalar(a), st.range));
-  for (NodeId x : b) d.b.push_back(emit(SymVal::scalar(x), st.range));
-  if (n <= 3) {
-    // Cramer's rule on A u = -b.
-    NodeId D = det(g_, A, n);
+  for (NodeId x : b) {
+    d.b.push_back(emit(SymVal::scalar(x), st.range));
+    d.forcing.push_back(simp_.simplify(g_.neg(x)));
+  }
+  // The coupled blocks of M (indices connected by nonzero entries), each solved by Cramer's
+  // rule when it has at most three unknowns; each determinant is simplified before the
+  // quotient so that common factors of numerator and denominator cancel.
+  std::vector<size_t> block(n);
+  for (size_t i = 0; i < n; ++i) block[i] = i;
+  auto root = [&](size_t i) {
+    while (block[i] != i) i = block[i];
+    return i;
+  };
+  for (size_t i = 0; i < n; ++i) {
     for (size_t j = 0; j < n; ++j) {
-      std::vector<NodeId> Aj = A;
-      for (size_t i = 0; i < n; ++i) Aj[i * n + j] = g_.neg(b[i]);
-      NodeId uj = g_.div(det(g_, Aj, n), D);
-      if (g_.overflowed()) return;
+      if (!g_.isConst(A[i * n + j], 0.0)) block[root(i)] = root(j);
+    }
+  }
+  std::map<size_t, std::vector<size_t>> blocks;
+  for (size_t i = 0; i < n; ++i) blocks[root(i)].push_back(i);
+  bool small = true;
+  for (const auto& [r, idx] : blocks) small = small && idx.size() <= 3;
+  if (small) {
+    std::vector<NodeId> accel(n);
+    for (const auto& [r, idx] : blocks) {
+      size_t k = idx.size();
+      std::vector<NodeId> Ab;
+      for (size_t i : idx) {
+        for (size_t j : idx) Ab.push_back(A[i * n + j]);
+      }
+      NodeId D = simp_.simplify(det(g_, Ab, k));
+      for (size_t c = 0; c < k; ++c) {
+        std::vector<NodeId> Ac = Ab;
+        for (size_t i = 0; i < k; ++i) Ac[i * k + c] = d.forcing[idx[i]];
+        accel[idx[c]] = simp_.simplify(g_.div(simp_.simplify(det(g_, Ac, k)), D));
+      }
+    }
+    if (g_.overflowed()) return;
+    for (NodeId uj : accel) {
+      d.accel.push_back(uj);
       d.solved.push_back(emit(SymVal::scalar(uj), st.range));
     }
   }

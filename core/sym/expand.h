@@ -10,11 +10,13 @@
 // Every error is a Diagnostic with a source range (Appendix B, EXT group).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/lang/ast.h"
 #include "core/support/diagnostics.h"
+#include "core/sym/expr.h"
 
 namespace acumen {
 
@@ -22,14 +24,22 @@ bool expandSymbolic(Program& program, Diagnostics& diags);
 
 namespace sym {
 
-// One derived system, for `acumen-cli derive` and the IDE's "Derived equations" view.
+// One derived system, for `acumen-cli derive` and the IDE's "Derived equations" view:
+// M u = f with M = A and f = -b (for lagrange, u = q'' and M(q) q'' = f(q, q')), all simplified
+// (normal.h). The DAG nodes live in `graph`, which present.h prints in Acumen or LaTeX notation.
 struct DerivedSystem {
   std::string className;
   SourceRange range;            // the implicit / lagrange statement
+  bool lagrange = false;        // from `lagrange` (unknowns are the coordinates' q'')
   std::vector<Name> unknowns;   // u_1 .. u_n
   std::vector<ExprPtr> A;       // n*n, row-major
   std::vector<ExprPtr> b;       // n
-  std::vector<ExprPtr> solved;  // u_j = solved[j] (Cramer's rule), only when n <= 3
+  std::vector<ExprPtr> solved;  // u_j = solved[j] (Cramer on each coupled block of M), when
+                                // no block has more than three unknowns
+  std::shared_ptr<const Graph> graph;
+  std::vector<NodeId> mass;     // n*n, row-major: M = A
+  std::vector<NodeId> forcing;  // n: f = -b
+  std::vector<NodeId> accel;    // u = M^-1 f, simplified, as `solved`; else empty
 };
 
 struct ExpandOptions {

@@ -31,16 +31,27 @@ std::string example(const char* name) {
 TEST(CliDerive, SinglePendulumSolvedForm) {
   Result r = run("derive --solved " + example("lagrange_pendulum.acm"));
   EXPECT_EQ(r.code, 0) << r.err;
-  // m*l^2*a'' + m*g*l*sin(a) = 0, solved.
-  EXPECT_NE(r.out.find("a'' = -(l * (m * g) * sin(a) / (m * (l * l)))"), std::string::npos)
-      << r.out;
+  // m*l^2*a'' + m*g*l*sin(a) = 0, solved and simplified (issue 15).
+  EXPECT_NE(r.out.find("\na'' = -g*sin(a)/l\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("M = "), std::string::npos) << r.out;
 }
 
 TEST(CliDerive, DoublePendulumPrintsTheLinearSystem) {
   Result r = run("derive --matrix " + example("lagrange_double_pendulum.acm"));
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("implicit t1'', t2''"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("2 equations linear in t1'', t2''"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 equations linear in t1'', t2'', M(q) q'' = f(q, q')"), std::string::npos)
+      << r.out;
+  // The spec's equations (14.3), as a textbook writes them; cos(t1 - t2) occurs twice and
+  // is named once.
+  EXPECT_NE(r.out.find("cos_t1_t2 = cos(t1 - t2);\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("M = [[l1^2*(m1 + m2), l1*l2*m2*cos_t1_t2],\n"
+                       "     [l1*l2*m2*cos_t1_t2, l2^2*m2]];\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("f = [-l1*(g*cos(t1)*(m1 + m2) + l2*m2*t2'^2*sin_t1_t2),\n"
+                       "     l2*m2*(l1*t1'^2*sin_t1_t2 - g*cos(t2))]\n"),
+            std::string::npos)
+      << r.out;
   EXPECT_EQ(r.out.find("// solved"), std::string::npos) << r.out;
 }
 
@@ -50,6 +61,51 @@ TEST(CliDerive, RiceWristDynamics) {
   for (const char* u : {"\nt1'' = ", "\nt2'' = ", "\nt3'' = "}) {
     EXPECT_NE(r.out.find(u), std::string::npos) << u << "\n" << r.out;
   }
+  // sin^2 + cos^2 = 1 collapses the inertias; the entries that are identically 0 print as 0
+  // (the same mass matrix as SymPy's LagrangesMethod after simplify).
+  EXPECT_NE(r.out.find("M = [[I1 + I2 + I3, 0, -I3*sin(t2)],\n"
+                       "     [0, I2 + I3, 0],\n"
+                       "     [-I3*sin(t2), 0, I3]];\n"),
+            std::string::npos)
+      << r.out;
+  // The middle row is decoupled: solved on its own.
+  EXPECT_NE(r.out.find("\nt2'' = -I3*t1'*t3'*cos(t2)/(I2 + I3);\n"), std::string::npos) << r.out;
+}
+
+TEST(CliDerive, RodRowsReduceToTheirAccelerations) {
+  // Five coordinates, but M is diagonal: each block has one unknown, so the solved form is
+  // printed; the rod's x and y rows reduce to x'' = 0.
+  Result r = run("derive --solved " + example("lagrange_rod.acm"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\nx'' = 0;\ny'' = 0;\nz'' = -g;\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\na'' = -b'^2*cos(a)*sin(a);\n"), std::string::npos) << r.out;
+}
+
+TEST(CliDerive, LatexUsesFracFunctionsAndGreekLetters) {
+  fs::create_directories(kTmp);
+  fs::path p = kTmp / "greek.acm";
+  std::ofstream(p) << "class Main(simulator)\n  private theta := 0.5; theta' := 0; theta'' := 0;"
+                      " l := 2; g := 9.81; L := 0 end\n"
+                      "  L = 0.5*l^2*theta'^2 + g*l*cos(theta);\n  lagrange L over theta\nend\n";
+  Result r = run("derive --latex '" + p.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\\begin{align*}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("M &= \\begin{pmatrix} l^{2} \\end{pmatrix}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\\ddot{\\theta} &= -\\frac{g \\sin(\\theta)}{l}"), std::string::npos)
+      << r.out;
+}
+
+TEST(CliDerive, JsonGivesTheMatricesAsStrings) {
+  Result r = run("derive --json " + example("lagrange_pendulum.acm"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"M\": [\n        [\n          \"l^2*m\"\n        ]\n      ]"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\"f\": [\n        \"-g*l*m*sin(a)\"\n      ]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"solved\": [\n        \"-g*sin(a)/l\"\n      ]"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\"kind\": \"lagrange\""), std::string::npos) << r.out;
+  EXPECT_EQ(run("derive --json --latex " + example("lagrange_pendulum.acm")).code, 2);
 }
 
 TEST(CliDerive, ErrorsExitOneWithPosition) {

@@ -145,6 +145,32 @@ TEST(SymEngine, RiceWristConservesEnergy) {
   EXPECT_LT(energyDrift(*precise), 1e-4 * std::fabs(e0)) << energyDrift(*precise);
 }
 
+// Issue 15: with tight tolerances the derived equations conserve energy to 1e-8 relative
+// over 10 s (the derived right-hand side is exact up to rounding; dopri45's error is what
+// is left).
+TEST(SymEngine, DoublePendulumConservesEnergyTo1e8WithTightDopri45) {
+  auto r = run(doublePendulum("simulator.timeStep := 0.01; simulator.endTime := 10; "
+                              "simulator.relTol := 1.0e-12"),
+               "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText() << r->diagText();
+  double e0 = column(*r, "#0.1", "E")[1];
+  EXPECT_LT(energyDrift(*r), 1e-8 * std::fabs(e0)) << energyDrift(*r) << " E0 " << e0;
+  auto a = column(*r, "#0.1", "a");
+  EXPECT_GT(std::fabs(a.back() - a[1]), 0.01);  // it does move
+}
+
+TEST(SymEngine, RiceWristConservesEnergyTo1e8WithTightDopri45) {
+  std::string text = readFile(std::string(ACUMEN_SOURCE_DIR) + "/examples/lagrange_ricewrist.acm");
+  ASSERT_FALSE(text.empty());
+  auto r = run(withSettings(text, "simulator.timeStep := 0.01; simulator.relTol := 1.0e-12;"),
+               "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText() << r->diagText();
+  auto E = column(*r, "#0.1", "E");
+  ASSERT_GT(E.size(), 900u);  // 10 s at 0.01
+  double e0 = E[1];
+  EXPECT_LT(energyDrift(*r), 1e-8 * std::fabs(e0)) << energyDrift(*r) << " E0 " << e0;
+}
+
 TEST(SymEngine, SingularSystemIsARunTimeErrorAtItsTime) {
   // The coefficient of x'' is 1 - t: singular when the local clock t reaches 1.
   auto r = run(R"(

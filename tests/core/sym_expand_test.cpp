@@ -317,8 +317,8 @@ TEST(SymExpand, RiceWristExpansionStaysCompact) {
   ASSERT_NE(b, nullptr);
   ASSERT_EQ(a->exprs.size(), 12u);  // 3x3 A and 3 b
   std::cout << "RiceWrist-S: " << size(a) << " AST nodes with let, " << size(b) << " without\n";
-  EXPECT_LT(size(a), 1500u);
-  EXPECT_LT(size(a), size(b));
+  EXPECT_LT(size(a), 150u);     // simplified (issue 15): 78 nodes; 535 before simplification
+  EXPECT_LE(size(a), size(b));  // the simplified entries repeat little, so let rarely helps
   // Both forms denote the same numbers.
   Env env{{"m1", 0.5},  {"m2", 0.3}, {"m3", 0.2},  {"I1", 0.02},  {"I2", 0.015},
           {"I3", 0.01}, {"l2", 0.3}, {"l3", 0.25}, {"g", 9.81},   {"t1", 0.7},
