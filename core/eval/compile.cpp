@@ -282,7 +282,8 @@ class Compiler {
         return addNode(n);
       }
       case ExprKind::Interval:
-        break;  // removed by the resolver
+      case ExprKind::HasField:  // 2015 `a?f`: the resolver rejects it (reference-2015 only)
+        break;                  // removed by the resolver
     }
     return constant(Value(), e.range);
   }

@@ -92,6 +92,7 @@ StmtPtr Stmt::clone() const {
   c->body = cloneStmts(body);
   c->elseBody = cloneStmts(elseBody);
   c->hasElse = hasElse;
+  c->text = text;
   for (const SwitchCase& sc : cases) {
     SwitchCase d;
     d.range = sc.range;
@@ -161,6 +162,7 @@ bool equalStmt(const Stmt& a, const Stmt& b) {
   if (a.kind != b.kind || a.name != b.name || a.names != b.names || a.hasElse != b.hasElse)
     return false;
   if (a.kind == StmtKind::Assign && a.assign != b.assign) return false;
+  if (a.text != b.text) return false;
   if (a.exprs.size() != b.exprs.size() || a.cases.size() != b.cases.size()) return false;
   for (size_t i = 0; i < a.exprs.size(); ++i) {
     if (!equalPtr(a.exprs[i], b.exprs[i])) return false;
@@ -176,10 +178,16 @@ bool equalStmt(const Stmt& a, const Stmt& b) {
 }
 
 bool equalProgram(const Program& a, const Program& b) {
-  if (a.classes.size() != b.classes.size()) return false;
-  for (size_t i = 0; i < a.classes.size(); ++i) {
-    const ClassDecl& x = a.classes[i];
-    const ClassDecl& y = b.classes[i];
+  // Models the user did not write (the 2015 Parameters model, included models) do not count.
+  std::vector<const ClassDecl*> xs, ys;
+  for (const ClassDecl& c : a.classes)
+    if (!c.synthesized) xs.push_back(&c);
+  for (const ClassDecl& c : b.classes)
+    if (!c.synthesized) ys.push_back(&c);
+  if (xs.size() != ys.size()) return false;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    const ClassDecl& x = *xs[i];
+    const ClassDecl& y = *ys[i];
     if (x.name != y.name || x.hasPrivate != y.hasPrivate || x.params.size() != y.params.size() ||
         x.privates.size() != y.privates.size())
       return false;

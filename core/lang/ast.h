@@ -69,7 +69,9 @@ enum class ExprKind : uint8_t {
   Range,      // args[0] : args[1]  or  args[0] : args[1] : args[2]
   Sum,        // sum args[0] for name in args[1] [if args[2]]
   Let,        // let bindings (names[i] = args[i]) in args.back() end
-  Create,     // create name.id(args...)
+  Create,     // create name.id(args...); text == "dynamic": args[0] is the class expression
+  // New in the 2015 dialect (DIALECT-2015 2.2), never produced from a 2013 file:
+  HasField,  // args[0] ? name   (Reference 2015 only, 5.4)
 };
 
 struct Expr;
@@ -112,6 +114,9 @@ enum class StmtKind : uint8_t {
   // solve A u = -b for the unknowns `names` (n of them) in the continuous phase, where
   // exprs[0 .. n*n) are A row-major and exprs[n*n .. n*n+n) are b (spec 14.3).
   SolveLinear,
+  // New in the 2015 dialect (DIALECT-2015 2.2); `traditional` ignores both.
+  Claim,       // claim exprs[0]  (a statement; ignored by every semantics)
+  Hypothesis,  // hypothesis [text] exprs[0]  (hasElse: a name was written; 5.1)
 };
 
 struct Stmt;
@@ -119,7 +124,7 @@ using StmtPtr = std::unique_ptr<Stmt>;
 
 struct SwitchCase {
   SourceRange range;
-  ExprPtr label;  // a literal (IntLit, FloatLit, StringLit, BoolLit)
+  ExprPtr label;  // a literal (IntLit, FloatLit, StringLit, BoolLit); 2015: a Vector of labels
   ExprPtr claim;  // may be null
   std::vector<StmtPtr> body;
 };
@@ -136,6 +141,7 @@ struct Stmt {
   std::vector<StmtPtr> elseBody;  // If
   bool hasElse = false;
   std::vector<SwitchCase> cases;  // Switch
+  std::string text;               // Hypothesis: its name
 
   Stmt(StmtKind k, SourceRange r) : kind(k), range(r) {}
   StmtPtr clone() const;
@@ -161,10 +167,25 @@ struct ClassDecl {
   bool hasPrivate = false;
   std::vector<PrivateInit> privates;
   std::vector<StmtPtr> body;
+  // Not written by the user: the `Parameters` model HEAD appends to every 2015 file (1.4), or a
+  // model of an #include'd file. The pretty-printer leaves these out.
+  bool synthesized = false;
+};
+
+// The two dialects (DIALECT-2015 1.5). Both parse to this one AST.
+enum class Dialect : uint8_t { Acumen2013, Acumen2015 };
+
+// `#semantics "S"` and `#include "F"` (DIALECT-2015 1.4), in source order.
+struct Directive {
+  enum Kind : uint8_t { Semantics, Include } kind = Include;
+  std::string text;   // the string, without quotes
+  SourceRange range;  // the whole directive
 };
 
 struct Program {
   std::vector<ClassDecl> classes;
+  Dialect dialect = Dialect::Acumen2013;  // of the main file
+  std::vector<Directive> directives;      // of the main file
 };
 
 // Structural equality, ignoring source ranges and float spellings (used by the

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 namespace acumen {
 
@@ -276,6 +277,8 @@ class Scanner {
   bool scanOperator(Token& t);
   // Which kind of trouble starts at pos: 0 none, 1 invalid UTF-8, 2 illegal character.
   int troubleAt(size_t pos, size_t* len, char32_t* cp) const;
+  // The directive token ("#include", "#semantics") starting at pos, or Tok::EndOfFile.
+  Tok directiveAt(size_t pos) const;
 
   uint32_t u32(size_t v) const { return static_cast<uint32_t>(v); }
   char at(size_t i) const { return i < text_.size() ? text_[i] : '\0'; }
@@ -348,7 +351,8 @@ void Scanner::scanNumber(Token& t) {
   size_t p = pos_;
   while (isDigit(at(p))) ++p;
   // "1..2" is 1, "..", 2 (the interval syntax), so a point followed by a point is not ours.
-  bool isFloat = at(p) == '.' && at(p + 1) != '.';
+  // QUIRK-13: the 2015 lexer takes "3." first, so there "3..5" is 3., '.', 5.
+  bool isFloat = at(p) == '.' && (opts_.dialect2015 || at(p + 1) != '.');
   if (isFloat) {
     ++p;
     while (isDigit(at(p))) ++p;
@@ -418,7 +422,20 @@ void Scanner::scanIdent(Token& t) {
   }
   pos_ = p;
   t.range.end = u32(p);
-  t.kind = keywordKind(text_.substr(t.range.begin, p - t.range.begin), opts_.ext);
+  t.kind = keywordKind(text_.substr(t.range.begin, p - t.range.begin), opts_.ext,
+                       opts_.dialect2015);
+}
+
+Tok Scanner::directiveAt(size_t pos) const {
+  for (auto [word, kind] : {std::pair<std::string_view, Tok>{"#include", Tok::HashInclude},
+                            std::pair<std::string_view, Tok>{"#semantics", Tok::HashSemantics}}) {
+    if (text_.substr(pos, word.size()) != word) continue;
+    char32_t cp;
+    size_t end = pos + word.size();
+    if (end < text_.size() && decodeUtf8(text_, end, cp) && isIdentContinue(cp)) continue;
+    return kind;
+  }
+  return Tok::EndOfFile;
 }
 
 int Scanner::troubleAt(size_t pos, size_t* len, char32_t* cp) const {
@@ -427,16 +444,18 @@ int Scanner::troubleAt(size_t pos, size_t* len, char32_t* cp) const {
     *len = 1;
     *cp = c;
     switch (c) {
-      case '!':
       case '#':
-      case '$':
+        return directiveAt(pos) != Tok::EndOfFile ? 0 : 2;
       case '?':
+        return opts_.dialect2015 ? 0 : 2;
+      case '!':
+      case '$':
       case '\\':
       case '`':
       case 0x7F:
         return 2;
-      case '~':
-        return at(pos + 1) == '=' ? 0 : 2;
+      case '~':  // no '~' at all in the 2015 dialect (DIALECT-2015 1.3)
+        return at(pos + 1) == '=' && !opts_.dialect2015 ? 0 : 2;
       default:
         return 0;
     }
@@ -494,11 +513,19 @@ bool Scanner::scanOperator(Token& t) {
     case ',': k = Tok::Comma; break;
     case '\'': k = Tok::Prime; break;
     case '@': k = Tok::At; break;
+    case '?': k = Tok::Question; break;
+    case '#':
+      k = directiveAt(pos_);
+      n = k == Tok::HashInclude ? 8 : 10;
+      break;
     case '*': k = Tok::Star; break;
     case '/': k = Tok::Slash; break;
     case '^': k = Tok::Caret; break;
     case '%': k = Tok::Percent; break;
-    case '-': k = Tok::Minus; break;
+    case '-':
+      if (c1 == '>' && opts_.dialect2015) k = Tok::Arrow, n = 2;
+      else k = Tok::Minus;
+      break;
     case ':':
       if (c1 == '=') k = Tok::ColonEq, n = 2;
       else k = Tok::Colon;
@@ -528,6 +555,7 @@ bool Scanner::scanOperator(Token& t) {
     case '<':
       if (c1 == '=') k = Tok::Le, n = 2;
       else if (c1 == '<') k = Tok::Shl, n = 2;
+      else if (c1 == '>' && opts_.dialect2015) k = Tok::LtGt, n = 2;
       else k = Tok::Lt;
       break;
     case '>':
@@ -536,7 +564,7 @@ bool Scanner::scanOperator(Token& t) {
       else k = Tok::Gt;
       break;
     case '~':
-      if (c1 != '=') return false;
+      if (c1 != '=' || opts_.dialect2015) return false;
       k = Tok::Neq, n = 2;
       break;
     case '&':
@@ -637,6 +665,53 @@ constexpr Word kKeywords[] = {
     {"forces", Tok::KwForces},
 };
 
+// DIALECT-2015 1.2. 'class', 'private', 'switch' and 'type' are not reserved there.
+constexpr Word kKeywords2015[] = {
+    {"model", Tok::KwModel},
+    {"initially", Tok::KwInitially},
+    {"always", Tok::KwAlways},
+    {"if", Tok::KwIf},
+    {"then", Tok::KwThen},
+    {"elseif", Tok::KwElseif},
+    {"else", Tok::KwElse},
+    {"noelse", Tok::KwNoelse},
+    {"match", Tok::KwMatch},
+    {"with", Tok::KwWith},
+    {"foreach", Tok::KwForeach},
+    {"in", Tok::KwIn},
+    {"do", Tok::KwDo},
+    {"create", Tok::KwCreate},
+    {"terminate", Tok::KwTerminate},
+    {"move", Tok::KwMove},
+    {"claim", Tok::KwClaim},
+    {"hypothesis", Tok::KwHypothesis},
+    {"let", Tok::KwLet},
+    {"sum", Tok::KwSum},
+    {"for", Tok::KwFor},
+    {"typeOf", Tok::KwTypeOf},
+    {"true", Tok::KwTrue},
+    {"false", Tok::KwFalse},
+    {"cross", Tok::KwCross},
+    {"dot", Tok::KwDot},
+    {"zeros", Tok::KwZeros},
+    {"ones", Tok::KwOnes},
+    {"_3D", Tok::Kw3D},
+    {"_plot", Tok::KwPlot},
+    {"end", Tok::KwEnd},
+    {"init", Tok::KwInit},
+    {"case", Tok::KwCase},
+    {"none", Tok::KwNone},
+    {"Initial", Tok::KwInitial},
+    {"Discrete", Tok::KwDiscrete},
+    {"Continuous", Tok::KwContinuous},
+    {"FixedPoint", Tok::KwFixedPoint},
+    // EXT (L 14.3) in both dialects.
+    {"implicit", Tok::KwImplicit},
+    {"lagrange", Tok::KwLagrange},
+    {"over", Tok::KwOver},
+    {"forces", Tok::KwForces},
+};
+
 constexpr std::string_view kFunctions[] = {
     "not",       "xor",   "atan2", "sin",  "cos",    "tan",     "asin",  "acos",
     "atan",      "sinh",  "cosh",  "tanh", "exp",    "log",     "log10", "sqrt",
@@ -666,8 +741,17 @@ bool isIdentContinue(char32_t c) {
   return isIdentStart(c) || (c >= '0' && c <= '9');
 }
 
-Tok keywordKind(std::string_view word, bool ext) {
+Tok keywordKind(std::string_view word, bool ext, bool dialect2015) {
   if (word.size() < 2 || word.size() > 10) return Tok::Ident;
+  if (dialect2015) {
+    for (const Word& w : kKeywords2015) {
+      if (w.text == word) {
+        if (!ext && w.kind >= Tok::KwImplicit && w.kind <= Tok::KwForces) return Tok::Ident;
+        return w.kind;
+      }
+    }
+    return Tok::Ident;
+  }
   for (const Word& w : kKeywords) {
     if (w.text == word) {
       if (!ext && w.kind >= Tok::KwImplicit) return Tok::Ident;
@@ -750,6 +834,32 @@ const char* tokenSpelling(Tok k) {
     case Tok::KwLagrange: return "lagrange";
     case Tok::KwOver: return "over";
     case Tok::KwForces: return "forces";
+    case Tok::KwModel: return "model";
+    case Tok::KwInitially: return "initially";
+    case Tok::KwAlways: return "always";
+    case Tok::KwThen: return "then";
+    case Tok::KwElseif: return "elseif";
+    case Tok::KwNoelse: return "noelse";
+    case Tok::KwMatch: return "match";
+    case Tok::KwWith: return "with";
+    case Tok::KwForeach: return "foreach";
+    case Tok::KwDo: return "do";
+    case Tok::KwHypothesis: return "hypothesis";
+    case Tok::KwTypeOf: return "typeOf";
+    case Tok::KwCross: return "cross";
+    case Tok::KwDot: return "dot";
+    case Tok::KwZeros: return "zeros";
+    case Tok::KwOnes: return "ones";
+    case Tok::Kw3D: return "_3D";
+    case Tok::KwPlot: return "_plot";
+    case Tok::KwInit: return "init";
+    case Tok::KwInitial: return "Initial";
+    case Tok::KwFixedPoint: return "FixedPoint";
+    case Tok::HashInclude: return "#include";
+    case Tok::HashSemantics: return "#semantics";
+    case Tok::LtGt: return "<>";
+    case Tok::Question: return "?";
+    case Tok::Arrow: return "->";
     case Tok::LParen: return "(";
     case Tok::RParen: return ")";
     case Tok::LBracket: return "[";

@@ -1,4 +1,5 @@
-// Lexer: text -> tokens (spec section 2, EXT keywords of 14.3).
+// Lexer: text -> tokens (spec section 2, EXT keywords of 14.3; DIALECT-2015 1.1-1.4 with
+// LexOptions::dialect2015).
 //
 // Two entry points share one scanner:
 //  * tokenize(): the whole file, for the parser. Lexical errors go to Diagnostics; comments
@@ -9,6 +10,7 @@
 //    flags, and comments are always returned as Tok::Comment tokens.
 #pragma once
 
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -20,6 +22,7 @@ namespace acumen {
 
 struct LexOptions {
   bool ext = true;               // implicit, lagrange, over, forces are reserved (EXT, 14.3)
+  bool dialect2015 = false;      // the reserved words and operators of DIALECT-2015 1.2-1.3
   bool keepComments = false;     // tokenize(): also return Tok::Comment tokens
   bool keepErrorTokens = false;  // tokenize(): also return Tok::Error tokens
   size_t maxErrors = 100;        // tokenize(): after this many lexical errors, stop lexing
@@ -44,8 +47,9 @@ std::vector<Token> tokenize(const SourceFile& file, Diagnostics& diags,
 // Same, for text that is not a SourceFile (offsets are into `text`).
 std::vector<Token> tokenize(std::string_view text, Diagnostics& diags, const LexOptions& opts = {});
 
-// Tok::Ident when `word` is not reserved (with or without EXT), else its keyword kind.
-Tok keywordKind(std::string_view word, bool ext = true);
+// Tok::Ident when `word` is not reserved (with or without EXT, in the 2013 or the 2015 dialect),
+// else its keyword kind.
+Tok keywordKind(std::string_view word, bool ext = true, bool dialect2015 = false);
 
 // How the highlighter should colour an identifier that is not reserved (spec 2.3, 6, 10).
 enum class NameClass : uint8_t {

@@ -8,6 +8,10 @@
 // no input can overflow the stack, here or in the recursive passes that walk the AST later.
 #pragma once
 
+#include <string>
+#include <string_view>
+#include <vector>
+
 #include "core/lang/ast.h"
 #include "core/support/diagnostics.h"
 #include "core/support/source.h"
@@ -54,6 +58,11 @@ struct ParseOptions {
   // chains `a.b.c` and indexing after a field `a.p(0)` (a Field node with the indices after
   // args[0]). Never set for programs: 2013 rejects both (3.4).
   bool pathAccess = false;
+  // #include (DIALECT-2015 1.4): follow the directives of the main file (and of included
+  // files). A file is looked up in `stdlibDir` first (HEAD: the folder `stdlib` of the working
+  // directory), then in the folder of the including file.
+  bool followIncludes = true;
+  std::string stdlibDir = "stdlib";
 };
 
 struct ParseResult {
@@ -63,9 +72,33 @@ struct ParseResult {
   bool ok() const { return errors == 0; }
 };
 
-// Lexes and parses a whole program. Diagnostics are appended to `diags` (ranges are offsets
-// into file.text()).
+// THE entry point for a source file of either dialect (DIALECT-2015 1.5): decides the dialect by
+// the file's first definition, lexes and parses it with that dialect's grammar, desugars a 2015
+// file to the same core AST (DIALECT-2015 2.2), and follows its #include directives (their
+// models come first; FIX-17: a missing file or a cycle is an error at the #include). A 2015
+// program also gets the empty `Parameters` model HEAD appends (1.4). Diagnostics are appended
+// to `diags` (ranges are offsets into file.text(); the models of an included file carry the
+// range of their #include line).
 ParseResult parseProgram(const SourceFile& file, Diagnostics& diags, const ParseOptions& opts = {});
+
+// What the first tokens of a file say, without parsing it: its dialect and its directives
+// (cheap; the CLI and the IDE use it to choose the semantics before compiling).
+struct FileHeader {
+  Dialect dialect = Dialect::Acumen2015;
+  std::vector<Directive> directives;
+};
+FileHeader readFileHeader(const SourceFile& file);
+
+// #semantics "S" (DIALECT-2015 1.4): our semantics id for S, taking the longest known name that
+// is a prefix of S. Returns "" and sets *error ("Unrecognized semantics string: S" or "semantics
+// ... not available") when there is none.
+std::string semanticsIdForDirective(std::string_view s, std::string* error);
+
+// FIX-19: the semantics a run of this file uses when no --semantics (or menu choice) is given:
+// the #semantics directive, else the default of the dialect ("traditional" for 2013 files,
+// "reference-2015" for 2015 files). `directive` is set when the directive chose it.
+std::string defaultSemanticsId(const FileHeader& header, std::string* error = nullptr,
+                               const Directive** directive = nullptr);
 
 // Parses text that must be exactly one expression (Expr of spec 3.4). Returns nullptr when
 // there was an error. Used by tests and tools (e.g. the symbolic stage's test fixtures).

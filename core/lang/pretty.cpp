@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/lang/parser.h"
+#include "core/lang/resolve.h"
 
 namespace acumen {
 
@@ -105,10 +106,29 @@ class Printer {
         out += e.name.str();
         break;
       case ExprKind::Call:
+        if (e.name.id == kIndexCall) {  // indexing an expression (2015, and resolved bodies)
+          const Expr& base = *e.args[0];
+          bool paren = levelOf(base) < kPrimary || base.kind == ExprKind::Field;
+          if (paren) out += '(';
+          bare(base);
+          out += paren ? ")(" : "(";
+          exprList(e.args, 1);
+          out += ')';
+          break;
+        }
         out += e.name.str() + "(";
         exprList(e.args);
         out += ')';
         break;
+      case ExprKind::HasField: {
+        const Expr& obj = *e.args[0];
+        bool paren = levelOf(obj) < kPrimary || isNumericLit(obj);
+        if (paren) out += '(';
+        bare(obj);
+        if (paren) out += ')';
+        out += '?' + e.name.str();
+        break;
+      }
       case ExprKind::Vector:
         out += '[';
         exprList(e.args);
@@ -186,7 +206,7 @@ class Printer {
         break;
       case ExprKind::Create:
         out += "create " + e.name.id + "(";
-        exprList(e.args);
+        exprList(e.args, e.text == kDynamicCreate && !e.args.empty() ? 1 : 0);
         out += ')';
         break;
     }
@@ -344,6 +364,15 @@ class Printer {
       case StmtKind::SolveLinear:
         solveLinear(s, ind);
         break;
+      case StmtKind::Claim:
+        out += "claim ";
+        expr(*s.exprs[0], kLet);
+        break;
+      case StmtKind::Hypothesis:
+        out += "hypothesis ";
+        if (s.hasElse) out += "\"" + s.text + "\" ";
+        expr(*s.exprs[0], kLet);
+        break;
     }
   }
 
@@ -407,9 +436,12 @@ class Printer {
 
 std::string printProgram(const Program& program) {
   Printer p;
-  for (size_t i = 0; i < program.classes.size(); ++i) {
-    if (i) p.out += '\n';
-    p.classDecl(program.classes[i]);
+  bool first = true;
+  for (const ClassDecl& c : program.classes) {
+    if (c.synthesized) continue;  // the Parameters model, models of #include'd files
+    if (!first) p.out += '\n';
+    first = false;
+    p.classDecl(c);
   }
   return p.out;
 }
@@ -510,6 +542,9 @@ void dump(const Expr& e, std::string& out) {
       break;
     case ExprKind::Create:
       list(("create " + e.name.id).c_str());
+      break;
+    case ExprKind::HasField:
+      list(("? " + e.name.str()).c_str());
       break;
   }
 }

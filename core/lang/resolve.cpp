@@ -36,6 +36,16 @@ const char* const kEnclosureParams[] = {"bigDecimalDigits",
                                         "splittingDegree",
                                         "maxIterations"};
 
+// DIALECT-2015 2.6: the longer list CleanParameters deletes at HEAD (2015 files only).
+const char* const kEnclosureParams2015[] = {"dynSetType",
+                                            "reorganization",
+                                            "orderOfIntegration",
+                                            "maxBranches",
+                                            "maxIterationsPerBranch",
+                                            "mergeBranches",
+                                            "intersectWithGuardBeforeReset",
+                                            "disableContraction"};
+
 const char* const kConstants[] = {"pi",    "red",    "green", "blue",   "white",
                                   "black", "yellow", "cyan",  "magenta"};
 
@@ -183,6 +193,7 @@ class Resolver {
     if (ci < 0 || out_.classes[static_cast<size_t>(ci)].decl != &c) return;
     const size_t cls = static_cast<size_t>(ci);
     ResolvedClass& rc = out_.classes[cls];
+    bool addingPrivates = false;
     auto add = [&](const Name& n, SourceRange r) {
       if (n.id == "className" || n.id == "parent" || n.id == "children") {
         if (n.primes == 0) {
@@ -191,7 +202,18 @@ class Resolver {
           return;
         }
       }
-      if (slot(cls, n) >= 0) {
+      int existing = slot(cls, n);
+      if (existing >= 0 && addingPrivates && static_cast<size_t>(existing) < rc.paramCount) {
+        // Issue 12 item 7 / DIALECT-2015 2.3: 2013 and HEAD let a private variable shadow a
+        // parameter, and the private's initial value wins. Keep that, with a warning.
+        Diagnostic d{Severity::Warning, DiagKind::ShadowedParameter, r,
+                     n.str() + " is also a parameter of " + c.name +
+                         "; the initial value given here replaces the argument",
+                     {{rc.fieldRanges[static_cast<size_t>(existing)], "the parameter"}}};
+        diags_.add(std::move(d));
+        return;
+      }
+      if (existing >= 0) {
         diags_.error(DiagKind::DuplicateDeclaration, r, n.str() + " declared twice");
         return;
       }
@@ -199,6 +221,7 @@ class Resolver {
     };
     for (const Param& p : c.params) add(p.name, p.range);
     rc.paramCount = rc.fields.size();
+    addingPrivates = true;
     for (const PrivateInit& pi : c.privates) add(pi.name, pi.nameRange);
     // FIX-5: every lower derivative of a declared variable must be declared.
     for (size_t i = 0; i < rc.fields.size(); ++i) {
@@ -218,9 +241,9 @@ class Resolver {
     }
     const ClassDecl& m = *out_.classes[out_.mainClass].decl;
     if (m.params.size() != 1)
-      diags_.error(
-          DiagKind::MainArity, m.nameRange,
-          "Main must have exactly one parameter (it has " + std::to_string(m.params.size()) + ")");
+      diags_.error(DiagKind::MainArity, m.nameRange,
+                   std::string(prog_.dialect == Dialect::Acumen2015 ? "Main takes" : "Main must have") +
+                       " exactly one parameter (it has " + std::to_string(m.params.size()) + ")");
   }
 
   bool isLocal(const Name& n) {
@@ -270,6 +293,15 @@ class Resolver {
   ExprPtr createExpr(const Expr& e) {
     auto out = mk(ExprKind::Create, e.range);
     out->name = e.name;
+    if (e.text == kDynamicCreate) {  // 2015: create f.g(...), the model held by a field
+      if (initScope_)
+        error(DiagKind::NotSupported, e.range,
+              "create of a model held in a field is not supported in 'initially' by this "
+              "semantics (FIX-21; Reference 2015 only)");
+      out->text = kDynamicCreate;
+      args(e, *out);
+      return out;
+    }
     const Name cn{e.name.id, 0};
     const int ci = findClass(e.name.id);
     if (ci < 0 && (isLocal(cn) || isField(cn))) {
@@ -310,6 +342,12 @@ class Resolver {
       case ExprKind::Var:
         return var(e);
       case ExprKind::Call: {
+        if (e.name.id == kIndexCall) {  // 2015: indexing any expression, e.g. a.p(0)
+          auto out = mk(ExprKind::Call, e.range);
+          out->name = e.name;
+          args(e, *out);
+          return out;
+        }
         if (isLocal(e.name) || isField(e.name)) {
           auto out = mk(ExprKind::Call, e.range);
           out->name = {kIndexCall, 0};
@@ -382,6 +420,11 @@ class Resolver {
       }
       case ExprKind::Create:
         return createExpr(e);
+      case ExprKind::HasField:
+        // FIX-27: only Reference 2015 has the field test.
+        error(DiagKind::NotSupported, e.range,
+              "the field test '?' needs reference-2015, which this tool does not run yet");
+        return expr(*e.args[0]);
     }
     return mk(ExprKind::IntLit, e.range);
   }
@@ -391,8 +434,15 @@ class Resolver {
   bool isSimulatorParam(const Expr& target, std::string* param) {
     if (!inMain_ || target.kind != ExprKind::Field) return false;
     const Expr& o = *target.args[0];
-    if (o.kind != ExprKind::Var || isLocal(o.name)) return false;
-    if (slot(clsIndex_, o.name) != 0) return false;
+    // `simulator.p`, or `(self).simulator.p` as the 2015 files HEAD prints are written.
+    bool viaSelf = o.kind == ExprKind::Field && o.args[0]->kind == ExprKind::Var &&
+                   o.args[0]->name == Name{"self", 0};
+    if (viaSelf) {
+      if (slot(clsIndex_, o.name) != 0) return false;
+    } else {
+      if (o.kind != ExprKind::Var || isLocal(o.name)) return false;
+      if (slot(clsIndex_, o.name) != 0) return false;
+    }
     *param = target.name.str();
     return true;
   }
@@ -433,7 +483,9 @@ class Resolver {
   void assign(const Stmt& s, std::vector<StmtPtr>& out) {
     std::string param;
     if (s.assign == AssignKind::Discrete && filterSimulator_ &&
-        isSimulatorParam(*s.exprs[0], &param) && isEnclosureOnlyParameter(param))
+        isSimulatorParam(*s.exprs[0], &param) &&
+        (isEnclosureOnlyParameter(param) ||
+         (prog_.dialect == Dialect::Acumen2015 && isEnclosureOnlyParameter2015(param))))
       return;  // 4.5: meant for another semantics
     auto a = std::make_unique<Stmt>(StmtKind::Assign, s.range);
     a->assign = s.assign == AssignKind::Continuous ? AssignKind::EqT : s.assign;
@@ -536,6 +588,10 @@ class Resolver {
         for (const SwitchCase& c : s.cases) {
           SwitchCase nc;
           nc.range = c.range;
+          if (c.label->kind == ExprKind::Vector)
+            error(DiagKind::NotSupported, c.label->range,
+                  "tuple labels need reference-2014 or reference-2015, which this tool does not "
+                  "run yet");
           nc.label = expr(*c.label);  // claims are ignored (4.6)
           stmts(c.body, nc.body);
           n->cases.push_back(std::move(nc));
@@ -573,6 +629,19 @@ class Resolver {
                   "variable " + s.names[i].str() + " not declared");
         for (const ExprPtr& e : s.exprs) n->exprs.push_back(expr(*e));
         out.push_back(std::move(n));
+        return;
+      }
+      case StmtKind::Claim:
+        expr(*s.exprs[0]);  // checked for names, then ignored by every semantics (2.2)
+        return;
+      case StmtKind::Hypothesis: {
+        // Not part of the body: traditional ignores hypotheses (2.7 item 6); the semantics
+        // that evaluate them read ResolvedClass::hypotheses.
+        auto n = std::make_unique<Stmt>(s.kind, s.range);
+        n->text = s.text;
+        n->hasElse = s.hasElse;
+        n->exprs.push_back(expr(*s.exprs[0]));
+        cls_->hypotheses.push_back(std::move(n));
         return;
       }
       case StmtKind::Implicit:
@@ -657,6 +726,47 @@ bool isKnownFunction(std::string_view name) {
 bool isEnclosureOnlyParameter(std::string_view name) {
   return std::find(std::begin(kEnclosureParams), std::end(kEnclosureParams), name) !=
          std::end(kEnclosureParams);
+}
+
+bool isEnclosureOnlyParameter2015(std::string_view name) {
+  return std::find(std::begin(kEnclosureParams2015), std::end(kEnclosureParams2015), name) !=
+         std::end(kEnclosureParams2015);
+}
+
+namespace {
+
+void referenceRules(const std::vector<StmtPtr>& ss, bool top, const Param* simulator,
+                    Diagnostics& diags) {
+  for (const StmtPtr& s : ss) {
+    if (s->kind == StmtKind::Hypothesis && !top)
+      diags.error(DiagKind::SemanticsRule, s->exprs[0]->range,
+                  "Hypothesis statements are only allowed at the top level of models.");
+    if (simulator && s->kind == StmtKind::Assign && s->assign == AssignKind::Continuous) {
+      const Expr& t = *s->exprs[0];
+      const Expr* o = t.kind == ExprKind::Field ? t.args[0].get() : nullptr;
+      bool isSim = o && ((o->kind == ExprKind::Var && o->name == simulator->name) ||
+                         (o->kind == ExprKind::Field && o->name == simulator->name &&
+                          o->args[0]->kind == ExprKind::Var &&
+                          o->args[0]->name == Name{"self", 0}));
+      if (isSim)
+        diags.error(DiagKind::SemanticsRule, s->exprs[1]->range,
+                    "Only discrete assignments to simulator parameters are allowed.");
+    }
+    referenceRules(s->body, false, simulator, diags);
+    referenceRules(s->elseBody, false, simulator, diags);
+    for (const SwitchCase& c : s->cases) referenceRules(c.body, false, simulator, diags);
+  }
+}
+
+}  // namespace
+
+bool checkReferenceRules(const Program& program, Diagnostics& diags) {
+  size_t before = diags.errorCount();
+  for (const ClassDecl& c : program.classes) {
+    const Param* sim = c.name == "Main" && c.params.size() == 1 ? &c.params[0] : nullptr;
+    referenceRules(c.body, true, sim, diags);
+  }
+  return diags.errorCount() == before;
 }
 
 bool resolve(const Program& program, Diagnostics& diags, ResolvedProgram& out) {

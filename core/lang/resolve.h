@@ -48,6 +48,9 @@ struct ResolvedClass {
   std::vector<StmtPtr> body;              // top-level expansion (Traditional, 4.4)
   std::vector<StmtPtr> body2012;          // local expansion (Traditional 2012, spec 9)
   std::vector<Integration> integrations;  // appended after `body`, in this order (4.4)
+  // 2015 `hypothesis` statements (StmtKind::Hypothesis, predicate resolved), in text order; not
+  // part of `body`, so the semantics that ignore them (traditional) need do nothing.
+  std::vector<StmtPtr> hypotheses;
 
   int slotOf(const Name& n) const;  // -1 when not a field
 };
@@ -65,10 +68,18 @@ bool resolve(const Program& program, Diagnostics& diags, ResolvedProgram& out);
 // measure for the scaling test: per class it must not grow with the number of classes).
 uint64_t resolveWorkCounter();
 
+// The static checks Reference 2014 and 2015 make before a run (DIALECT-2015 2.1, 2.6, 5.1,
+// 7.2): hypotheses only at the top level of a model body, and no continuous assignment to a
+// simulator parameter in Main. Returns false when an error was reported. (Traditional makes
+// neither check; the semantics that need it call this after resolve().)
+bool checkReferenceRules(const Program& program, Diagnostics& diags);
+
 // The built-in function names of spec 6 (FIX-3 reports calls of any other name).
 bool isKnownFunction(std::string_view name);
 
 // The simulator parameters that only the enclosure semantics knows (4.5).
 bool isEnclosureOnlyParameter(std::string_view name);
+// The ones HEAD's CleanParameters also deletes from 2015 files (DIALECT-2015 2.6, QUIRK-20).
+bool isEnclosureOnlyParameter2015(std::string_view name);
 
 }  // namespace acumen

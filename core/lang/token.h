@@ -1,4 +1,5 @@
-// Tokens of the Acumen 2013 lexical structure (spec section 2), plus the EXT keywords of 14.3.
+// Tokens of the Acumen 2013 lexical structure (spec section 2), plus the EXT keywords of 14.3
+// and the reserved words, directives and operators of the 2015 dialect (DIALECT-2015 1.2-1.4).
 #pragma once
 
 #include <cstdint>
@@ -45,6 +46,33 @@ enum class Tok : uint8_t {
   KwLagrange,
   KwOver,
   KwForces,
+  // Reserved only in the 2015 dialect (DIALECT-2015 1.2); 'end', 'case', 'none', 'Discrete',
+  // 'Continuous' and the shared words above keep their 2013 kinds.
+  KwModel,
+  KwInitially,
+  KwAlways,
+  KwThen,
+  KwElseif,
+  KwNoelse,
+  KwMatch,
+  KwWith,
+  KwForeach,
+  KwDo,
+  KwHypothesis,
+  KwTypeOf,
+  KwCross,
+  KwDot,
+  KwZeros,
+  KwOnes,
+  Kw3D,    // _3D
+  KwPlot,  // _plot
+  KwInit,
+  KwInitial,
+  KwFixedPoint,
+
+  // Directives (DIALECT-2015 1.4), lexed in both dialects.
+  HashInclude,    // #include
+  HashSemantics,  // #semantics
 
   // Punctuation and operators (spec 2.5).
   LParen,     // (
@@ -88,6 +116,9 @@ enum class Tok : uint8_t {
   Shr,        // >>
   DotDot,     // ..
   PlusMinus,  // +/-
+  LtGt,       // <>        (2015 dialect: not equal)
+  Question,   // ?         (2015 dialect: field test a?f)
+  Arrow,      // ->        (2015 dialect: match clauses)
 };
 
 // Flags on a token.
@@ -111,7 +142,7 @@ const char* tokenKindName(Tok kind);
 const char* tokenSpelling(Tok kind);
 
 inline bool isKeyword(Tok k) {
-  return k >= Tok::KwClass && k <= Tok::KwForces;
+  return k >= Tok::KwClass && k <= Tok::KwFixedPoint;
 }
 inline bool isOperator(Tok k) {
   return k >= Tok::LParen;

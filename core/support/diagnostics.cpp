@@ -44,6 +44,10 @@ const char* diagKindName(DiagKind kind) {
       return "MissingSemicolonAccepted";
     case DiagKind::SumWithEqualsAccepted:
       return "SumWithEqualsAccepted";
+    case DiagKind::MixedDialects:
+      return "MixedDialects";
+    case DiagKind::Bad3DAttribute:
+      return "Bad3DAttribute";
     case DiagKind::DuplicateClass:
       return "DuplicateClass";
     case DiagKind::UndeclaredVariable:
@@ -70,6 +74,18 @@ const char* diagKindName(DiagKind kind) {
       return "CreateArity";
     case DiagKind::SimulatorAssigned:
       return "SimulatorAssigned";
+    case DiagKind::BadPlot:
+      return "BadPlot";
+    case DiagKind::IncludeError:
+      return "IncludeError";
+    case DiagKind::UnknownSemantics:
+      return "UnknownSemantics";
+    case DiagKind::NotSupported:
+      return "NotSupported";
+    case DiagKind::ShadowedParameter:
+      return "ShadowedParameter";
+    case DiagKind::SemanticsRule:
+      return "SemanticsRule";
     case DiagKind::CannotDifferentiate:
       return "CannotDifferentiate";
     case DiagKind::DefinitionCycle:

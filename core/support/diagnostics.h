@@ -27,6 +27,8 @@ enum class DiagKind {
   NestingTooDeep,
   MissingSemicolonAccepted,  // warning (FIX-1)
   SumWithEqualsAccepted,     // warning (FIX-2)
+  MixedDialects,             // DIALECT-2015 1.5
+  Bad3DAttribute,            // DIALECT-2015 7.1: the named _3D attributes
   // static
   DuplicateClass,
   UndeclaredVariable,
@@ -41,6 +43,12 @@ enum class DiagKind {
   MainArity,
   CreateArity,
   SimulatorAssigned,  // warning (4.5)
+  BadPlot,            // DIALECT-2015 5.2, FIX-25
+  IncludeError,       // DIALECT-2015 1.4, FIX-17
+  UnknownSemantics,   // #semantics (DIALECT-2015 1.4)
+  NotSupported,       // a 2015 construct the chosen semantics cannot run (FIX-21, FIX-27, ...)
+  ShadowedParameter,  // warning: a private/initially variable named like a parameter (issue 12)
+  SemanticsRule,      // the static checks of Reference 2014/2015 (DIALECT-2015 2.1, 7.2)
   // symbolic (EXT, spec 14.3)
   CannotDifferentiate,
   DefinitionCycle,
