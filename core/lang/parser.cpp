@@ -250,7 +250,7 @@ ParseResult parseFile(const SourceFile& file, Diagnostics& diags, const ParseOpt
     }
   }
   if (opts.followIncludes) followIncludes(file, r, diags, opts, stack);
-  if (dialect == Dialect::Acumen2015) {
+  if (dialect == Dialect::Acumen2015 && !r.program.classes.empty()) {
     // HEAD appends `model Parameters() =` to every file it reads (1.4).
     bool taken = false;
     for (const ClassDecl& c : r.program.classes) taken = taken || c.name == "Parameters";

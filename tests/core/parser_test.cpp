@@ -424,7 +424,7 @@ TEST(ParserRecovery, ErrorInLetSkipsItsEnd) {
 TEST(ParserRecovery, GarbageAtTopLevel) {
   auto p = prog("x = 1; y = 2\nclass Main(simulator) end");
   EXPECT_EQ(p->result.errors, 1u);
-  EXPECT_EQ(firstError(*p), "'class' expected but 'x' found");
+  EXPECT_EQ(firstError(*p), "'class' or 'model' expected but 'x' found");  // DIALECT-2015 1.5
   EXPECT_EQ(p->result.program.classes.size(), 1u);
 }
 

@@ -67,8 +67,8 @@ TEST(Resolve, UnknownFunctionFix3) {
 }
 
 TEST(Resolve, DuplicateDeclarationFix11) {
-  expectError("class Main(s)\n  private s := 0 end\nend\n", DiagKind::DuplicateDeclaration, 2, 11,
-              "s declared twice");
+  // A private named like a parameter is a warning (issue 12 item 7; see parser2015_test), two
+  // privates of one name stay an error.
   expectError("class Main(s)\n  private x := 0; x := 1 end\nend\n", DiagKind::DuplicateDeclaration,
               2, 19, "x declared twice");
 }
