@@ -764,22 +764,28 @@ class Parser {
     return s;
   }
 
-  // LagrangeStmt = "lagrange" Expr "over" VarName { "," VarName }
+  // LagrangeStmt = "lagrange" Expr "over" VarName { "," VarName }    (2015: "over" "(" ... ")")
   //                [ "forces" Expr { "," Expr } ] ;                            (EXT, 14.3)
   StmtPtr parseLagrange() {
     Token kw = take();
     auto s = std::make_unique<Stmt>(StmtKind::Lagrange, kw.range);
     s->exprs.push_back(parseExpr());
     expect(Tok::KwOver);
+    // In the 2015 dialect ',' separates actions, so several coordinates (and forces) are
+    // written in parentheses: lagrange L over (q1, q2) forces (f1, f2).
+    bool paren = d15_ && accept(Tok::LParen);
     do {
       SourceRange nr;
       s->names.push_back(parseVarName(&nr));
       s->nameRanges.push_back(nr);
-    } while (accept(Tok::Comma));
+    } while ((paren || !d15_) && accept(Tok::Comma));
+    if (paren) expect(Tok::RParen);
     if (accept(Tok::KwForces)) {
+      bool fparen = d15_ && accept(Tok::LParen);
       do {
         s->exprs.push_back(parseExpr());
-      } while (accept(Tok::Comma));
+      } while ((fparen || !d15_) && accept(Tok::Comma));
+      if (fparen) expect(Tok::RParen);
     }
     s->range.end = prevEnd_;
     return s;
