@@ -355,6 +355,8 @@ std::string print(const Expr& e) {
     }
     case ExprKind::Create:
       return "create " + e.name.id + "(" + list(e.args, 0, e.args.size()) + ")";
+    case ExprKind::HasField:  // 2015 `a?f`
+      return print(*e.args[0]) + "?" + e.name.str();
   }
   return "?";
 }
