@@ -1,6 +1,7 @@
 // acumen-cli check FILE...: lex, parse and run the static checks (resolver, spec 4) on each
 // file; every diagnostic goes to stderr. Exit 0 when all files are valid, 1 when any has an
 // error, 2 for usage errors (unknown option, missing or unreadable file).
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -57,17 +58,17 @@ int runCheck(const std::vector<std::string>& args) {
   }
   if (files.empty()) return usageError("check: no input files");
 
-  std::vector<std::shared_ptr<const SourceFile>> sources;
+  // Every file is checked, even after one that cannot be read; the worst status wins
+  // (a file that cannot be opened: 2, as before; one refused or with errors: 1).
+  int status = 0;
+  size_t totalErrors = 0, totalWarnings = 0;
   for (const std::string& path : files) {
     auto src = std::make_shared<SourceFile>();
-    std::string err;
-    if (!SourceFile::load(path, *src, &err)) return usageError("check: " + err);
-    sources.push_back(std::move(src));
-  }
-
-  size_t totalErrors = 0, totalWarnings = 0;
-  for (const auto& src : sources) {
-    CheckedProgram checked = check(src, opts);
+    if (int rc = loadModelFile(path, *src)) {
+      status = std::max(status, rc);
+      continue;
+    }
+    CheckedProgram checked = check(std::shared_ptr<const SourceFile>(src), opts);
     const Diagnostics& diags = checked.diags;
     size_t errors = diags.errorCount();
     size_t warnings = diags.all().size() - errors;
@@ -80,7 +81,7 @@ int runCheck(const std::vector<std::string>& args) {
     std::cerr << totalErrors << (totalErrors == 1 ? " error" : " errors") << ", " << totalWarnings
               << (totalWarnings == 1 ? " warning" : " warnings") << "\n";
   }
-  return totalErrors > 0 ? 1 : 0;
+  return std::max(status, totalErrors > 0 ? 1 : 0);
 }
 
 const RegisterCommand kRegister{

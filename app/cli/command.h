@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/support/source.h"
+
 namespace acumen::cli {
 
 struct Command {
@@ -27,5 +29,11 @@ inline constexpr const char* kRenderSynopsis =
 
 // Prints "acumen-cli: error: <message>" and a hint to use --help; returns 2.
 int usageError(const std::string& message);
+
+// Reads a model file (SourceFile::load). Returns 0, or prints "acumen-cli: error: <reason>"
+// and returns the exit status: 2 when the path cannot be opened (no such file, permission
+// denied, a directory), 1 when what it names is refused (a device, a FIFO, a file above
+// SourceFile::kMaxFileBytes) or cannot be read.
+int loadModelFile(const std::string& path, SourceFile& out);
 
 }  // namespace acumen::cli

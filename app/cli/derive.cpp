@@ -170,8 +170,7 @@ int runDerive(const std::vector<std::string>& args) {
   if (!fmt.matrix && !fmt.solved)
     return usageError("derive: --matrix and --solved exclude each other");
   auto loaded = std::make_shared<SourceFile>();
-  std::string err;
-  if (!SourceFile::load(file, *loaded, &err)) return usageError("derive: " + err);
+  if (int rc = loadModelFile(file, *loaded)) return rc;
 
   // The whole front end, as `check` runs it: a model with a static error derives nothing.
   CheckedProgram checked = check(loaded, opts);

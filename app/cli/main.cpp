@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 
 #include "app/cli/command.h"
 
@@ -16,6 +18,14 @@ int usageError(const std::string& message) {
   std::cerr << "acumen-cli: error: " << message << "\n"
             << "Try 'acumen-cli --help' for more information.\n";
   return 2;
+}
+
+int loadModelFile(const std::string& path, SourceFile& out) {
+  std::string err;
+  SourceFile::Failure why = SourceFile::Failure::None;
+  if (SourceFile::load(path, out, &err, SourceFile::kMaxFileBytes, &why)) return 0;
+  std::cerr << "acumen-cli: error: " << err << "\n";
+  return why == SourceFile::Failure::CannotOpen ? 2 : 1;
 }
 
 static void printHelp() {
@@ -49,7 +59,17 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (const auto& c : commands()) {
-    if (c.name == first) return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+    if (c.name != first) continue;
+    // Memory exhaustion where no stage reports it itself (a huge model at check) is an
+    // error with a message, never an abort.
+    try {
+      return c.run(std::vector<std::string>(args.begin() + 1, args.end()));
+    } catch (const std::bad_alloc&) {
+    } catch (const std::length_error&) {
+    }
+    std::cerr << "acumen-cli: error: out of memory while running '" << first
+              << "' (the model is too large for this machine)\n";
+    return 1;
   }
   if (!first.empty() && first[0] == '-') return usageError("unknown option '" + first + "'");
   return usageError("unknown command '" + first + "'");

@@ -36,8 +36,7 @@ int runPretty(const std::vector<std::string>& args) {
   }
   if (file.empty()) return usageError("pretty: no input file");
   SourceFile src;
-  std::string err;
-  if (!SourceFile::load(file, src, &err)) return usageError("pretty: " + err);
+  if (int rc = loadModelFile(file, src)) return rc;
   Diagnostics diags;
   ParseResult parsed = parseProgram(src, diags, opts);
   std::cerr << renderDiagnostics(src, diags.all());

@@ -297,11 +297,7 @@ int runRender(const std::vector<std::string>& args) {
   }
 
   auto loadedSource = std::make_shared<SourceFile>();
-  std::string err;
-  if (!SourceFile::load(o.file, *loadedSource, &err)) {
-    std::cerr << "acumen-cli: error: " << err << "\n";
-    return 2;
-  }
+  if (int rc = loadModelFile(o.file, *loadedSource)) return rc;
   RunRequest request;
   request.semantics = semantics;
   request.simulation = o.sim;

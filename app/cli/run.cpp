@@ -1,11 +1,13 @@
 // acumen-cli run FILE: compile and simulate a model with a semantics of the registry, streaming
 // the output rows (spec 8.11) to a CSV or JSON-lines trace and/or printing the final store as
 // JSON. Errors in the model exit 1 as file:line:col: error: ... (at time t, object ..., field
-// ...); the rows produced so far stay in the trace file. SIGINT stops the run cleanly: the
-// trace keeps every complete row.
+// ...); the rows produced so far stay in the trace file. SIGINT and SIGTERM stop the run
+// cleanly: the trace keeps every complete row.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -39,18 +41,60 @@ constexpr const char* kRunHelp =
     "                        discrete fixed points, as the real Acumen recorded them\n"
     "  --max-discrete-steps N  bound on discrete steps at one instant (default 100000, FIX-13)\n"
     "  --max-objects N       bound on live objects (default 1000000)\n"
+    "  --max-object-depth N  bound on the depth of the object tree (default 1000)\n"
+    "  --max-vector-length N values in one vector built by the model, nested vectors'\n"
+    "                        values included (default 1000000)\n"
+    "  --max-time-steps N    bound on continuous steps of the run (default 100000000); a run\n"
+    "                        whose timeStep cannot reach endTime within it stops before it\n"
+    "                        starts\n"
     "  --no-kernels          run every class body through the interpreter (the compiled kernels\n"
     "                        give the same results bit for bit; for comparing, and timing)\n"
     "  --no-native           keep the kernels interpreted (no native code; same results)\n"
     "  --help                show this help\n"
     "\n"
     "Exit status: 0 the run reached its end time, 1 error in the model, 2 usage error,\n"
-    "130 interrupted (SIGINT).\n";
+    "130 interrupted (SIGINT), 143 terminated (SIGTERM); on either signal the trace keeps\n"
+    "every complete row. A trace that cannot be written (full disk) fails the run (exit 1).\n";
 
 std::atomic<bool> gInterrupted{false};
+volatile std::sig_atomic_t gSignal = 0;
 
-extern "C" void onSigint(int) {
+// SIGINT and SIGTERM alike: stop at the next check, close the trace after its last complete
+// row, exit 128 + the signal's number.
+extern "C" void onSignal(int sig) {
+  gSignal = sig;
   gInterrupted.store(true);
+}
+
+// Forwards rows to the trace writer and stops the run (through the cancel flag) as soon as a
+// write fails: a full disk ends the run with an error, not with a truncated trace and exit 0.
+template <class Writer>
+class CheckedTrace : public sim::RowListener {
+ public:
+  explicit CheckedTrace(std::unique_ptr<Writer> w) : w_(std::move(w)) {}
+  bool ok() const { return w_->ok(); }
+  const std::string& errorMessage() const { return w_->errorMessage(); }
+  void onRow(const sim::RowView& row) override {
+    w_->onRow(row);
+    if (!w_->ok()) gInterrupted.store(true);
+  }
+  void onEnd() override { w_->onEnd(); }
+
+ private:
+  std::unique_ptr<Writer> w_;
+};
+
+struct TraceSink {
+  std::unique_ptr<sim::RowListener> listener;
+  std::function<bool()> ok;
+  std::function<std::string()> error;
+};
+
+template <class Writer>
+TraceSink makeTrace(const std::string& path) {
+  auto t = std::make_unique<CheckedTrace<Writer>>(std::make_unique<Writer>(path));
+  auto* raw = t.get();
+  return {std::move(t), [raw] { return raw->ok(); }, [raw] { return raw->errorMessage(); }};
 }
 
 bool parseNumber(const std::string& s, double& out) {
@@ -58,6 +102,16 @@ bool parseNumber(const std::string& s, double& out) {
   char* end = nullptr;
   out = std::strtod(s.c_str(), &end);
   return end && *end == '\0';
+}
+
+// A count limit: an integer from 1 to `max` (written 1000000 or 1e6); nan, inf, fractions
+// and values beyond `max` are refused instead of wrapping around.
+bool parseCount(const std::string& s, double max, uint64_t& out) {
+  double d;
+  if (!parseNumber(s, d) || !std::isfinite(d) || d < 1 || d > max || d != std::floor(d))
+    return false;
+  out = static_cast<uint64_t>(d);
+  return true;
 }
 
 int runRun(const std::vector<std::string>& args) {
@@ -80,6 +134,7 @@ int runRun(const std::vector<std::string>& args) {
     } else if (a == "--end-time" || a == "--time-step") {
       double d;
       if (!value(v) || !parseNumber(v, d)) return usageError("run: " + a + " needs a number");
+      if (!std::isfinite(d)) return usageError("run: " + a + " must be finite, not " + v);
       if (a == "--end-time")
         opts.endTime = d;
       else if (!(d > 0))
@@ -99,14 +154,27 @@ int runRun(const std::vector<std::string>& args) {
       kernels = false;
     } else if (a == "--no-native") {
       native = false;
-    } else if (a == "--max-discrete-steps" || a == "--max-objects") {
-      double d;
-      if (!value(v) || !parseNumber(v, d) || d < 1)
-        return usageError("run: " + a + " needs a positive number");
+    } else if (a == "--max-discrete-steps" || a == "--max-objects" || a == "--max-time-steps" ||
+               a == "--max-object-depth" || a == "--max-vector-length") {
+      // Object ids are 32-bit; step counts stop at 10^15 (far beyond any run that ends).
+      double max = a == "--max-objects"         ? 4e9
+                   : a == "--max-object-depth"  ? 1e6
+                   : a == "--max-vector-length" ? 1e12
+                                                : 1e15;
+      uint64_t n;
+      if (!value(v) || !parseCount(v, max, n))
+        return usageError("run: " + a + " needs a whole number from 1 to " + formatDouble(max) +
+                          (v.empty() ? std::string() : ", not " + v));
       if (a == "--max-objects")
-        opts.limits.maxLiveObjects = static_cast<size_t>(d);
+        opts.limits.maxLiveObjects = static_cast<size_t>(n);
+      else if (a == "--max-object-depth")
+        opts.limits.maxObjectDepth = static_cast<size_t>(n);
+      else if (a == "--max-vector-length")
+        opts.limits.maxVectorLength = static_cast<size_t>(n);
+      else if (a == "--max-time-steps")
+        opts.limits.maxTimeSteps = n;
       else
-        opts.limits.maxDiscreteSteps = static_cast<uint64_t>(d);
+        opts.limits.maxDiscreteSteps = n;
     } else if (a.size() > 1 && a[0] == '-') {
       return usageError("run: unknown option '" + a + "'");
     } else if (file.empty()) {
@@ -123,11 +191,7 @@ int runRun(const std::vector<std::string>& args) {
     return usageError("run: unknown semantics '" + semanticsId + "' (see 'acumen-cli semantics')");
 
   auto loadedSource = std::make_shared<SourceFile>();
-  std::string err;
-  if (!SourceFile::load(file, *loadedSource, &err)) {
-    std::cerr << "acumen-cli: error: " << err << "\n";
-    return 2;
-  }
+  if (int rc = loadModelFile(file, *loadedSource)) return rc;
   RunRequest request;
   request.semantics = requested;
   request.simulation = opts;
@@ -139,28 +203,19 @@ int runRun(const std::vector<std::string>& args) {
   sim::Simulation& simulation = *loaded.simulation;
   const sim::Semantics* semantics = &simulation.semantics();
 
-  std::unique_ptr<sim::RowListener> writer;
+  TraceSink trace;
   if (!tracePath.empty()) {
-    if (format == "json") {
-      auto w = std::make_unique<sim::JsonLinesTraceWriter>(tracePath);
-      if (!w->ok()) {
-        std::cerr << "acumen-cli: error: " << w->errorMessage() << "\n";
-        return 2;
-      }
-      writer = std::move(w);
-    } else {
-      auto w = std::make_unique<sim::CsvTraceWriter>(tracePath);
-      if (!w->ok()) {
-        std::cerr << "acumen-cli: error: " << w->errorMessage() << "\n";
-        return 2;
-      }
-      writer = std::move(w);
+    trace = format == "json" ? makeTrace<sim::JsonLinesTraceWriter>(tracePath)
+                             : makeTrace<sim::CsvTraceWriter>(tracePath);
+    if (!trace.ok()) {
+      std::cerr << "acumen-cli: error: " << trace.error() << "\n";
+      return 2;
     }
   }
 
   if (!kernels) simulation.state().machine.useKernels = false;
   if (!native) simulation.state().machine.jitThreshold = Machine::kNoJit;
-  if (writer) simulation.addListener(writer.get());
+  if (trace.listener) simulation.addListener(trace.listener.get());
   std::unique_ptr<sim::SnapshotRecorder> recorder;
   if (snapshots) {
     recorder = std::make_unique<sim::SnapshotRecorder>(*model, semantics->legacySnapshots(),
@@ -168,21 +223,39 @@ int runRun(const std::vector<std::string>& args) {
     simulation.setStepObserver([&](const sim::State& s) { recorder->onStep(s); });
   }
   gInterrupted.store(false);
+  gSignal = 0;
   simulation.setCancelFlag(&gInterrupted);
-  auto previous = std::signal(SIGINT, onSigint);
+  auto previousInt = std::signal(SIGINT, onSignal);
+  auto previousTerm = std::signal(SIGTERM, onSignal);
   sim::RunStatus status = simulation.run();
   if (std::getenv("ACUMEN_KERNEL_STATS"))  // which classes ran as kernels (core/eval/README.md)
     std::cerr << simulation.state().machine.kernelReport();
-  std::signal(SIGINT, previous);
+  std::signal(SIGINT, previousInt);
+  std::signal(SIGTERM, previousTerm);
 
+  if (trace.listener && !trace.ok()) {  // a failed write fails the run, whatever else happened
+    std::cerr << "acumen-cli: error: " << trace.error() << " (the trace is incomplete)\n";
+    return 1;
+  }
   switch (status) {
-    case sim::RunStatus::Error:
+    case sim::RunStatus::Error: {
+      // A time step or end time given on the command line that cannot work is a usage error.
+      const RuntimeError& info = simulation.errorInfo();
+      const char* flag = info.object != Store::kSimulator ? nullptr
+                         : info.field == "timeStep" && opts.timeStep ? "--time-step"
+                         : info.field == "endTime" && opts.endTime   ? "--end-time"
+                                                                     : nullptr;
+      if (flag) return usageError("run: " + std::string(flag) + ": " + info.message);
       std::cerr << renderDiagnostic(source, *simulation.error());
       return 1;
-    case sim::RunStatus::Cancelled:
-      std::cerr << "acumen-cli: interrupted at time " << formatDouble(simulation.time())
-                << " after " << simulation.rowCount() << " rows\n";
-      return 130;
+    }
+    case sim::RunStatus::Cancelled: {
+      int sig = gSignal ? static_cast<int>(gSignal) : SIGINT;
+      std::cerr << "acumen-cli: " << (sig == SIGTERM ? "terminated" : "interrupted")
+                << " at time " << formatDouble(simulation.time()) << " after "
+                << simulation.rowCount() << " rows\n";
+      return 128 + sig;
+    }
     default:
       break;
   }

@@ -17,10 +17,37 @@ std::string shortText(const Value& v, const Store& st) {
 
 }  // namespace
 
+// The values of `v`, nested vectors' values included, counted up to just beyond `cap` (so a
+// vector that shares its halves, [v, v], costs no more than the cap to count).
+static size_t leafCount(const Value& v, size_t cap) {
+  if (!v.isVector() || v.size() == 0) return 1;
+  size_t n = 0;
+  for (const Value& e : v.elems()) {
+    n += e.isVector() ? leafCount(e, cap - std::min(n, cap)) : 1;
+    if (n > cap) break;
+  }
+  return n;
+}
+
+void Machine::checkVectorSize(const ValueVec& elems, SourceRange r) {
+  size_t n = 0;
+  for (const Value& e : elems) {
+    n += e.isVector() ? leafCount(e, maxVectorLength - std::min(n, maxVectorLength)) : 1;
+    if (n > maxVectorLength)
+      fail("vector with more than " + std::to_string(maxVectorLength) +
+               " values, nested vectors included (the limit: run option max-vector-length)",
+           r);
+  }
+}
+
 std::string Machine::describeObject(uint32_t obj) const {
   if (obj >= store.objects.size()) return "?";
   const ObjectRec& r = store.objects[obj];
-  return r.idText + " : " + m_->classes[static_cast<size_t>(r.cls)].name;
+  std::string id = r.idText;
+  if (id.size() > 48)  // a deep object: its id is as long as its depth
+    id = id.substr(0, 24) + "..." + id.substr(id.size() - 12) + " (" +
+         std::to_string(r.id.size()) + " deep)";
+  return id + " : " + m_->classes[static_cast<size_t>(r.cls)].name;
 }
 
 std::string Machine::fieldName(uint32_t obj, int32_t slot) const {
@@ -828,7 +855,12 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range, int32_
          range);
   if (store.liveCount >= maxLiveObjects)
     fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) +
-             "); is an object created in every discrete step?",
+             ", run option max-objects); is an object created in every discrete step?",
+         range);
+  if (store.objects[self_].id.size() >= maxObjectDepth)
+    fail("objects nested more than " + std::to_string(maxObjectDepth) +
+             " deep (run option max-object-depth); does each " + ci.name +
+             " create another one?",
          range);
   if (createDepth_ >= kMaxCreateDepth)
     fail("objects created inside private sections are nested more than " +
@@ -1645,6 +1677,7 @@ Value Machine::evalGeneric(int32_t ni) {
       ValueVec v;
       v.reserve(n.argCount);
       for (uint32_t i = 0; i < n.argCount; ++i) v.push_back(eval(m_->argPool[n.argBegin + i]));
+      checkVectorSize(v, n.range);
       return Value::vector(std::move(v));
     }
     case NodeOp::Range: {

@@ -127,6 +127,12 @@ class Machine {
   Store store;
   ExecConfig config;
   size_t maxLiveObjects = 1'000'000;
+  // Depth of the object tree (#0.1.1.1 is 4 deep): an id is as long as its depth, so a chain
+  // of objects each creating the next would need memory growing with the square of it.
+  size_t maxObjectDepth = 1000;
+  // The most values one vector built by the model may hold, nested vectors' values included
+  // (`v = [v, v]` doubles it at every step while staying two long).
+  size_t maxVectorLength = 1'000'000;
   const std::atomic<bool>* cancel = nullptr;
   std::vector<GuardSample>* guards = nullptr;
   std::vector<bool> pinned;  // per absolute slot: discrete writes ignored (CLI overrides)
@@ -461,6 +467,8 @@ class Machine {
   void checkCancel();
   void setFrameFor(int32_t cls);
   [[noreturn]] void fail(const std::string& msg, SourceRange r);
+  // Fails when a vector of these elements would exceed maxVectorLength values.
+  void checkVectorSize(const ValueVec& elems, SourceRange r);
 };
 
 }  // namespace acumen

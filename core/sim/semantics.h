@@ -46,10 +46,15 @@ class SemanticsData {
 
 enum class StepStatus { Ok, Error, Cancelled };
 
-// Options the driver passes into the State.
+// Options the driver passes into the State. Each limit is documented in the table of
+// core/README.md ("Limits"), set per run by the CLI flag of the same name, and named in the
+// error that reports it.
 struct RunLimits {
-  uint64_t maxDiscreteSteps = 100'000;  // FIX-13: discrete steps at one instant
-  size_t maxLiveObjects = 1'000'000;    // a documented bound instead of an out-of-memory kill
+  uint64_t maxDiscreteSteps = 100'000;  // --max-discrete-steps: at one instant (FIX-13)
+  size_t maxLiveObjects = 1'000'000;    // --max-objects: a bound instead of an out-of-memory kill
+  uint64_t maxTimeSteps = 100'000'000;  // --max-time-steps: continuous steps of one run
+  size_t maxObjectDepth = 1000;         // --max-object-depth: depth of the object tree
+  size_t maxVectorLength = 1'000'000;   // --max-vector-length: values in one vector, nested too
 };
 
 // The mutable simulation state: the store (spec 8.1) plus the interpreter's scratch buffers.

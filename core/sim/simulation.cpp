@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <stdexcept>
 
 #include "core/sim/engine.h"
 
@@ -10,6 +12,19 @@ namespace acumen::sim {
 
 namespace {
 enum OutputMode { kWhenChanged, kAll, kFinalWhenChanged, kContinuousOnly, kLast };
+
+// The first statement assigning the field `field` of another object (`simulator.timeStep :=`
+// or `=`), for errors about the simulator's parameters; null when the model has none.
+const CStmt* assignmentTo(const CompiledModel& m, const char* field) {
+  int32_t id = m.nameId(Name{field, 0});
+  const CStmt* at = nullptr;
+  if (id < 0) return nullptr;
+  for (const ClassInfo& c : m.classes)
+    forEachStmt(c.body, [&](const CStmt& st) {
+      if (!at && st.op == StmtOp::AssignDyn && st.name == id) at = &st;
+    });
+  return at;
+}
 }  // namespace
 
 Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
@@ -21,6 +36,8 @@ Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
   state_->limits = options_.limits;
   state_->machine.config = semantics.execConfig();
   state_->machine.maxLiveObjects = options_.limits.maxLiveObjects;
+  state_->machine.maxObjectDepth = options_.limits.maxObjectDepth;
+  state_->machine.maxVectorLength = options_.limits.maxVectorLength;
 }
 
 Simulation::~Simulation() = default;
@@ -59,22 +76,91 @@ RunStatus Simulation::init() {
     return end(RunStatus::Error);
   } catch (Cancelled&) {
     return end(RunStatus::Cancelled);
+  } catch (const std::bad_alloc&) {
+    outOfMemory();
+    return status_;
+  } catch (const std::length_error&) {
+    outOfMemory();
+    return status_;
   }
   s.resultType = ResultType::Discrete;
   s.machine.ensureScratch();
   uint32_t simBase = s.store().objects[Store::kSimulator].base;
-  if (options_.endTime) {
-    s.store().slot(Store::kSimulator, kSimEndTime) = Value::real(*options_.endTime);
-    s.machine.pinned[simBase + kSimEndTime] = true;
-  }
-  if (options_.timeStep) {
-    s.store().slot(Store::kSimulator, kSimTimeStep) = Value::real(*options_.timeStep);
-    s.machine.pinned[simBase + kSimTimeStep] = true;
-  }
+  if (options_.endTime) s.machine.pinned[simBase + kSimEndTime] = true;
+  if (options_.timeStep) s.machine.pinned[simBase + kSimTimeStep] = true;
+  applyOverrides();
   StepStatus st = semantics_.start(model_, s);
   if (st == StepStatus::Error) return end(RunStatus::Error);
   if (st == StepStatus::Cancelled) return end(RunStatus::Cancelled);
   return status_;
+}
+
+void Simulation::applyOverrides() {
+  // Pinned slots ignore discrete writes (Machine::pinned); a continuous `=` to them is undone
+  // here after every step, for every semantics.
+  Store& st = state_->store();
+  if (options_.endTime) st.slot(Store::kSimulator, kSimEndTime) = Value::real(*options_.endTime);
+  if (options_.timeStep)
+    st.slot(Store::kSimulator, kSimTimeStep) = Value::real(*options_.timeStep);
+}
+
+bool Simulation::timeError(const char* field, std::string message) {
+  RuntimeError err;
+  err.message = std::move(message);
+  err.object = Store::kSimulator;
+  err.field = field;
+  bool overridden = (std::string_view(field) == "endTime" && options_.endTime) ||
+                    (std::string_view(field) == "timeStep" && options_.timeStep);
+  if (!overridden)
+    if (const CStmt* at = assignmentTo(model_, field)) err.range = at->range;
+  setError(*state_, err);
+  end(RunStatus::Error);
+  return false;
+}
+
+// Before every continuous step, whatever the semantics: simulator.timeStep must move time
+// forward, simulator.time must not have moved backwards, and endTime must be reachable within
+// the step limit (RunLimits::maxTimeSteps) -- a run that cannot end says so instead of
+// running forever.
+bool Simulation::checkTime() {
+  const State& s = *state_;
+  const Value& hv = s.store().slot(Store::kSimulator, kSimTimeStep);
+  double t = s.time(), e = s.endTime();
+  if (!hv.isNumber())
+    return timeError("timeStep", "simulator.timeStep must be a number, not " + formatValue(hv));
+  double h = hv.asDouble();
+  if (!(std::isfinite(h) && h > 0))
+    return timeError("timeStep", "simulator.timeStep is " + formatDouble(h) +
+                                     "; it must be a positive finite number");
+  if (std::isnan(e)) return timeError("endTime", "simulator.endTime is nan");
+  if (std::isnan(t)) return timeError("time", "simulator.time is nan");
+  if (t < lastTime_)
+    return timeError("time", "simulator.time moved backwards, from " + formatDouble(lastTime_) +
+                                 " to " + formatDouble(t));
+  if (!(t + h > t))
+    return timeError("timeStep", "simulator.timeStep = " + formatDouble(h) +
+                                     " does not advance simulator.time = " + formatDouble(t) +
+                                     " (time + timeStep == time in double precision)");
+  uint64_t limit = s.limits.maxTimeSteps;
+  double left = limit > timeSteps_ ? static_cast<double>(limit - timeSteps_) : 0.0;
+  double needed = (e - t) / h;
+  if (needed > left) {
+    // Blame what was set on the command line, else an absurd end time, else the time step.
+    bool blameEnd = options_.endTime && !options_.timeStep
+                        ? true
+                        : options_.timeStep && !options_.endTime ? false
+                                                                 : !(std::fabs(e) < 1e15);
+    std::string count = std::isfinite(needed) ? "about " + formatDouble(std::ceil(needed))
+                                              : std::string("more than 1.0E308");
+    return timeError(blameEnd ? "endTime" : "timeStep",
+                     "reaching simulator.endTime = " + formatDouble(e) + " from time " +
+                         formatDouble(t) + " with simulator.timeStep = " + formatDouble(h) +
+                         " needs " + count + " more steps, beyond the limit of " +
+                         std::to_string(limit) +
+                         " continuous steps per run (run option max-time-steps, "
+                         "--max-time-steps)");
+  }
+  return true;
 }
 
 void Simulation::emitRow() {
@@ -122,13 +208,7 @@ RunStatus Simulation::finish() {
     e.message = "expected " + formatValue(ex) + " but observed " + formatValue(ob);
     e.object = Store::kSimulator;
     for (const char* field : {"observes", "expects"}) {
-      int32_t id = model_.nameId(Name{field, 0});
-      const CStmt* at = nullptr;  // the first `simulator.observes := ...` (8.12)
-      for (const ClassInfo& c : model_.classes)
-        forEachStmt(c.body, [&](const CStmt& st) {
-          if (!at && id >= 0 && st.op == StmtOp::AssignDyn && st.name == id) at = &st;
-        });
-      if (at) {
+      if (const CStmt* at = assignmentTo(model_, field)) {  // `simulator.observes := ...` (8.12)
         e.range = at->range;
         break;
       }
@@ -163,8 +243,12 @@ bool Simulation::stepOnce(bool& producedRow) {
     producedRow = rows_ > before;
     return false;
   }
+  bool continuous = s.resultType == ResultType::FixedPoint;
+  double before = t.asDouble();
+  if (continuous && !checkTime()) return false;
   StepStatus st = semantics_.step(model_, s);
   ++steps_;
+  if (options_.endTime || options_.timeStep) applyOverrides();
   if (st == StepStatus::Error) {
     end(RunStatus::Error);
     return false;
@@ -176,6 +260,15 @@ bool Simulation::stepOnce(bool& producedRow) {
   lastWasRow_ = false;
   if (stepObserver_) stepObserver_(s);
   ResultType rt = s.resultType;
+  if (continuous && rt == ResultType::Continuous) {
+    ++timeSteps_;
+    double now = s.time();
+    if (!(now >= before))  // a semantics' step may stop at its start (an event), never before
+      return timeError("time", "a continuous step of " + semantics_.info().id +
+                                   " moved simulator.time from " + formatDouble(before) +
+                                   " to " + formatDouble(now));
+    lastTime_ = now;
+  }
   if (!firstRowDone_) {
     if (rt != ResultType::FixedPoint) return true;
     emitRow();
@@ -204,11 +297,33 @@ bool Simulation::stepOnce(bool& producedRow) {
   return true;
 }
 
+// Memory exhaustion anywhere in a step (a vector that doubles, objects without end) ends the
+// run with an error instead of an abort. What the step had half done is abandoned with it.
+bool Simulation::guardedStep(bool& producedRow) {
+  try {
+    return stepOnce(producedRow);
+  } catch (const std::bad_alloc&) {
+  } catch (const std::length_error&) {
+  }
+  outOfMemory();
+  return false;
+}
+
+void Simulation::outOfMemory() {
+  RuntimeError err;
+  err.message =
+      "out of memory: the model needs more memory than this machine has (a vector or a "
+      "number of objects growing without bound? see the run options max-objects and "
+      "max-vector-length)";
+  setError(*state_, err);
+  end(RunStatus::Error);
+}
+
 RunStatus Simulation::stepToNextRow() {
   if (!initialised_ && init() != RunStatus::Running) return status_;
   if (status_ != RunStatus::Running) return status_;
   bool row = false;
-  while (stepOnce(row))
+  while (guardedStep(row))
     if (row) return status_;
   return status_;
 }
@@ -216,7 +331,7 @@ RunStatus Simulation::stepToNextRow() {
 RunStatus Simulation::run() {
   if (!initialised_ && init() != RunStatus::Running) return status_;
   bool row = false;
-  while (status_ == RunStatus::Running && stepOnce(row)) {
+  while (status_ == RunStatus::Running && guardedStep(row)) {
   }
   return status_;
 }

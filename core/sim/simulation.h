@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -87,11 +88,19 @@ class Simulation {
   uint64_t rowObjectsVersion_ = ~0ull;
   bool lastWasRow_ = false;
 
+  double lastTime_ = -std::numeric_limits<double>::infinity();  // after the last continuous step
+  uint64_t timeSteps_ = 0;                                       // continuous steps so far
+
   void emitRow();
+  void applyOverrides();
+  bool checkTime();
+  bool timeError(const char* field, std::string message);
   bool wantsRow(ResultType rt);
   RunStatus finish();
   RunStatus end(RunStatus s);
   bool stepOnce(bool& producedRow);
+  bool guardedStep(bool& producedRow);
+  void outOfMemory();
 };
 
 }  // namespace acumen::sim

@@ -274,7 +274,8 @@ void CsvTraceWriter::onRow(const RowView& row) {
     colsOf_[si].push_back(static_cast<int>(cols_.size()));  // end marker
   }
   auto writeLine = [&](const std::string& s) {
-    if (std::fwrite(s.data(), 1, s.size(), f_) != s.size()) fail("cannot write " + path_);
+    if (ok_ && std::fwrite(s.data(), 1, s.size(), f_) != s.size())
+      fail("cannot write " + path_ + ": " + std::strerror(errno));
   };
   if (!headerWritten_) {
     line_ = "time";
@@ -313,7 +314,7 @@ void CsvTraceWriter::onRow(const RowView& row) {
 void CsvTraceWriter::onEnd() {
   if (ended_ || !f_) return;
   ended_ = true;
-  if (std::fclose(f_) != 0) fail("cannot write " + path_);
+  if (std::fclose(f_) != 0) fail("cannot write " + path_ + ": " + std::strerror(errno));
   f_ = nullptr;
   if (!ok_ || cols_.size() <= headerCols_) return;
   // Objects appeared after the header: rewrite once with the full header, padding every row.
@@ -353,11 +354,11 @@ void CsvTraceWriter::onEnd() {
 
 // --- JSON lines ----------------------------------------------------------------------------
 
-JsonLinesTraceWriter::JsonLinesTraceWriter(std::string path) {
-  f_ = std::fopen(path.c_str(), "wb");
+JsonLinesTraceWriter::JsonLinesTraceWriter(std::string path) : path_(std::move(path)) {
+  f_ = std::fopen(path_.c_str(), "wb");
   if (!f_) {
     ok_ = false;
-    error_ = "cannot write " + path + ": " + std::strerror(errno);
+    error_ = "cannot write " + path_ + ": " + std::strerror(errno);
   }
 }
 
@@ -369,14 +370,18 @@ void JsonLinesTraceWriter::onRow(const RowView& row) {
   if (!f_) return;
   std::string s = rowJson(row);
   s += '\n';
-  if (std::fwrite(s.data(), 1, s.size(), f_) != s.size()) {
+  if (ok_ && std::fwrite(s.data(), 1, s.size(), f_) != s.size()) {
     ok_ = false;
-    error_ = "cannot write the trace";
+    error_ = "cannot write " + path_ + ": " + std::strerror(errno);
   }
 }
 
 void JsonLinesTraceWriter::onEnd() {
-  if (f_) std::fclose(f_);
+  // fclose flushes the buffer: a full disk (or /dev/full) shows here for short traces.
+  if (f_ && std::fclose(f_) != 0 && ok_) {
+    ok_ = false;
+    error_ = "cannot write " + path_ + ": " + std::strerror(errno);
+  }
   f_ = nullptr;
 }
 

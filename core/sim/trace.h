@@ -158,6 +158,7 @@ class JsonLinesTraceWriter : public RowListener {
   void onEnd() override;
 
  private:
+  std::string path_;
   std::FILE* f_ = nullptr;
   bool ok_ = true;
   std::string error_;

@@ -2,9 +2,13 @@
 // O(log lines). Columns count code points, so a caret lines up under non-ASCII text.
 #include "core/support/source.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <fstream>
-#include <sstream>
+#include <cerrno>
+#include <cstring>
 
 namespace acumen {
 
@@ -20,19 +24,71 @@ SourceFile::SourceFile(std::string name, std::string text)
   }
 }
 
-bool SourceFile::load(const std::string& path, SourceFile& out, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (error) *error = "cannot open file '" + path + "'";
+// strerror's text with a lower-case first letter, as in "no such file or directory".
+static std::string reason(int err) {
+  std::string r = std::strerror(err);
+  if (!r.empty() && r[0] >= 'A' && r[0] <= 'Z' && !(r.size() > 1 && r[1] >= 'A' && r[1] <= 'Z'))
+    r[0] = static_cast<char>(r[0] - 'A' + 'a');
+  return r;
+}
+
+static std::string kindOf(mode_t m) {
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISFIFO(m)) return "a pipe";
+  if (S_ISSOCK(m)) return "a socket";
+  return "not a regular file";
+}
+
+bool SourceFile::load(const std::string& path, SourceFile& out, std::string* error,
+                      size_t maxBytes, Failure* failure) {
+  auto fail = [&](Failure f, const std::string& msg) {
+    if (error) *error = msg;
+    if (failure) *failure = f;
     return false;
+  };
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat decides before any read.
+  int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail(Failure::CannotOpen, "cannot open '" + path + "': " + reason(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    return fail(Failure::CannotOpen, "cannot open '" + path + "': " + reason(errno));
+  if (S_ISDIR(st.st_mode))
+    return fail(Failure::CannotOpen, "cannot open '" + path + "': " + reason(EISDIR));
+  if (!S_ISREG(st.st_mode))
+    return fail(Failure::Refused,
+                "refusing '" + path + "': " + kindOf(st.st_mode) + ", not a model file");
+  auto tooLarge = [&] {
+    return fail(Failure::Refused, "refusing '" + path + "': larger than " +
+                                      std::to_string(maxBytes >> 20) + " MiB (" +
+                                      std::to_string(maxBytes) + " bytes), the limit of a model file");
+  };
+  if (static_cast<unsigned long long>(st.st_size) > maxBytes) return tooLarge();
+  std::string text;
+  text.resize(static_cast<size_t>(st.st_size));
+  size_t got = 0;
+  // Read to the end even if the file grew after fstat, but never past the limit.
+  for (;;) {
+    if (got == text.size()) {
+      if (text.size() >= maxBytes + 1) break;
+      text.resize(std::min(maxBytes + 1, std::max<size_t>(text.size() * 2, 4096)));
+    }
+    ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail(Failure::ReadError, "cannot read '" + path + "': " + reason(errno));
+    }
+    if (n == 0) break;
+    got += static_cast<size_t>(n);
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    if (error) *error = "cannot read file '" + path + "'";
-    return false;
-  }
-  out = SourceFile(path, ss.str());
+  if (got > maxBytes) return tooLarge();
+  text.resize(got);
+  if (failure) *failure = Failure::None;
+  out = SourceFile(path, std::move(text));
   return true;
 }
 

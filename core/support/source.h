@@ -32,8 +32,20 @@ class SourceFile {
   SourceFile() = default;
   SourceFile(std::string name, std::string text);
 
-  // Reads a file; returns false (and leaves *error set) when it cannot be read.
-  static bool load(const std::string& path, SourceFile& out, std::string* error);
+  // The largest model file load() reads (16 MiB: the largest model of the Acumen
+  // distribution is below 100 KiB). Documented with the other limits in core/README.md.
+  static constexpr size_t kMaxFileBytes = size_t{16} << 20;
+
+  // Why load() failed. CannotOpen: the path names nothing readable (no such file,
+  // permission denied, a loop of links, a directory); Refused: it names something that is
+  // not a model (a device, a FIFO, a socket) or a file above the size limit, refused before
+  // reading; ReadError: reading failed part way.
+  enum class Failure { None, CannotOpen, Refused, ReadError };
+
+  // Reads a regular file of at most maxBytes bytes; returns false (and leaves *error set to
+  // "cannot open 'PATH': no such file or directory" and the like) when it cannot.
+  static bool load(const std::string& path, SourceFile& out, std::string* error,
+                   size_t maxBytes = kMaxFileBytes, Failure* failure = nullptr);
 
   const std::string& name() const { return name_; }
   const std::string& text() const { return text_; }

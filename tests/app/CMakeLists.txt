@@ -18,3 +18,4 @@ foreach(src ${IDE_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES LABELS "app" TIMEOUT 300 ENVIRONMENT
     "XDG_CONFIG_HOME=${IDE_TEST_HOME}/config;ACUMEN_AUTOSAVE_DIR=${IDE_TEST_HOME}/autosave;ACUMEN_NO_DIALOGS=1")
 endforeach()
+

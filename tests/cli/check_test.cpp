@@ -145,7 +145,8 @@ TEST(CliCheck, BadInputsOfIssue2ExitOneWithAPosition) {
 TEST(CliCheck, UsageErrorsExitTwo) {
   Result missing = run("check '" + (kTmp / "does_not_exist.acm").string() + "'");
   EXPECT_EQ(missing.code, 2);
-  EXPECT_NE(missing.err.find("cannot open file"), std::string::npos);
+  EXPECT_NE(missing.err.find("cannot open"), std::string::npos);
+  EXPECT_NE(missing.err.find("no such file or directory"), std::string::npos) << missing.err;
   Result unknown = run("check --bogus " + quoted(write("ok2.acm", kValid)));
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.err.find("unknown option '--bogus'"), std::string::npos);
