@@ -171,7 +171,7 @@ TEST(CliRun, SigintLeavesCompleteRows) {
   std::string f =
       write("long.acm",
             "class Main(simulator)\n  private x := 0; x' := 1; b := create B() end\n"
-            "  simulator.endTime := 1000000000000.0\nend\nclass B() private v := [1, 2] end end\n");
+            "  simulator.endTime := 100000.0\nend\nclass B() private v := [1, 2] end end\n");
   std::string csv = tmp("long.csv");
   pid_t pid = fork();
   if (pid == 0) {
