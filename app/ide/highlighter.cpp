@@ -5,16 +5,10 @@
 
 #include "app/ide/text_positions.h"
 #include "core/lang/lexer.h"
-#include "core/lang/parser.h"
 
 namespace acumen::ide {
 
 Highlighter::Highlighter(QTextDocument* document) : QSyntaxHighlighter(document) {
-  // The reserved words depend on the file's dialect (DIALECT-2015 1.5), which its first
-  // definition decides: look again when the text near the top changes.
-  connect(document, &QTextDocument::contentsChange, this, [this](int pos, int, int) {
-    if (pos < kDialectWindow) updateDialect();
-  });
   auto make = [](QColor c, bool bold = false) {
     QTextCharFormat f;
     f.setForeground(c);
@@ -61,16 +55,6 @@ void Highlighter::formatVisible(int firstBlock, int lastBlock) {
   }
 }
 
-void Highlighter::updateDialect() {
-  QString head = document()->toPlainText().left(kDialectWindow);
-  QByteArray utf8 = head.toUtf8();
-  bool d15 = readFileHeader(SourceFile("", std::string(utf8.constData(), utf8.size()))).dialect ==
-             Dialect::Acumen2015;
-  if (d15 == m_dialect2015) return;
-  m_dialect2015 = d15;
-  QMetaObject::invokeMethod(this, &Highlighter::rehighlight, Qt::QueuedConnection);
-}
-
 void Highlighter::highlightBlock(const QString& text) {
   if (!m_enabled) {
     setCurrentBlockState(0);
@@ -83,10 +67,8 @@ void Highlighter::highlightBlock(const QString& text) {
   QByteArray utf8 = text.toUtf8();
   std::vector<Token> tokens;
   tokens.reserve(16);
-  LexOptions lo;
-  lo.dialect2015 = m_dialect2015;
-  LexState out = lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in,
-                         tokens, lo);
+  LexState out =
+      lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in, tokens);
   setCurrentBlockState(out.inBlockComment ? 1 : 0);
   if (!format) {
     setCurrentBlockUserData(nullptr);

@@ -45,24 +45,6 @@ class HighlighterTest : public QObject {
     QVERIFY(same(formatAt(doc, 0, 18), h.format(Highlighter::Operator)));  // =
   }
 
-  void the2015DialectHasItsOwnKeywords() {
-    QTextDocument doc;
-    Highlighter h(&doc);
-    load(doc, h, QStringLiteral("model Main(s) =\nalways if x <> 1 then x+ = 1 noelse"));
-    QCoreApplication::processEvents();
-    QVERIFY(h.isDialect2015());
-    QVERIFY(same(formatAt(doc, 0, 0), h.format(Highlighter::Keyword)));   // model
-    QVERIFY(same(formatAt(doc, 1, 0), h.format(Highlighter::Keyword)));   // always
-    QVERIFY(same(formatAt(doc, 1, 17), h.format(Highlighter::Keyword)));  // then
-    QVERIFY(same(formatAt(doc, 1, 29), h.format(Highlighter::Keyword)));  // noelse
-    QVERIFY(same(formatAt(doc, 1, 12), h.format(Highlighter::Operator)));  // <>
-    // The same words in a 2013 file are plain names.
-    load(doc, h, QStringLiteral("class Main(s)\n  private model := 0 end end"));
-    QCoreApplication::processEvents();
-    QVERIFY(!h.isDialect2015());
-    QVERIFY(formatAt(doc, 1, 10).foreground() == QBrush());  // model
-  }
-
   void blockCommentSpansLines() {
     QTextDocument doc;
     Highlighter h(&doc);
