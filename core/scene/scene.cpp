@@ -185,16 +185,22 @@ bool readEntry(const Value& e, uint32_t objectKey, uint32_t index, const SceneCo
   const char* field = "_3D";
   if (!e.isVector())
     return fail(ctx, field, describeValue(e) + " is not a valid `_3D` value", diag);
-  if (e.size() != 5 && e.size() != 6)
-    return fail(ctx, field,
-                "an entry must have 5 or 6 elements, but " + describeValue(e) + " has " +
-                    std::to_string(e.size()),
-                diag);
+  // 2013 entries have 5 or 6 elements (10.3); the 2015 dialect's named-attribute shapes desugar
+  // to 7 (kind, centre, size, colour, rotation, coordinates, transparency) or, for Text and OBJ,
+  // 8 with the content sixth (DIALECT-2015 2.5).
+  const std::string lengths =
+      "an entry must have 5 or 6 elements (7, or 8 for Text and OBJ, in "
+      "the 2015 form), but " +
+      describeValue(e) + " has " + std::to_string(e.size());
+  if (e.size() < 5 || e.size() > 8) return fail(ctx, field, lengths, diag);
   const ValueVec& el = e.elems();
   s = Shape{};
   s.id = {objectKey, index};
   if (!el[0].isString() || !kindFromString(el[0].str(), s.kind))
     return fail(ctx, field, describeValue(el[0]) + " is not a shape kind", diag);
+  const bool hasContent = s.kind == ShapeKind::Text || s.kind == ShapeKind::OBJ;
+  const bool form2015 = e.size() >= 7;
+  if (form2015 && e.size() != (hasContent ? 8u : 7u)) return fail(ctx, field, lengths, diag);
   const char* sizeProblem = "";
   if (!readSize(s.kind, el[2], s.size, &sizeProblem))
     return fail(ctx, field, std::string(sizeProblem) + ", not " + describeValue(el[2]), diag);
@@ -219,7 +225,22 @@ bool readEntry(const Value& e, uint32_t objectKey, uint32_t index, const SceneCo
     return fail(ctx, field, "the angles must be finite, not " + describeValue(el[4]), diag);
   for (double& c : s.colour) c = std::clamp(c, 0.0, 1.0);
 
-  const Value* extra = e.size() == 6 ? &el[5] : nullptr;
+  const Value* extra = e.size() == 6 || (form2015 && hasContent) ? &el[5] : nullptr;
+  if (form2015) {
+    const Value& coords = el[hasContent ? 6 : 5];
+    const Value& t = el[hasContent ? 7 : 6];
+    if (!coords.isString())
+      return fail(ctx, field,
+                  "the coordinates must be \"Global\" or \"Camera\", not " + describeValue(coords),
+                  diag);
+    if (!t.isNumber())
+      return fail(ctx, field, "the transparency must be a number, not " + describeValue(t), diag);
+    double tv = t.asDouble();
+    if (!(tv <= 1.0))
+      return fail(ctx, field, "the transparency must be at most 1, not " + describeValue(t), diag);
+    // Negative is opaque; 0..1 translucent (2.5). Camera-fixed shapes are drawn in world space.
+    s.transparent = tv >= 0.0;
+  }
   switch (s.kind) {
     case ShapeKind::Text:
       if (!extra || !(extra->isString() || extra->isNumber()))
@@ -241,7 +262,7 @@ bool readEntry(const Value& e, uint32_t objectKey, uint32_t index, const SceneCo
       break;
     default:
       // 10.3: "transparent" makes the shape translucent; any other extra is ignored.
-      s.transparent = extra && extra->isString() && extra->str() == "transparent";
+      if (!form2015) s.transparent = extra && extra->isString() && extra->str() == "transparent";
       break;
   }
   return true;

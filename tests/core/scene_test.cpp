@@ -144,7 +144,31 @@ TEST_F(SceneErrors, EntryLength) {
               "an entry must have 5 or 6 elements");
   ValueVec seven{str("Box"),  v3(0, 0, 0), v3(1, 1, 1), v3(0, 0, 0),
                  v3(0, 0, 0), str("a"),    str("b")};
-  expectError(vec(seven), "an entry must have 5 or 6 elements");
+  // Seven elements are the 2015 form (coordinates, transparency): checked as such.
+  expectError(vec(seven), "the transparency must be a number, not \"b\"");
+  ValueVec nine(seven);
+  nine.push_back(num(0));
+  nine.push_back(num(0));
+  expectError(vec(nine), "an entry must have 5 or 6 elements");
+  ValueVec text7{str("Text"), v3(0, 0, 0),   num(1), v3(0, 0, 0),
+                 v3(0, 0, 0), str("Global"), num(-1)};
+  expectError(vec(text7), "8 for Text and OBJ");
+}
+
+TEST_F(SceneErrors, The2015FormIsAccepted) {
+  // ("Box", centre, size, colour, rotation, coordinates, transparency) (DIALECT-2015 2.5).
+  ValueVec box{str("Box"),  v3(1, 2, 3),   v3(1, 1, 1), v3(1, 0, 0),
+               v3(0, 0, 0), str("Global"), num(-1)};
+  ASSERT_TRUE(ok(vec(box))) << diag.message;
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].position[2], 3.0);
+  EXPECT_FALSE(out[0].transparent);
+  ValueVec text{str("Text"), v3(0, 0, 0), num(1),        v3(0, 0, 0),
+                v3(0, 0, 0), str("hi"),   str("Global"), num(0.5)};
+  out.clear();
+  ASSERT_TRUE(ok(vec(text))) << diag.message;
+  EXPECT_EQ(out[0].text, "hi");
+  EXPECT_TRUE(out[0].transparent);
 }
 
 TEST_F(SceneErrors, Kinds) {
