@@ -100,8 +100,7 @@ void Simulation::applyOverrides() {
   // here after every step, for every semantics.
   Store& st = state_->store();
   if (options_.endTime) st.slot(Store::kSimulator, kSimEndTime) = Value::real(*options_.endTime);
-  if (options_.timeStep)
-    st.slot(Store::kSimulator, kSimTimeStep) = Value::real(*options_.timeStep);
+  if (options_.timeStep) st.slot(Store::kSimulator, kSimTimeStep) = Value::real(*options_.timeStep);
 }
 
 bool Simulation::timeError(const char* field, std::string message) {
@@ -144,12 +143,15 @@ bool Simulation::checkTime() {
   uint64_t limit = s.limits.maxTimeSteps;
   double left = limit > timeSteps_ ? static_cast<double>(limit - timeSteps_) : 0.0;
   double needed = (e - t) / h;
-  if (needed > left) {
+  // The projection is judged once, before the first continuous step: a model that shrinks its
+  // time step as it goes (Achilles and the tortoise) would otherwise be refused mid-run for steps
+  // it never takes. After that only the steps actually taken count against the limit.
+  bool refuse = timeSteps_ == 0 ? needed > left : left <= 0.0;
+  if (refuse) {
     // Blame what was set on the command line, else an absurd end time, else the time step.
-    bool blameEnd = options_.endTime && !options_.timeStep
-                        ? true
-                        : options_.timeStep && !options_.endTime ? false
-                                                                 : !(std::fabs(e) < 1e15);
+    bool blameEnd = options_.endTime && !options_.timeStep   ? true
+                    : options_.timeStep && !options_.endTime ? false
+                                                             : !(std::fabs(e) < 1e15);
     std::string count = std::isfinite(needed) ? "about " + formatDouble(std::ceil(needed))
                                               : std::string("more than 1.0E308");
     return timeError(blameEnd ? "endTime" : "timeStep",
@@ -265,8 +267,8 @@ bool Simulation::stepOnce(bool& producedRow) {
     double now = s.time();
     if (!(now >= before))  // a semantics' step may stop at its start (an event), never before
       return timeError("time", "a continuous step of " + semantics_.info().id +
-                                   " moved simulator.time from " + formatDouble(before) +
-                                   " to " + formatDouble(now));
+                                   " moved simulator.time from " + formatDouble(before) + " to " +
+                                   formatDouble(now));
     lastTime_ = now;
   }
   if (!firstRowDone_) {

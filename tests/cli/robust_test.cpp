@@ -27,7 +27,8 @@ const fs::path kTmp = cli_test::tmpDir("robust");
 // Runs a shell command line, stdout and stderr apart.
 Result sh(const std::string& cmd) {
   fs::path out = kTmp / "stdout.txt", err = kTmp / "stderr.txt";
-  int status = std::system(("(" + cmd + ") >'" + out.string() + "' 2>'" + err.string() + "'").c_str());
+  int status =
+      std::system(("(" + cmd + ") >'" + out.string() + "' 2>'" + err.string() + "'").c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = cli_test::slurp(out);
@@ -140,10 +141,25 @@ TEST(Robust, TimeStepThatNoLongerAdvancesTimeIsAnError) {
   EXPECT_NE(r.err.find("stuck.acm:3:"), std::string::npos) << r.err;
 }
 
+TEST(Robust, ATimeStepShrunkForAWhileMidRunIsNotRefused) {
+  // Models that shrink the step near an event (Achilles and the tortoise) take few small steps;
+  // projecting the whole remaining run at the small step would refuse them for steps never taken.
+  std::string p =
+      write("shrink.acm",
+            "class Main(simulator)\n  private n := 0 end\n"
+            "  if n == 0 && simulator.time > 0.5 simulator.timeStep := 1.0e-9; n := 1 end;\n"
+            "  if n == 1 && simulator.time > 0.5 + 5.0e-9 simulator.timeStep := 0.01; n := 2 end;\n"
+            "  simulator.endTime := 2\nend\n");
+  Result r = cli("run " + p + " --final-json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"n\": 2"), std::string::npos) << r.out.substr(0, 400);
+}
+
 TEST(Robust, TimeMovingBackwardsIsAnError) {
-  std::string p = write("back.acm",
-                        "class Main(simulator)\n  private n := 0 end\n"
-                        "  if simulator.time > 0.5 && n == 0 simulator.time := 0; n := 1 end\nend\n");
+  std::string p =
+      write("back.acm",
+            "class Main(simulator)\n  private n := 0 end\n"
+            "  if simulator.time > 0.5 && n == 0 simulator.time := 0; n := 1 end\nend\n");
   Result r = cli("run " + p);
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("simulator.time moved backwards"), std::string::npos) << r.err;
@@ -238,8 +254,8 @@ TEST(Robust, SigtermKeepsEveryCompleteRow) {
   fs::path trace = kTmp / "term.csv";
   std::string cmd = std::string("'") + ACUMEN_CLI + "' run " + p + " --trace '" + trace.string() +
                     "' 2>'" + (kTmp / "term.err").string() + "' & echo $! > '" +
-                    (kTmp / "pid").string() + "'; wait $!; echo $? > '" +
-                    (kTmp / "rc").string() + "'";
+                    (kTmp / "pid").string() + "'; wait $!; echo $? > '" + (kTmp / "rc").string() +
+                    "'";
   std::thread runner([&] { std::system(cmd.c_str()); });
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   pid_t pid = std::stoi(cli_test::slurp(kTmp / "pid"));
