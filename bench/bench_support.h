@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/engine_environment.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 
@@ -60,7 +61,10 @@ std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, const CompiledMo
     hand();
     auto t1 = Clock::now();
     double c1 = cpuSeconds();
-    simulation = std::make_unique<sim::Simulation>(model, sim::registry().defaultSemantics());
+    sim::SimulationOptions options;
+    options.engine = app::engineOptionsFromEnvironment();  // ACUMEN_NO_KERNELS and the others
+    simulation =
+        std::make_unique<sim::Simulation>(model, sim::registry().defaultSemantics(), options);
     auto t2 = Clock::now();
     double c2 = cpuSeconds();
     sim::RunStatus status = simulation->run();

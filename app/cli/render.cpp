@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "app/engine_environment.h"
 #include "core/scene/frames.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
@@ -301,6 +302,7 @@ int runRender(const std::vector<std::string>& args) {
   RunRequest request;
   request.semantics = semantics;
   request.simulation = o.sim;
+  request.simulation.engine = app::engineOptionsFromEnvironment();
   LoadedModel loaded = load(loadedSource, request);
   if (!loaded.diags.all().empty()) std::cerr << loaded.rendered();
   if (!loaded) return 1;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "app/engine_environment.h"
 #include "core/sim/hypotheses.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/semantics_reference.h"
@@ -47,9 +48,12 @@ constexpr const char* kRunHelp =
     "  --max-time-steps N    bound on continuous steps of the run (default 100000000); a run\n"
     "                        whose timeStep cannot reach endTime within it stops before it\n"
     "                        starts\n"
-    "  --no-kernels          run every class body through the interpreter (the compiled kernels\n"
-    "                        give the same results bit for bit; for comparing, and timing)\n"
-    "  --no-native           keep the kernels interpreted (no native code; same results)\n"
+    "  --engine E            reference (the interpreter alone), kernels (compiled kernels) or\n"
+    "                        native (kernels and native code; the default). Same results bit for\n"
+    "                        bit; for comparing and timing\n"
+    "  --stats               print the kernel report (lanes run, lanes that fell back) on stderr\n"
+    "  --no-kernels          the same as --engine reference\n"
+    "  --no-native           the same as --engine kernels (no native code; same results)\n"
     "  --help                show this help\n"
     "\n"
     "Exit status: 0 the run reached its end time, 1 error in the model, 2 usage error,\n"
@@ -116,8 +120,11 @@ bool parseCount(const std::string& s, double max, uint64_t& out) {
 
 int runRun(const std::vector<std::string>& args) {
   std::string file, semanticsId, tracePath, format = "csv";
-  bool finalJson = false, snapshots = false, kernels = true, native = true;
+  bool finalJson = false, snapshots = false;
   sim::SimulationOptions opts;
+  // The environment first (app/engine_environment.h), the flags over it.
+  opts.engine = app::engineOptionsFromEnvironment();
+  bool stats = app::kernelStatsFromEnvironment();
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](std::string& out) {
@@ -150,10 +157,20 @@ int runRun(const std::vector<std::string>& args) {
       finalJson = true;
     } else if (a == "--snapshots") {
       snapshots = finalJson = true;
+    } else if (a == "--engine") {
+      using E = EngineOptions::Engine;
+      if (!value(v) || (v != "reference" && v != "kernels" && v != "native"))
+        return usageError("run: --engine must be reference, kernels or native");
+      opts.engine.engine = v == "reference" ? E::Reference
+                           : v == "kernels" ? E::Kernels
+                                            : E::Native;
     } else if (a == "--no-kernels") {
-      kernels = false;
+      opts.engine.engine = EngineOptions::Engine::Reference;
     } else if (a == "--no-native") {
-      native = false;
+      if (opts.engine.engine == EngineOptions::Engine::Native)
+        opts.engine.engine = EngineOptions::Engine::Kernels;
+    } else if (a == "--stats") {
+      stats = true;
     } else if (a == "--max-discrete-steps" || a == "--max-objects" || a == "--max-time-steps" ||
                a == "--max-object-depth" || a == "--max-vector-length") {
       // Object ids are 32-bit; step counts stop at 10^15 (far beyond any run that ends).
@@ -213,8 +230,6 @@ int runRun(const std::vector<std::string>& args) {
     }
   }
 
-  if (!kernels) simulation.state().machine.useKernels = false;
-  if (!native) simulation.state().machine.jitThreshold = Machine::kNoJit;
   if (trace.listener) simulation.addListener(trace.listener.get());
   std::unique_ptr<sim::SnapshotRecorder> recorder;
   if (snapshots) {
@@ -228,7 +243,7 @@ int runRun(const std::vector<std::string>& args) {
   auto previousInt = std::signal(SIGINT, onSignal);
   auto previousTerm = std::signal(SIGTERM, onSignal);
   sim::RunStatus status = simulation.run();
-  if (std::getenv("ACUMEN_KERNEL_STATS"))  // which classes ran as kernels (core/eval/README.md)
+  if (stats)  // which classes ran as kernels (core/eval/README.md)
     std::cerr << simulation.state().machine.kernelReport();
   std::signal(SIGINT, previousInt);
   std::signal(SIGTERM, previousTerm);

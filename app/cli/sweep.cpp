@@ -133,8 +133,10 @@ int parseArgs(const std::vector<std::string>& args, Args& out, bool& done) {
     } else if (a == "--zip" || a == "--yes" || a == "--no-kernels" || a == "--no-native") {
       if (a == "--zip") out.plan.zip = true;
       if (a == "--yes") out.plan.allowLarge = true;
-      if (a == "--no-kernels") out.run.kernels = false;
-      if (a == "--no-native") out.run.native = false;
+      using E = EngineOptions::Engine;
+      if (a == "--no-kernels") out.run.simulation.engine.engine = E::Reference;
+      if (a == "--no-native" && out.run.simulation.engine.engine == E::Native)
+        out.run.simulation.engine.engine = E::Kernels;
       keep(0);
     } else if (a == "--list") {
       out.list = true;

@@ -5,6 +5,7 @@
 #include "core/scene/frames.h"
 #include "core/scene/scene.h"
 #include "core/sim/pipeline.h"
+#include "app/engine_environment.h"
 #include "core/sim/semantics.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
@@ -229,6 +230,7 @@ std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const 
                                                      QVector<RunDiagnostic>& diagnostics) {
   RunRequest request;
   request.semantics = sim::registry().find(semanticsId.toStdString());  // null: the default
+  request.simulation.engine = app::engineOptionsFromEnvironment();
   QByteArray utf8 = text.toUtf8();
   LoadedModel loaded =
       load(std::make_shared<const SourceFile>(

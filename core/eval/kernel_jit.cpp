@@ -596,7 +596,8 @@ bool jitAvailable() {
 }
 
 std::unique_ptr<NativeKernel> compileNative(const Kernel& k, const JitPlan& plan,
-                                            const JitHooks& hooks, std::string* error) {
+                                            const JitHooks& hooks, std::string* error,
+                                            bool dumpAssembly) {
   int32_t vecBegin = 0, vecEnd = 0;
   if (!Value::vectorLayout(vecBegin, vecEnd) && (!plan.vecLoads.empty() || [&] {
         for (const JitPlan::Store& st : plan.stores)
@@ -610,8 +611,8 @@ std::unique_ptr<NativeKernel> compileNative(const Kernel& k, const JitPlan& plan
   Errors errors;
   code.init(runtime().environment());
   code.setErrorHandler(&errors);
-  FileLogger logger(stderr);  // ACUMEN_JIT_DUMP=1: the machine code, as assembly
-  if (std::getenv("ACUMEN_JIT_DUMP")) code.setLogger(&logger);
+  FileLogger logger(stderr);  // EngineOptions::jitDump: the machine code, as assembly
+  if (dumpAssembly) code.setLogger(&logger);
   x86::Compiler cc(&code);
   FuncNode* f = cc.addFunc(FuncSignatureT<uint32_t, const void*>(CallConvId::kHost));
   Emitter e(cc, k, plan, hooks);
@@ -658,7 +659,7 @@ bool jitAvailable() {
   return false;
 }
 std::unique_ptr<NativeKernel> compileNative(const Kernel&, const JitPlan&, const JitHooks&,
-                                            std::string* error) {
+                                            std::string* error, bool) {
   if (error) *error = "no native code generator for this architecture";
   return nullptr;
 }

@@ -104,8 +104,10 @@ class NativeKernel {
 bool jitAvailable();
 
 // Compiles kernel `k` (single object, stride 1) with `plan`; nullptr when the JIT is
-// unavailable or fails (the interpreter then runs the kernel). `error` gets asmjit's message.
+// unavailable or fails (the interpreter then runs the kernel). `error` gets asmjit's message;
+// `dumpAssembly` prints the generated code on stderr.
 std::unique_ptr<NativeKernel> compileNative(const Kernel& k, const JitPlan& plan,
-                                            const JitHooks& hooks, std::string* error = nullptr);
+                                            const JitHooks& hooks, std::string* error = nullptr,
+                                            bool dumpAssembly = false);
 
 }  // namespace acumen

@@ -33,6 +33,22 @@ struct ExecConfig {
   bool deferCreate = false;             // 2015: creations collected, performed after traversal
 };
 
+// Which engine runs the class bodies, and its switches: run options passed down from the
+// caller (sim::SimulationOptions::engine). core/ reads no environment variable; app/ fills
+// these from its flags and from ACUMEN_NO_KERNELS, ACUMEN_NO_JIT, ACUMEN_JIT_THRESHOLD,
+// ACUMEN_KERNEL_DUMP and ACUMEN_JIT_DUMP (app/engine_environment.h).
+struct EngineOptions {
+  enum class Engine : uint8_t {
+    Reference,  // the interpreter alone: no kernels, no native code
+    Kernels,    // class bodies as compiled kernels where they compile (kernel.h)
+    Native,     // and native code for a single-object kernel that runs often (kernel_jit.h)
+  };
+  Engine engine = Engine::Native;
+  uint64_t jitThreshold = 200;  // runs of a kernel before it gets native code (Native)
+  bool kernelDump = false;      // each kernel's listing, native code sizes, on stderr
+  bool jitDump = false;         // the native code as assembly, on stderr
+};
+
 // A run-time error of the model, with where it happened. Thrown inside the engine only; the
 // simulation layer turns it into a Diagnostic.
 struct RuntimeError {
@@ -113,12 +129,7 @@ struct InitRecord {
 
 class Machine {
  public:
-  // ACUMEN_NO_KERNELS=1 in the environment runs everything through the tree walk (for
-  // comparing results when a kernel is suspected).
-  explicit Machine(const CompiledModel& m)
-      : useKernels(!std::getenv("ACUMEN_NO_KERNELS")),
-        jitThreshold(defaultJitThreshold()),
-        m_(&m) {}
+  explicit Machine(const CompiledModel& m) : m_(&m) {}
   // Kernels keep pointers into their own register files and into the store.
   Machine(const Machine&) = delete;
   Machine& operator=(const Machine&) = delete;
@@ -136,14 +147,16 @@ class Machine {
   const std::atomic<bool>* cancel = nullptr;
   std::vector<GuardSample>* guards = nullptr;
   std::vector<bool> pinned;  // per absolute slot: discrete writes ignored (CLI overrides)
-  bool useKernels = true;    // run class bodies as kernels where they compile (kernel.h)
+  // The engine switches of EngineOptions, set by configure() (tests also set them directly).
+  void configure(const EngineOptions& options);
+  bool useKernels = true;  // run class bodies as kernels where they compile (kernel.h)
   // A single-object kernel is translated to native code (kernel_jit.h) once it has run this
-  // many times; kNoJit: never. ACUMEN_NO_JIT=1 or ACUMEN_JIT_THRESHOLD=N in the environment
-  // set the default.
+  // many times; kNoJit: never.
   static constexpr uint64_t kNoJit = ~uint64_t{0};
   uint64_t jitThreshold = 200;
-  static uint64_t defaultJitThreshold();
-  bool useBatches = true;  // siblings of one class run as lanes of one batch (tests: false)
+  bool kernelDump = false;  // EngineOptions::kernelDump
+  bool jitDump = false;     // EngineOptions::jitDump
+  bool useBatches = true;   // siblings of one class run as lanes of one batch (tests: false)
   // Creation-time overrides and records (InitOverride, InitRecord); null: none. Read only by
   // initialStore; the overrides must outlive it.
   const std::vector<InitOverride>* initOverrides = nullptr;

@@ -44,7 +44,7 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
     kObj_.resize(kKernelLanes * nl);
   }
   if (kBaseObj_.size() < kKernelLanes * nb) kBaseObj_.resize(kKernelLanes * nb);
-  if (std::getenv("ACUMEN_KERNEL_DUMP")) std::fputs(disassembleKernel(*m_, ks.k).c_str(), stderr);
+  if (kernelDump) std::fputs(disassembleKernel(*m_, ks.k).c_str(), stderr);
   ks.state = KernelSlot::Ready;
   ks.lanes = 0;
   return &ks;
@@ -743,14 +743,14 @@ void Machine::compileJit(KernelSlot& ks) {
                               &Machine::nativeVecForWrite};
   std::string error;
   const auto t0 = std::chrono::steady_clock::now();
-  ks.native = compileNative(ks.k, ks.plan, hooks, &error);
+  ks.native = compileNative(ks.k, ks.plan, hooks, &error, jitDump);
   // A hook must not throw through native frames (they have no unwind information): with room
   // for every pend of one run, nativePend never allocates. (nativeVecForWrite allocates a new
   // vector only when the field holds something else; running out of memory there ends the
   // process.)
   if (kPend_.capacity() < ks.k.pends.size()) kPend_.reserve(ks.k.pends.size());
   ks.jit = ks.native ? KernelSlot::JitReady : KernelSlot::JitOff;
-  if (!std::getenv("ACUMEN_KERNEL_DUMP")) return;
+  if (!kernelDump) return;
   const char* cls = m_->classes[static_cast<size_t>(ks.k.cls)].name.c_str();
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -798,10 +798,11 @@ JitPlan::Pend Machine::nativePendPlan(const KPend& p) const {
   return np;
 }
 
-uint64_t Machine::defaultJitThreshold() {
-  if (std::getenv("ACUMEN_NO_JIT")) return kNoJit;
-  if (const char* t = std::getenv("ACUMEN_JIT_THRESHOLD")) return std::strtoull(t, nullptr, 10);
-  return 200;
+void Machine::configure(const EngineOptions& o) {
+  useKernels = o.engine != EngineOptions::Engine::Reference;
+  jitThreshold = o.engine == EngineOptions::Engine::Native ? o.jitThreshold : kNoJit;
+  kernelDump = o.kernelDump;
+  jitDump = o.jitDump;
 }
 
 void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {

@@ -38,6 +38,7 @@ Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
   state_->machine.maxLiveObjects = options_.limits.maxLiveObjects;
   state_->machine.maxObjectDepth = options_.limits.maxObjectDepth;
   state_->machine.maxVectorLength = options_.limits.maxVectorLength;
+  state_->machine.configure(options_.engine);
 }
 
 Simulation::~Simulation() = default;

@@ -23,6 +23,7 @@ struct SimulationOptions {
       endTime;  // overrides simulator.endTime (the model's writes to it are ignored)
   std::optional<double> timeStep;  // overrides simulator.timeStep
   RunLimits limits;
+  EngineOptions engine;  // reference interpreter, kernels or native code; dumps
 };
 
 enum class RunStatus {

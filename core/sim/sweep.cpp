@@ -861,8 +861,6 @@ RunResult Sweep::runOne(size_t index, const SweepRunOptions& options) const {
     Simulation sim(model_, sem, options.simulation);
     Machine& machine = sim.state().machine;
     machine.initOverrides = &overrides;
-    if (!options.kernels) machine.useKernels = false;
-    if (!options.native) machine.jitThreshold = Machine::kNoJit;
     sim.addListener(&aggs);
     if (options.cancel) sim.setCancelFlag(options.cancel);
     st = sim.run();

@@ -133,9 +133,7 @@ const char* statusName(RunResult::Status s);  // "pass", "fail", "error", "cance
 
 struct SweepRunOptions {
   const Semantics* semantics = nullptr;  // default: traditional
-  SimulationOptions simulation;
-  bool kernels = true;   // Machine::useKernels
-  bool native = true;    // Machine::jitThreshold (kNoJit when false)
+  SimulationOptions simulation;  // the engine switches too (SimulationOptions::engine)
   unsigned threads = 0;  // 0: every core
   // The order in which runs start (a permutation of 0..n-1; empty: 0, 1, ...). Results are
   // handed over in run order whatever it is (tests shuffle it).

@@ -126,6 +126,45 @@ TEST(CliRun, NoNativeGivesTheSameFinalStore) {
   EXPECT_EQ(r1.out, r2.out);
 }
 
+// --engine chooses the engine as a run option (core reads no environment variable); --stats
+// prints the kernel report, so each engine is seen to run: lanes under kernels, native code
+// under native, no kernel at all under reference. Every engine gives the same final store.
+TEST(CliRun, EngineOptionChoosesTheEngineAndStatsShowsIt) {
+  std::string f = write("ball6.acm", kBall);
+  auto final = [&](const std::string& flags) {
+    return sh(kCli + " run " + f + " --end-time 10 --final-json " + flags);
+  };
+  Result native = final("--engine native --stats");
+  Result kernels = final("--engine kernels --stats");
+  Result reference = final("--engine reference --stats");
+  ASSERT_EQ(native.status, 0) << native.out;
+  ASSERT_EQ(kernels.status, 0) << kernels.out;
+  ASSERT_EQ(reference.status, 0) << reference.out;
+  EXPECT_NE(native.out.find("native code"), std::string::npos) << native.out;
+  EXPECT_NE(kernels.out.find(" lanes, "), std::string::npos) << kernels.out;
+  EXPECT_EQ(kernels.out.find("native code"), std::string::npos) << kernels.out;
+  EXPECT_EQ(reference.out.find(" lanes, "), std::string::npos) << reference.out;
+  Result plain = final("");  // the default is native, without a report
+  ASSERT_EQ(plain.status, 0) << plain.out;
+  EXPECT_EQ(plain.out.find(" lanes, "), std::string::npos);
+  // The reports go to stderr; the final stores are equal.
+  auto store = [](const std::string& out) { return out.substr(out.find('{')); };
+  EXPECT_EQ(store(native.out), store(plain.out));
+  EXPECT_EQ(store(kernels.out), store(plain.out));
+  EXPECT_EQ(store(reference.out), store(plain.out));
+  // The old spellings stay: --no-kernels, --no-native, and the environment variables.
+  EXPECT_EQ(final("--no-kernels --stats").out.find(" lanes, "), std::string::npos);
+  EXPECT_EQ(final("--no-native --stats").out.find("native code"), std::string::npos);
+  Result env = sh("ACUMEN_NO_KERNELS=1 ACUMEN_KERNEL_STATS=1 " + kCli + " run " + f +
+                  " --end-time 10 --final-json");
+  ASSERT_EQ(env.status, 0) << env.out;
+  EXPECT_EQ(env.out.find(" lanes, "), std::string::npos) << env.out;
+  Result envStats = sh("ACUMEN_KERNEL_STATS=1 " + kCli + " run " + f + " --end-time 10");
+  EXPECT_NE(envStats.out.find("native code"), std::string::npos) << envStats.out;
+  EXPECT_EQ(sh(kCli + " run " + f + " --engine fast").status, 2);
+  EXPECT_EQ(sh(kCli + " run " + f + " --engine").status, 2);
+}
+
 TEST(CliRun, JsonLinesTrace) {
   std::string f = write("ball3.acm", kBall);
   std::string out = tmp("ball3.jsonl");

@@ -625,9 +625,8 @@ TEST(KernelFuzz, GeneratedModelsAgreeWithAndWithoutKernels) {
                models, compiled, errors, withLanes, withNative, extraRuns, mismatches);
   // Most generated models are valid Acumen, and kernels really ran in many of them.
   EXPECT_GE(compiled * 10, models * 9) << "too many generated models do not compile";
-  if (!std::getenv("ACUMEN_NO_KERNELS")) {  // (observed: 185 of 300)
-    EXPECT_GE(withLanes * 5, compiled * 2) << "kernels ran lanes in too few models";
-  }
+  EXPECT_GE(withLanes * 5, compiled * 2)
+      << "kernels ran lanes in too few models (observed: 185 of 300)";
   // Both successful runs and run-time errors are well represented.
   EXPECT_GE(errors * 20, compiled) << "too few models end in a run-time error";
   EXPECT_GE((compiled - errors) * 2, compiled) << "too many models end in a run-time error";
