@@ -35,6 +35,8 @@ constexpr const char* kRunHelp =
     "  --end-time T          override simulator.endTime (the model's assignments to it are "
     "ignored)\n"
     "  --time-step H         override simulator.timeStep (likewise)\n"
+    "  --set NAME=VALUE      a value the model sets at creation, replaced (repeatable; the names\n"
+    "                        of 'acumen-cli sweep FILE --list': one run of a sweep)\n"
     "  --trace FILE          stream the output rows to FILE\n"
     "  --format csv|json     trace format: CSV (default) or JSON lines\n"
     "  --final-json          print the final store as one JSON document on standard output\n"
@@ -121,6 +123,7 @@ bool parseCount(const std::string& s, double max, uint64_t& out) {
 int runRun(const std::vector<std::string>& args) {
   std::string file, semanticsId, tracePath, format = "csv";
   bool finalJson = false, snapshots = false;
+  std::vector<std::string> initialValues;
   sim::SimulationOptions opts;
   // The environment first (app/engine_environment.h), the flags over it.
   opts.engine = app::engineOptionsFromEnvironment();
@@ -138,6 +141,9 @@ int runRun(const std::vector<std::string>& args) {
       return 0;
     } else if (a == "--semantics" || a == "-i") {
       if (!value(semanticsId)) return usageError("run: " + a + " needs a semantics id");
+    } else if (a == "--set") {
+      if (!value(v)) return usageError("run: --set needs NAME=VALUE");
+      initialValues.push_back(v);
     } else if (a == "--end-time" || a == "--time-step") {
       double d;
       if (!value(v) || !parseNumber(v, d)) return usageError("run: " + a + " needs a number");
@@ -212,8 +218,10 @@ int runRun(const std::vector<std::string>& args) {
   RunRequest request;
   request.semantics = requested;
   request.simulation = opts;
+  request.initialValues = initialValues;
   LoadedModel loaded = load(loadedSource, request);
   if (!loaded.diags.all().empty()) std::cerr << loaded.rendered();
+  if (!loaded.requestError.empty()) return usageError("run: --set " + loaded.requestError);
   if (!loaded) return 1;
   const SourceFile& source = *loaded.file;
   const CompiledModel* model = loaded.model.get();

@@ -2,6 +2,7 @@
 #include "core/sim/pipeline.h"
 
 #include "core/lang/source_parser.h"
+#include "core/sim/sweep.h"
 
 namespace acumen {
 
@@ -61,8 +62,15 @@ LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& reque
   out.diags = std::move(checked.diags);
   if (!model) return out;
   out.model = std::make_unique<const CompiledModel>(std::move(*model));
+  sim::SimulationOptions options = request.simulation;
+  if (!request.initialValues.empty()) {
+    std::vector<InitOverride> overrides;
+    if (!sim::overridesFor(*out.model, request.initialValues, overrides, out.requestError))
+      return out;
+    options.initOverrides.insert(options.initOverrides.end(), overrides.begin(), overrides.end());
+  }
   out.simulation = std::make_unique<sim::Simulation>(
-      *out.model, chooseSemantics(*out.model, request.semantics), request.simulation);
+      *out.model, chooseSemantics(*out.model, request.semantics), std::move(options));
   return out;
 }
 

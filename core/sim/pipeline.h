@@ -71,6 +71,9 @@ struct RunRequest {
   FrontEndOptions frontEnd;
   const sim::Semantics* semantics = nullptr;  // null: chooseSemantics decides
   sim::SimulationOptions simulation;          // end time, limits, engine switches
+  // NAME=VALUE: values the initial store takes instead of the model's (`run --set`, a run of
+  // a sweep opened again; names and values as for `sweep --set`, one value each: sweep.h).
+  std::vector<std::string> initialValues;
 };
 
 // A model ready to run. The simulation refers to the model, so both live here together.
@@ -79,6 +82,9 @@ struct LoadedModel {
   Diagnostics diags;  // of the front end (warnings when it loaded)
   std::unique_ptr<const CompiledModel> model;
   std::unique_ptr<sim::Simulation> simulation;  // null when the model has errors
+  // Why RunRequest::initialValues could not be applied (the model itself compiled); the
+  // simulation is then null. Empty otherwise.
+  std::string requestError;
 
   explicit operator bool() const { return simulation != nullptr; }
   std::string rendered() const;

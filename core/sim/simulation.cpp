@@ -39,6 +39,7 @@ Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
   state_->machine.maxObjectDepth = options_.limits.maxObjectDepth;
   state_->machine.maxVectorLength = options_.limits.maxVectorLength;
   state_->machine.configure(options_.engine);
+  if (!options_.initOverrides.empty()) state_->machine.initOverrides = &options_.initOverrides;
 }
 
 Simulation::~Simulation() = default;

@@ -24,6 +24,9 @@ struct SimulationOptions {
   std::optional<double> timeStep;  // overrides simulator.timeStep
   RunLimits limits;
   EngineOptions engine;  // reference interpreter, kernels or native code; dumps
+  // Values the initial store takes instead of the model's own (a sweep's run, or one run of it
+  // opened again: sweep.h, overridesFor).
+  std::vector<InitOverride> initOverrides;
 };
 
 enum class RunStatus {
@@ -90,7 +93,7 @@ class Simulation {
   bool lastWasRow_ = false;
 
   double lastTime_ = -std::numeric_limits<double>::infinity();  // after the last continuous step
-  uint64_t timeSteps_ = 0;                                       // continuous steps so far
+  uint64_t timeSteps_ = 0;                                      // continuous steps so far
 
   void emitRow();
   void applyOverrides();

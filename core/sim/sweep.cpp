@@ -580,6 +580,26 @@ bool makePlan(const std::vector<SweepParam>& known, const std::vector<ParamSpec>
   return true;
 }
 
+bool overridesFor(const CompiledModel& model, const std::vector<std::string>& sets,
+                  std::vector<InitOverride>& out, std::string& error) {
+  out.clear();
+  if (sets.empty()) return true;
+  std::vector<SweepParam> known;
+  if (!sweepParameters(model, known, error)) return false;
+  std::vector<ParamSpec> specs(sets.size());
+  for (size_t i = 0; i < sets.size(); ++i) {
+    if (!parseParamSpec(sets[i], specs[i], error)) return false;
+    if (specs[i].kind != ParamSpec::Kind::Values || specs[i].values.size() != 1) {
+      error = specs[i].name + ": one run takes one value, not '" + specs[i].text + "'";
+      return false;
+    }
+  }
+  SweepPlan plan;
+  if (!makePlan(known, specs, PlanOptions{}, plan, error)) return false;
+  out = planOverrides(plan, 0);
+  return true;
+}
+
 std::vector<InitOverride> planOverrides(const SweepPlan& plan, size_t i) {
   std::vector<InitOverride> ov;
   for (size_t k = 0; k < plan.params.size(); ++k)
@@ -851,16 +871,15 @@ RunResult Sweep::runOne(size_t index, const SweepRunOptions& options) const {
   r.index = index;
   r.measures.resize(measures_.size());
   const Semantics& sem = options.semantics ? *options.semantics : registry().defaultSemantics();
-  std::vector<InitOverride> overrides = planOverrides(plan_, index);
+  SimulationOptions simOptions = options.simulation;
+  simOptions.initOverrides = planOverrides(plan_, index);
   std::vector<const Measure*> all;
   for (const Measure& m : measures_) all.push_back(&m);
   for (const Measure& m : requirements_) all.push_back(&m);
   AggregateListener aggs(model_, all);
   RunStatus st;
   {
-    Simulation sim(model_, sem, options.simulation);
-    Machine& machine = sim.state().machine;
-    machine.initOverrides = &overrides;
+    Simulation sim(model_, sem, std::move(simOptions));
     sim.addListener(&aggs);
     if (options.cancel) sim.setCancelFlag(options.cancel);
     st = sim.run();

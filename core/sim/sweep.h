@@ -94,6 +94,10 @@ bool makePlan(const std::vector<SweepParam>& known, const std::vector<ParamSpec>
 
 // The overrides of run `i` of a plan.
 std::vector<InitOverride> planOverrides(const SweepPlan& plan, size_t i);
+// The overrides of one run given as NAME=VALUE texts (one value each), for opening one run of a
+// sweep again as an ordinary run (SimulationOptions::initOverrides). False with a message.
+bool overridesFor(const CompiledModel& model, const std::vector<std::string>& sets,
+                  std::vector<InitOverride>& out, std::string& error);
 
 // A measure (or a requirement): NAME=EXPR.
 struct Measure {
@@ -133,8 +137,8 @@ const char* statusName(RunResult::Status s);  // "pass", "fail", "error", "cance
 
 struct SweepRunOptions {
   const Semantics* semantics = nullptr;  // default: traditional
-  SimulationOptions simulation;  // the engine switches too (SimulationOptions::engine)
-  unsigned threads = 0;  // 0: every core
+  SimulationOptions simulation;          // the engine switches too (SimulationOptions::engine)
+  unsigned threads = 0;                  // 0: every core
   // The order in which runs start (a permutation of 0..n-1; empty: 0, 1, ...). Results are
   // handed over in run order whatever it is (tests shuffle it).
   std::vector<size_t> order;

@@ -132,6 +132,32 @@ TEST(CliSweep, BadInputIsAUsageError) {
   EXPECT_NE(r.err.find("broken.acm:1:"), std::string::npos) << r.err;
 }
 
+// `run --set` is one run of a sweep: the same final store, bit for bit, as the model written
+// with the other values; a value that is not one value, or a name the model does not set, is
+// a usage error naming it.
+TEST(CliSweep, RunSetIsOneRunOfTheSweep) {
+  auto m = write("one.acm", kBall);
+  std::string edited = kBall;
+  edited.replace(edited.find("create Ball(2)"), 14, "create Ball(1.25)");
+  edited.replace(edited.find("e := 0.9"), 8, "e := 0.5");
+  auto w = write("one_written.acm", edited);
+  Result set = run("run " + q(m) + " --set b.h0=1.25 --set b.e=0.5 --final-json");
+  Result written = run("run " + q(w) + " --final-json");
+  ASSERT_EQ(set.code, 0) << set.err;
+  ASSERT_EQ(written.code, 0) << written.err;
+  EXPECT_EQ(set.out, written.out);
+  Result plain = run("run " + q(m) + " --final-json");
+  EXPECT_NE(plain.out, set.out);  // the values did change the run
+
+  Result range = run("run " + q(m) + " --set b.e=0.1,0.2");
+  EXPECT_EQ(range.code, 2);
+  EXPECT_NE(range.err.find("b.e: one run takes one value, not '0.1,0.2'"), std::string::npos)
+      << range.err;
+  Result unknown = run("run " + q(m) + " --set b.mass=1");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("it can set:\n  b.h0 = 2"), std::string::npos) << unknown.err;
+}
+
 // Ctrl-C: the rows of the runs finished so far are in the file, each complete.
 TEST(CliSweep, InterruptKeepsCompleteRows) {
   auto m = write("long.acm", R"(class Main(simulator)
