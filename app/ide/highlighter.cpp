@@ -5,6 +5,7 @@
 
 #include "app/ide/text_positions.h"
 #include "core/lang/lexer.h"
+#include "core/lang/parser.h"
 
 namespace acumen::ide {
 
@@ -55,11 +56,37 @@ void Highlighter::formatVisible(int firstBlock, int lastBlock) {
   }
 }
 
+// The reserved words depend on the file's dialect (DIALECT-2015 1.5), which the parser's own
+// readFileHeader() decides from the first definition. Checked whenever a line of the head is
+// highlighted: only an edit there can change it, and by then the document holds the new text
+// (a contentsChange handler may see the document half-replaced: setPlainText() reports the
+// clear before the insert, which read every file as an empty one, that is 2015).
+void Highlighter::checkDialect() {
+  QString head;
+  for (QTextBlock b = document()->begin(); b.isValid() && head.size() < kDialectWindow;
+       b = b.next()) {
+    head += b.text();
+    head += QLatin1Char('\n');
+  }
+  head.truncate(kDialectWindow);
+  if (head == m_head) return;
+  m_head = head;
+  QByteArray utf8 = head.toUtf8();
+  bool d15 = readFileHeader(SourceFile("", std::string(utf8.constData(), utf8.size()))).dialect ==
+             Dialect::Acumen2015;
+  if (d15 == m_dialect2015) return;
+  m_dialect2015 = d15;
+  // Lines above this one, and lines below that the incremental pass will not revisit, were
+  // coloured with the other dialect's words.
+  QMetaObject::invokeMethod(this, &Highlighter::rehighlight, Qt::QueuedConnection);
+}
+
 void Highlighter::highlightBlock(const QString& text) {
   if (!m_enabled) {
     setCurrentBlockState(0);
     return;
   }
+  if (currentBlock().position() < kDialectWindow) checkDialect();
   int number = currentBlock().blockNumber();
   bool format = !m_lazy || m_force || (number >= m_visibleFirst && number <= m_visibleLast);
   LexState in;
@@ -67,8 +94,10 @@ void Highlighter::highlightBlock(const QString& text) {
   QByteArray utf8 = text.toUtf8();
   std::vector<Token> tokens;
   tokens.reserve(16);
+  LexOptions lo;
+  lo.dialect2015 = m_dialect2015;
   LexState out =
-      lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in, tokens);
+      lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in, tokens, lo);
   setCurrentBlockState(out.inBlockComment ? 1 : 0);
   if (!format) {
     setCurrentBlockUserData(nullptr);

@@ -34,6 +34,8 @@ class Highlighter : public QSyntaxHighlighter {
   bool isLazy() const { return m_lazy; }
   void formatVisible(int firstBlock, int lastBlock);
   bool isEnabled() const { return m_enabled; }
+  // True when the document is in the 2015 dialect (its own reserved words: model, then, ...).
+  bool isDialect2015() const { return m_dialect2015; }
   const QTextCharFormat& format(Role role) const { return m_formats[role]; }
 
  protected:
@@ -41,6 +43,10 @@ class Highlighter : public QSyntaxHighlighter {
 
  private:
   QTextCharFormat m_formats[Count];
+  static constexpr int kDialectWindow = 8192;  // characters read to find the first definition
+  void checkDialect();
+  QString m_head;  // the text readFileHeader() last judged
+  bool m_dialect2015 = false;
   bool m_enabled = true;
   bool m_lazy = false;
   bool m_force = false;

@@ -45,6 +45,60 @@ class HighlighterTest : public QObject {
     QVERIFY(same(formatAt(doc, 0, 18), h.format(Highlighter::Operator)));  // =
   }
 
+  void the2015DialectHasItsOwnKeywords() {
+    QTextDocument doc;
+    Highlighter h(&doc);
+    load(doc, h, QStringLiteral("model Main(s) =\nalways if x <> 1 then x+ = 1 noelse"));
+    QCoreApplication::processEvents();
+    QVERIFY(h.isDialect2015());
+    QVERIFY(same(formatAt(doc, 0, 0), h.format(Highlighter::Keyword)));    // model
+    QVERIFY(same(formatAt(doc, 1, 0), h.format(Highlighter::Keyword)));    // always
+    QVERIFY(same(formatAt(doc, 1, 17), h.format(Highlighter::Keyword)));   // then
+    QVERIFY(same(formatAt(doc, 1, 29), h.format(Highlighter::Keyword)));   // noelse
+    QVERIFY(same(formatAt(doc, 1, 12), h.format(Highlighter::Operator)));  // <>
+    // The same words in a 2013 file are plain names.
+    load(doc, h, QStringLiteral("class Main(s)\n  private model := 0 end end"));
+    QCoreApplication::processEvents();
+    QVERIFY(!h.isDialect2015());
+    QVERIFY(formatAt(doc, 1, 10).foreground() == QBrush());              // model
+    QVERIFY(same(formatAt(doc, 0, 0), h.format(Highlighter::Keyword)));  // class
+    QVERIFY(same(formatAt(doc, 1, 2), h.format(Highlighter::Keyword)));  // private
+  }
+
+  // Typing changes the dialect: every line is recoloured with the new reserved words, also
+  // lines the incremental pass would not revisit. Comments and directives before the first
+  // definition do not decide (DIALECT-2015 1.5, the parser's readFileHeader()).
+  void editingTheFirstDefinitionSwitchesTheDialect() {
+    QTextDocument doc;
+    doc.documentLayout();  // as in the editor: without a layout, edits report no change
+    Highlighter h(&doc);
+    load(doc, h,
+         QStringLiteral("// a model of a ball\n#semantics \"2015 Reference\"\n"
+                        "class Main(s)\n  private then := 1 end\n  switch then case 1 end\nend"));
+    QVERIFY(!h.isDialect2015());
+    QVERIFY(same(formatAt(doc, 2, 0), h.format(Highlighter::Keyword)));  // class
+    QVERIFY(same(formatAt(doc, 4, 2), h.format(Highlighter::Keyword)));  // switch
+    QVERIFY(formatAt(doc, 3, 10).foreground() == QBrush());              // then: a name
+    QTextCursor c(doc.findBlockByNumber(2));
+    c.movePosition(QTextCursor::EndOfWord, QTextCursor::KeepAnchor);
+    c.insertText(QStringLiteral("model"));
+    QCoreApplication::processEvents();
+    QCOMPARE(doc.findBlockByNumber(2).text(), QStringLiteral("model Main(s)"));
+    QVERIFY(h.isDialect2015());
+    QVERIFY(same(formatAt(doc, 2, 0), h.format(Highlighter::Keyword)));   // model
+    QVERIFY(same(formatAt(doc, 3, 10), h.format(Highlighter::Keyword)));  // then
+    QVERIFY(formatAt(doc, 4, 2).foreground() == QBrush());                // switch: a name
+    QVERIFY(same(formatAt(doc, 0, 0), h.format(Highlighter::Comment)));
+    // And back.
+    c = QTextCursor(doc.findBlockByNumber(2));
+    c.movePosition(QTextCursor::EndOfWord, QTextCursor::KeepAnchor);
+    c.insertText(QStringLiteral("class"));
+    QCoreApplication::processEvents();
+    QVERIFY(!h.isDialect2015());
+    QVERIFY(same(formatAt(doc, 4, 2), h.format(Highlighter::Keyword)));  // switch
+    QVERIFY(formatAt(doc, 3, 10).foreground() == QBrush());              // then
+  }
+
   void blockCommentSpansLines() {
     QTextDocument doc;
     Highlighter h(&doc);

@@ -23,6 +23,7 @@
 #include "app/ide/code_editor.h"
 #include "app/ide/console_widget.h"
 #include "app/ide/file_browser.h"
+#include "app/ide/highlighter.h"
 #include "app/ide/main_window.h"
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
@@ -146,6 +147,47 @@ class MainWindowTest : public QObject {
     QVERIFY(names.contains(QStringLiteral("(#0 : Main).z")));
     QCOMPARE(names.size(), 6);  // the three that change, then the first constants
     QVERIFY(w.plotView()->readout()->text().contains(QStringLiteral("that change")));
+  }
+
+  // The editor colours each file with its own dialect's reserved words, whichever was open
+  // before (the dialect comes from the parser's readFileHeader()).
+  void editorColoursEachFileInItsDialect() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // The first `word` outside a comment line is drawn in the keyword format.
+    auto keywordAt = [&](const QString& word) {
+      QTextDocument* doc = w.editor()->document();
+      QRegularExpression re(QStringLiteral("\\b") + word + QStringLiteral("\\b"));
+      QTextCursor c = doc->find(re);
+      while (!c.isNull() && c.block().text().trimmed().startsWith(QStringLiteral("//")))
+        c = doc->find(re, c);
+      if (c.isNull()) return false;
+      QTextBlock b = c.block();
+      int col = c.selectionStart() - b.position();
+      for (const QTextLayout::FormatRange& r : b.layout()->formats())
+        if (col >= r.start && col < r.start + r.length)
+          return r.format.fontWeight() == QFont::Bold &&
+                 r.format.foreground() ==
+                     w.highlighter()->format(Highlighter::Keyword).foreground();
+      return false;
+    };
+    const QString examplesDir = QStringLiteral(ACUMEN_SOURCE_DIR "/examples/");
+    for (int round = 0; round < 2; ++round) {
+      QVERIFY(w.loadFile(examplesDir + QStringLiteral("bouncing_ball_2015.acm")));
+      QCoreApplication::processEvents();
+      QVERIFY(keywordAt(QStringLiteral("model")));
+      QVERIFY(keywordAt(QStringLiteral("initially")));
+      QVERIFY(keywordAt(QStringLiteral("always")));
+      QVERIFY(keywordAt(QStringLiteral("then")));
+      QVERIFY(keywordAt(QStringLiteral("noelse")));
+      saveShot(&w, QStringLiteral("editor_2015_dialect"));
+      QVERIFY(w.loadFile(examplesDir + QStringLiteral("bouncing_ball.acm")));
+      QCoreApplication::processEvents();
+      QVERIFY(keywordAt(QStringLiteral("class")));
+      QVERIFY(keywordAt(QStringLiteral("private")));
+      QVERIFY(keywordAt(QStringLiteral("end")));
+    }
   }
 
   void everyExampleOpensAndRuns_data() {
