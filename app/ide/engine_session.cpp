@@ -227,8 +227,10 @@ class CoreSession final : public EngineSession {
 
 std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const QString& fileName,
                                                      const QString& semanticsId,
-                                                     QVector<RunDiagnostic>& diagnostics) {
+                                                     QVector<RunDiagnostic>& diagnostics,
+                                                     const QStringList& initialValues) {
   RunRequest request;
+  for (const QString& v : initialValues) request.initialValues.push_back(v.toStdString());
   request.semantics = sim::registry().find(semanticsId.toStdString());  // null: the default
   request.simulation.engine = app::engineOptionsFromEnvironment();
   QByteArray utf8 = text.toUtf8();
@@ -239,6 +241,10 @@ std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const 
            request);
   for (const Diagnostic& d : loaded.diags.all())
     if (d.severity != Severity::Note) diagnostics.push_back(toRunDiagnostic(*loaded.file, d));
+  if (!loaded.requestError.empty()) {
+    QString m = QString::fromStdString(loaded.requestError);
+    diagnostics.push_back({true, false, 0, 0, m, QStringLiteral("error: %1").arg(m)});
+  }
   if (!loaded) return nullptr;
   // OBJ files live in the folder _3D beside the model (10.4).
   QFileInfo where(fileName);

@@ -18,9 +18,12 @@ class EngineSession {
   virtual ~EngineSession() = default;
 
   // Front end + compiler. False: static errors in `diagnostics`.
+  // `initialValues`: NAME=VALUE replacing values the model sets at creation (a run of a sweep
+  // opened again; RunRequest::initialValues).
   static std::unique_ptr<EngineSession> create(const QString& text, const QString& fileName,
                                                const QString& semanticsId,
-                                               QVector<RunDiagnostic>& diagnostics);
+                                               QVector<RunDiagnostic>& diagnostics,
+                                               const QStringList& initialValues = {});
 
   // Computes up to the next output row and appends it to the trace; `tracing` is the lock
   // the views take to read. Returns false when the run ended (completed or failed);

@@ -40,6 +40,7 @@
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
 #include "app/ide/scene_view.h"
+#include "app/ide/sweep_dialog.h"
 #include "app/ide/table_view.h"
 #include "app/ide/text_positions.h"
 
@@ -276,6 +277,10 @@ void MainWindow::createActions() {
                    QStyle::SP_MediaStop);
   m_resetAct = make(tr("R&eset"), QKeySequence(), &MainWindow::reset, QStyle::SP_BrowserReload);
   m_resetAct->setToolTip(tr("Stop the run and clear all results"));
+  m_sweepAct = new QAction(tr("S&weep..."), this);
+  m_sweepAct->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+W")));
+  m_sweepAct->setToolTip(tr("Run the model over many parameter values on every core"));
+  connect(m_sweepAct, &QAction::triggered, this, [this] { openSweep(); });
 }
 
 void MainWindow::createMenus() {
@@ -332,6 +337,8 @@ void MainWindow::createMenus() {
   model->addAction(m_stepAct);
   model->addAction(m_stopAct);
   model->addAction(m_resetAct);
+  model->addSeparator();
+  model->addAction(m_sweepAct);
 
   m_semanticsMenu = menuBar()->addMenu(tr("&Semantics"));
   m_semanticsGroup = new QActionGroup(this);
@@ -781,7 +788,29 @@ void MainWindow::reset() {
   m_scene->refresh();
 }
 
-void MainWindow::startRun(bool stepOnly) {
+SweepDialog* MainWindow::openSweep() {
+  // One dialog per model text: a sweep already open over the same text is raised.
+  QString name = m_currentFile.isEmpty() ? QStringLiteral("[Untitled]") : m_currentFile;
+  if (m_sweep && !m_sweep->isRunning()) m_sweep->deleteLater();
+  if (!m_sweep || !m_sweep->isRunning()) {
+    m_sweep = new SweepDialog(m_editor->toPlainText(), name, semanticsId(), this);
+    connect(m_sweep, &SweepDialog::openRun, this, [this](const QStringList& values, int run) {
+      runWithInitialValues(values, tr("run %1 of the sweep").arg(run));
+    });
+  }
+  m_sweep->show();
+  m_sweep->raise();
+  m_sweep->activateWindow();
+  return m_sweep;
+}
+
+void MainWindow::runWithInitialValues(const QStringList& initialValues, const QString& label) {
+  if (m_runner->isActive()) m_runner->stopAndWait();
+  m_console->log(tr("Opening %1: %2").arg(label, initialValues.join(QStringLiteral(", "))));
+  startRun(false, initialValues);
+}
+
+void MainWindow::startRun(bool stepOnly, const QStringList& initialValues) {
   QString text = m_editor->toPlainText();
   if (!m_scripted) m_autosave.writeBackup(text);
   m_console->dimOlderMessages();
@@ -791,7 +820,7 @@ void MainWindow::startRun(bool stepOnly) {
   m_progress->setValue(0);
   m_progress->setFormat(QString());
   QString name = m_currentFile.isEmpty() ? QStringLiteral("[Untitled]") : m_currentFile;
-  if (!m_runner->start(text, name, semanticsId(), stepOnly)) {
+  if (!m_runner->start(text, name, semanticsId(), stepOnly, initialValues)) {
     // Static errors: nothing ran; show every diagnostic and mark the editor.
     m_console->log(tr("The model has errors; nothing was simulated."));
     onRunFinished();

@@ -30,6 +30,7 @@ class ModelChecker;
 class PlotView;
 class RunController;
 class SceneView;
+class SweepDialog;
 class TableView;
 
 class MainWindow : public QMainWindow {
@@ -87,6 +88,10 @@ class MainWindow : public QMainWindow {
   void step();
   void stop();
   void reset();
+  // Model > Sweep...: the sweep dialog over the editor's text (sweep_dialog.h).
+  SweepDialog* openSweep();
+  // One run of a sweep opened again: the editor's model with NAME=VALUE initial values.
+  void runWithInitialValues(const QStringList& initialValues, const QString& label);
 
  signals:
   // A live check finished and the editor shows its diagnostics (underlines, gutter marks).
@@ -110,7 +115,7 @@ class MainWindow : public QMainWindow {
   void updateTitle();
   void updateRecentActions();
   void updateRunState();
-  void startRun(bool stepOnly);
+  void startRun(bool stepOnly, const QStringList& initialValues = {});
   void scheduleCheck();
   void applyDiagnosticsToConsole(bool onlyErrors);
   void onRunFinished();
@@ -159,6 +164,8 @@ class MainWindow : public QMainWindow {
   QAction* m_stepAct = nullptr;
   QAction* m_stopAct = nullptr;
   QAction* m_resetAct = nullptr;
+  QAction* m_sweepAct = nullptr;
+  QPointer<SweepDialog> m_sweep;
   QList<QAction*> m_recentActs;
   QMenu* m_recentMenu = nullptr;
   QMenu* m_semanticsMenu = nullptr;

@@ -144,13 +144,14 @@ RunController::~RunController() {
 }
 
 bool RunController::start(const QString& text, const QString& fileName, const QString& semanticsId,
-                          bool stepOnly) {
+                          bool stepOnly, const QStringList& initialValues) {
   stopAndWait();
   clearResults();
   m_outcome = RunOutcome{};
   std::unique_ptr<EngineSession> session;
   try {
-    session = EngineSession::create(text, fileName, semanticsId, m_outcome.diagnostics);
+    session =
+        EngineSession::create(text, fileName, semanticsId, m_outcome.diagnostics, initialValues);
   } catch (const std::exception& e) {
     m_outcome.diagnostics.push_back({true, false, 0, 0, QString::fromUtf8(e.what()),
                                      QStringLiteral("internal error: %1").arg(e.what())});

@@ -55,8 +55,9 @@ class RunController : public QObject {
 
   // Checks and compiles on the calling thread, then simulates on the worker. Returns false
   // when the model has static errors (outcome() holds them; finished is not emitted).
+  // `initialValues`: NAME=VALUE replacing values the model sets at creation (EngineSession).
   bool start(const QString& text, const QString& fileName, const QString& semanticsId,
-             bool stepOnly);
+             bool stepOnly, const QStringList& initialValues = {});
   void pause();
   void resume();
   void stepOnce();  // run to the next output row, then pause

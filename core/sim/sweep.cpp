@@ -679,6 +679,31 @@ bool collectMeasure(const Expr& e, bool inAggregate, Measure& m, std::string& er
 }
 
 // Values of the aggregates of several measures over the rows of one run.
+// Records SweepRunOptions::series at each row; stops at the first row where it is not a number.
+class SeriesListener : public RowListener {
+ public:
+  SeriesListener(const CompiledModel& m, const Measure& ms, RunResult& r) : m_(m), ms_(ms), r_(r) {}
+  void onRow(const RowView& row) override {
+    if (!r_.seriesError.empty()) return;
+    try {
+      Value v = ExprEval(&m_, &row.store(), &ms_, nullptr).eval(*ms_.expr);
+      if (!v.isNumber()) {
+        r_.seriesError = "'" + ms_.text + "' is " + formatValue(v) + ", not a number, at time " +
+                         formatDouble(row.time());
+        return;
+      }
+      r_.series.emplace_back(row.time(), v.asDouble());
+    } catch (EvalError& x) {
+      r_.seriesError = x.what() + std::string(" (at time ") + formatDouble(row.time()) + ")";
+    }
+  }
+
+ private:
+  const CompiledModel& m_;
+  const Measure& ms_;
+  RunResult& r_;
+};
+
 class AggregateListener : public RowListener {
  public:
   AggregateListener(const CompiledModel& m, const std::vector<const Measure*>& ms)
@@ -881,6 +906,8 @@ RunResult Sweep::runOne(size_t index, const SweepRunOptions& options) const {
   {
     Simulation sim(model_, sem, std::move(simOptions));
     sim.addListener(&aggs);
+    std::optional<SeriesListener> series;
+    if (options.series) sim.addListener(&series.emplace(model_, *options.series, r));
     if (options.cancel) sim.setCancelFlag(options.cancel);
     st = sim.run();
     r.endTime = sim.time();

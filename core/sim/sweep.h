@@ -132,6 +132,9 @@ struct RunResult {
   double endTime = 0;                          // the simulated time reached
   uint64_t rows = 0;
   double wallSeconds = 0;
+  // SweepRunOptions::series at each output row (time, value); seriesError says why it stopped.
+  std::vector<std::pair<double, double>> series;
+  std::string seriesError;
 };
 const char* statusName(RunResult::Status s);  // "pass", "fail", "error", "cancelled"
 
@@ -143,6 +146,9 @@ struct SweepRunOptions {
   // handed over in run order whatever it is (tests shuffle it).
   std::vector<size_t> order;
   const std::atomic<bool>* cancel = nullptr;
+  // A numeric expression over one row (a measure without aggregates) recorded at every output
+  // row of every run into RunResult::series: the IDE's fan plot. Null: nothing recorded.
+  const Measure* series = nullptr;
   // Called with each finished run, in run order, one at a time (any thread). Cancelled runs
   // are not passed on.
   std::function<void(const RunResult&)> onResult;

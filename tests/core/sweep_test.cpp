@@ -214,6 +214,36 @@ TEST(Sweep, MeasuresOverTheRun) {
   EXPECT_GT(rs[0].measures[2]->asInt(), rs[1].measures[2]->asInt());
 }
 
+// The fan plot's series: the expression at every output row of every run, the same values the
+// aggregates see (its maximum is max(...)); a non-number stops it with the reason.
+TEST(Sweep, SeriesRecordsOneExpressionPerRow) {
+  Fixture f(kBall);
+  Sweep s(f.model(), f.plan({"b.h0=1,2"}), {f.measure("peak=max(b.h)")}, {});
+  Measure h = f.measure("b.h", true);
+  SweepRunOptions o;
+  o.series = &h;
+  std::vector<RunResult> rs = s.run(o);
+  ASSERT_EQ(rs.size(), 2u);
+  for (const RunResult& r : rs) {
+    EXPECT_EQ(r.seriesError, "");
+    ASSERT_EQ(r.series.size(), r.rows);
+    EXPECT_EQ(r.series.front().first, 0.0);
+    EXPECT_NEAR(r.series.back().first, 3.0, 0.011);
+    double top = -1e9;
+    for (auto [t, v] : r.series) top = std::max(top, v);
+    EXPECT_EQ(top, r.measures[0]->asDouble());
+  }
+  EXPECT_EQ(rs[0].series.front().second, 1.0);
+  EXPECT_EQ(rs[1].series.front().second, 2.0);
+
+  Measure tag = f.measure("Main.tag", true);
+  o.series = &tag;
+  RunResult bad = s.runOne(0, o);
+  EXPECT_TRUE(bad.series.empty());
+  EXPECT_EQ(bad.seriesError, "'Main.tag' is \"x\", not a number, at time 0.0");
+  EXPECT_EQ(bad.status, RunResult::Status::Pass);  // the run itself is fine
+}
+
 TEST(Sweep, FailingRunsSayWhyAndTheOthersGoOn) {
   // Run-time error for n = 5 (index out of range); a measure that cannot evaluate.
   Fixture g(R"(
