@@ -3,6 +3,7 @@
 # (prefix /usr) all give the same layout:
 #   bin/acumen, bin/acumen-cli               the IDE and the command line
 #   libexec/acumen/acumen-cli-render         `acumen-cli render` (the only part linking OSG)
+#   libexec/acumen/acumen-cli-plot           `acumen-cli sweep --plot` (Qt Charts, offscreen)
 #   share/acumen/examples, share/acumen/help the example models and the help pages
 #   share/applications/acumen.desktop        the desktop entry (opens .acm files)
 #   share/mime/packages/acumen.xml           the text/x-acumen type for *.acm
@@ -15,6 +16,9 @@ install(TARGETS acumen-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS acumen-cli-render RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/acumen)
 if(TARGET acumen)
   install(TARGETS acumen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+if(TARGET acumen-cli-plot)
+  install(TARGETS acumen-cli-plot RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/acumen)
 endif()
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/acumen/examples)

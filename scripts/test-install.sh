@@ -22,7 +22,7 @@ step() { echo "test-install: $*"; }
 
 step "cmake --install into $PREFIX"
 cmake --install "$BUILD" --prefix "$PREFIX" --strip >/dev/null
-for f in bin/acumen-cli bin/acumen libexec/acumen/acumen-cli-render \
+for f in bin/acumen-cli bin/acumen libexec/acumen/acumen-cli-render libexec/acumen/acumen-cli-plot \
          share/acumen/examples/bouncing_ball.acm share/acumen/help/reference.html \
          share/applications/acumen.desktop share/mime/packages/acumen.xml \
          share/icons/hicolor/64x64/apps/acumen.png share/man/man1/acumen-cli.1.gz \
@@ -57,6 +57,9 @@ grep -q '"objects"' final.json
 [ "$(wc -l <ball.csv)" -gt 100 ]
 "$P/bin/acumen-cli" render "$E/bouncing_ball.acm" --at 1 --out ball.png
 [ "$(stat -c %s ball.png)" -gt 1000 ]
+"$P/bin/acumen-cli" sweep "$E/bouncing_ball_restitution.acm" --set b.e=0.5,0.7 \
+  --measure 'apex=max(b.apex)' --plot sweep.png --quiet
+[ "$(stat -c %s sweep.png)" -gt 1000 ]
 XVFB=(xvfb-run -a -s "-screen 0 1600x1200x24")
 "${XVFB[@]}" "$P/bin/acumen" --version | grep -q '^acumen '
 "${XVFB[@]}" "$P/bin/acumen" "$E/quadcopter.acm" --screenshot ide.png --at 2

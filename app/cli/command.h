@@ -27,6 +27,11 @@ struct RegisterCommand {
 inline constexpr const char* kRenderSynopsis =
     "render FILE --at T --out F.png | --frames DIR | --video F.mp4  draw the _3D scene";
 
+// A helper executable of acumen-cli (acumen-cli-render, acumen-cli-plot): beside this executable
+// (the build tree), then at ACUMEN_RENDER_HELPER_REL from it (an install: libexec/acumen/).
+// Empty when neither exists; `looked` lists the places tried.
+std::string findHelper(const std::string& name, std::string* looked = nullptr);
+
 // Prints "acumen-cli: error: <message>" and a hint to use --help; returns 2.
 int usageError(const std::string& message);
 

@@ -23,16 +23,16 @@ namespace fs = std::filesystem;
 
 constexpr const char* kHelperName = "acumen-cli-render";
 
-std::vector<fs::path> helperCandidates() {
+std::vector<fs::path> helperCandidates(const std::string& name) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) return {};
   const fs::path dir = self.parent_path();
-  return {dir / kHelperName, (dir / ACUMEN_RENDER_HELPER_REL / kHelperName).lexically_normal()};
+  return {dir / name, (dir / ACUMEN_RENDER_HELPER_REL / name).lexically_normal()};
 }
 
 int launchRender(const std::vector<std::string>& args) {
-  const std::vector<fs::path> candidates = helperCandidates();
+  const std::vector<fs::path> candidates = helperCandidates(kHelperName);
   for (const fs::path& helper : candidates) {
     if (access(helper.c_str(), X_OK) != 0) continue;
     std::vector<std::string> owned{helper.string(), "render"};
@@ -56,4 +56,13 @@ int launchRender(const std::vector<std::string>& args) {
 const RegisterCommand reg{{"render", kRenderSynopsis, launchRender}};
 
 }  // namespace
+
+std::string findHelper(const std::string& name, std::string* looked) {
+  const std::vector<fs::path> candidates = helperCandidates(name);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (access(candidates[i].c_str(), X_OK) == 0) return candidates[i].string();
+    if (looked) *looked += (i ? " and " : "") + candidates[i].string();
+  }
+  return "";
+}
 }  // namespace acumen::cli

@@ -1,13 +1,17 @@
 // acumen-cli sweep FILE: run one model over many parameter values (core/sim/sweep.h), in
 // parallel on every core; rows to CSV / JSON lines, a summary on stdout, progress on stderr.
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -50,6 +54,9 @@ constexpr const char* kSweepHelp =
     "  --out FILE            one row per run: CSV, or JSON lines when FILE ends in .jsonl or\n"
     "                        .json; repeatable. A summary goes to standard output\n"
     "  --quiet               no summary\n"
+    "  --plot F.png|F.pdf    the summary chart the IDE's Sweep dialog draws: the first measure\n"
+    "                        (or --plot-measure NAME, or 'pass') against the parameter varied,\n"
+    "                        or pass/fail over two; --plot-size WxH (default 1000x700)\n"
     "\n"
     "Running:\n"
     "  --threads N           worker threads (default: every core)\n"
@@ -99,6 +106,7 @@ struct Args {
   sim::SweepRunOptions run;
   bool list = false, quiet = false, slurm = false;
   std::string planDir, collectDir, partition;
+  std::string plotPath, plotMeasure, plotSize;  // --plot F.png|F.pdf, --plot-measure, --plot-size
   long chunk = -1;
   size_t chunks = 0;
 };
@@ -144,6 +152,16 @@ int parseArgs(const std::vector<std::string>& args, Args& out, bool& done) {
       out.quiet = true;
     } else if (a == "--slurm") {
       out.slurm = true;
+    } else if (a == "--plot" || a == "--plot-measure" || a == "--plot-size") {
+      if (!value(v) || v.empty()) return usageError("sweep: " + a + " needs an argument");
+      if (a == "--plot" && !endsWith(v, ".png") && !endsWith(v, ".pdf"))
+        return usageError("sweep: --plot writes a .png or .pdf file, not " + v);
+      int w = 0, h = 0;
+      char tail = 0;
+      if (a == "--plot-size" && (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 100 ||
+                                 h < 100 || w > 10000 || h > 10000))
+        return usageError("sweep: --plot-size needs WxH from 100x100 to 10000x10000, not " + v);
+      (a == "--plot" ? out.plotPath : a == "--plot-measure" ? out.plotMeasure : out.plotSize) = v;
     } else if (a == "--plan" || a == "--collect" || a == "--partition") {
       if (!value(v)) return usageError("sweep: " + a + " needs an argument");
       (a == "--plan" ? out.planDir : a == "--collect" ? out.collectDir : out.partition) = v;
@@ -231,6 +249,10 @@ int load(Args& a, Loaded& l, bool paramsOnly = false) {
     if (!sim::parseMeasure(s, true, *l.model, m, err)) return usageError("sweep: " + err);
     reqs.push_back(std::move(m));
   }
+  if (!a.plotMeasure.empty() && a.plotMeasure != "pass" &&
+      std::none_of(ms.begin(), ms.end(),
+                   [&](const sim::Measure& m) { return m.name == a.plotMeasure; }))
+    return usageError("sweep: --plot-measure " + a.plotMeasure + ": no --measure has that name");
   l.sweep = std::make_unique<sim::Sweep>(*l.model, std::move(plan), std::move(ms), std::move(reqs));
   return 0;
 }
@@ -258,9 +280,61 @@ void writeRow(std::vector<std::unique_ptr<Output>>& outputs, const sim::Sweep& s
     o->file << (o->json ? sim::jsonRow(sweep, r) : sim::csvRow(sweep, r)) << std::flush;
 }
 
+// --plot: the rows go to a temporary JSON lines file that the helper acumen-cli-plot (Qt
+// Charts, the IDE's chart code: app/plot/sweep_charts.h) draws, so acumen-cli itself never
+// loads Qt. 0, or 1 with the reason on stderr.
+int drawPlot(const Args& a, const sim::Sweep& sweep, const std::vector<sim::RunResult>& results) {
+  std::string looked;
+  std::string helper = findHelper("acumen-cli-plot", &looked);
+  if (helper.empty()) {
+    std::cerr << "acumen-cli: error: --plot: the plotter acumen-cli-plot is not installed (looked "
+                 "at "
+              << looked << ")\n";
+    return 1;
+  }
+  char rows[] = "/tmp/acumen-sweep-plot-XXXXXX.jsonl";
+  int fd = mkstemps(rows, 6);
+  if (fd < 0) {
+    std::cerr << "acumen-cli: error: --plot: cannot write a temporary file: "
+              << std::strerror(errno) << "\n";
+    return 1;
+  }
+  {
+    std::string text;
+    for (const sim::RunResult& r : results)
+      if (r.status != sim::RunResult::Status::Cancelled) text += sim::jsonRow(sweep, r);
+    bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+    ::close(fd);
+    if (!ok) {
+      std::cerr << "acumen-cli: error: --plot: cannot write " << rows << "\n";
+      ::unlink(rows);
+      return 1;
+    }
+  }
+  std::vector<std::string> args{helper, "--rows", rows, "--out", a.plotPath};
+  if (!a.plotMeasure.empty()) args.insert(args.end(), {"--measure", a.plotMeasure});
+  if (!a.plotSize.empty()) args.insert(args.end(), {"--size", a.plotSize});
+  std::vector<char*> argv;
+  for (std::string& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  pid_t pid = 0;
+  int status = 0;
+  int err = posix_spawn(&pid, helper.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (err == 0) waitpid(pid, &status, 0);
+  ::unlink(rows);
+  if (err != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::cerr << "acumen-cli: error: --plot: " << a.plotPath << " was not drawn"
+              << (err ? std::string(": ") + std::strerror(err) : std::string()) << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 // The exit status of a finished sweep (and the summary, the message on stderr).
 int finish(const Args& a, const sim::Sweep& sweep, const std::vector<sim::RunResult>& results) {
   if (!a.quiet) std::cout << sim::summaryText(sweep, results);
+  const int plotted = a.plotPath.empty() || results.empty() ? 0 : drawPlot(a, sweep, results);
   if (gStop.load()) {
     size_t finished = 0;
     for (const auto& r : results) finished += r.status != sim::RunResult::Status::Cancelled;
@@ -274,7 +348,7 @@ int finish(const Args& a, const sim::Sweep& sweep, const std::vector<sim::RunRes
     std::cerr << "acumen-cli: " << bad << " of " << results.size() << " runs failed\n";
     return 64 + static_cast<int>(std::min<size_t>(bad, 60));
   }
-  return 0;
+  return plotted;
 }
 
 // Runs `indices` (all when empty) with rows to `outputs`, progress when stderr is a terminal.

@@ -5,6 +5,7 @@
 #include "core/support/source.h"
 
 #include "app/ide/sweep_dialog.h"
+#include "app/plot/sweep_charts.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -40,6 +41,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace acumen::ide {
 namespace {
@@ -477,87 +479,26 @@ bool SweepDialog::exportCsv(const QString& path, QString* error) const {
 }
 
 void SweepDialog::updateSummary() {
-  QChart* chart = m_summaryView->chart();
-  chart->removeAllSeries();
-  for (QAbstractAxis* a : chart->axes()) chart->removeAxis(a);
-  if (!m_sweep || m_done.empty()) return;
-  const auto& params = m_sweep->plan().params;
-  const int measure = m_summaryMeasure->currentIndex();
-  const bool passFail = measure < 0 || measure >= static_cast<int>(m_sweep->measures().size());
-  auto number = [](const Value& v, double& out) {
-    if (!v.isNumber()) return false;
-    out = v.asDouble();
-    return std::isfinite(out);
+  if (!m_sweep) return;
+  // The chart code `acumen-cli sweep --plot` uses too (app/plot/sweep_charts.h).
+  plot::SweepChartData data;
+  for (const sim::SweepParam& p : m_sweep->plan().params) data.params << q(p.name);
+  for (const sim::Measure& m : m_sweep->measures()) data.measures << q(m.name);
+  auto number = [](const Value& v) {
+    return v.isNumber() ? v.asDouble() : std::numeric_limits<double>::quiet_NaN();
   };
-  auto* good = new QScatterSeries;
-  auto* bad = new QScatterSeries;
-  good->setName(tr("passed"));
-  bad->setName(tr("failed"));
-  good->setColor(QColor(0x2e, 0x7d, 0x32));
-  bad->setColor(QColor(0xc6, 0x28, 0x28));
-  good->setMarkerSize(9);
-  bad->setMarkerSize(9);
-  auto* line = new QLineSeries;
-  line->setColor(QColor(0x15, 0x65, 0xc0));
-  // One parameter: the measure against it. Two or more with pass/fail: the map over the first
-  // two. Otherwise the measure per run.
-  const bool map = passFail && params.size() >= 2;
-  QString xTitle = params.empty() || (!map && params.size() != 1) ? tr("run") : q(params[0].name);
-  QString yTitle = map        ? q(params[1].name)
-                   : passFail ? tr("passed (1) / failed (0)")
-                              : q(m_sweep->measures()[static_cast<size_t>(measure)].name);
-  std::vector<std::pair<double, double>> linePoints;
   for (const sim::RunResult& r : m_done) {
-    const auto& values = m_sweep->plan().runs[r.index];
-    double x = static_cast<double>(r.index), y = 0;
-    if (xTitle != tr("run") && !number(values[0], x)) continue;
-    if (map) {
-      if (!number(values[1], y)) continue;
-    } else if (passFail) {
-      y = passed(r) ? 1 : 0;
-    } else {
-      const auto& m = r.measures[static_cast<size_t>(measure)];
-      if (!m || !number(*m, y)) continue;
-    }
-    (passed(r) ? good : bad)->append(x, y);
-    if (!map) linePoints.emplace_back(x, y);
+    plot::SweepChartData::Run run;
+    run.index = static_cast<int>(r.index);
+    for (const Value& v : m_sweep->plan().runs[r.index]) run.params << number(v);
+    for (const std::optional<Value>& m : r.measures)
+      run.measures << (m ? number(*m) : std::numeric_limits<double>::quiet_NaN());
+    run.passed = passed(r);
+    data.runs << run;
   }
-  std::sort(linePoints.begin(), linePoints.end());
-  for (auto [x, y] : linePoints) line->append(x, y);
-  if (!map && !passFail && params.size() == 1) {
-    line->setName(yTitle);
-    chart->addSeries(line);
-  } else {
-    delete line;
-  }
-  chart->addSeries(good);
-  chart->addSeries(bad);
-  auto* ax = new QValueAxis;
-  auto* ay = new QValueAxis;
-  ax->setTitleText(xTitle);
-  ay->setTitleText(yTitle);
-  chart->addAxis(ax, Qt::AlignBottom);
-  chart->addAxis(ay, Qt::AlignLeft);
-  for (QAbstractSeries* s : chart->series()) {
-    s->attachAxis(ax);
-    s->attachAxis(ay);
-  }
-  // Room around the points, so markers at the ends are whole.
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (QScatterSeries* s : {good, bad})
-    for (const QPointF& p : s->points()) {
-      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
-      y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
-    }
-  if (x0 <= x1) {
-    double dx = x1 > x0 ? (x1 - x0) * 0.05 : 0.5, dy = y1 > y0 ? (y1 - y0) * 0.08 : 0.5;
-    ax->setRange(x0 - dx, x1 + dx);
-    ay->setRange(y0 - dy, y1 + dy);
-    ax->applyNiceNumbers();  // ticks at round values
-    ay->applyNiceNumbers();
-  }
-  chart->setTitle(map ? tr("Pass/fail over %1 and %2").arg(xTitle, yTitle)
-                      : tr("%1 against %2").arg(yTitle, xTitle));
+  int measure = m_summaryMeasure->currentIndex();
+  plot::drawSummary(m_summaryView->chart(), data,
+                    measure < static_cast<int>(data.measures.size()) ? measure : -1);
 }
 
 void SweepDialog::updateFan() {

@@ -222,6 +222,42 @@ class SweepDialogTest : public QObject {
     QVERIFY(d.runButton()->isEnabled());
   }
 
+  // `acumen-cli sweep --plot` draws the dialog's summary chart offscreen: an image of the size
+  // asked for with green markers for the passing runs and red ones for the failing runs.
+  void cliPlotDrawsTheSummaryChart() {
+    QTemporaryDir tmp;
+    QString png = tmp.filePath(QStringLiteral("summary.png"));
+    QString pdf = tmp.filePath(QStringLiteral("summary.pdf"));
+    auto sweep = [&](const QString& out) {
+      QProcess cli;
+      cli.start(
+          QStringLiteral(ACUMEN_BINARY_DIR "/app/cli/acumen-cli"),
+          {QStringLiteral("sweep"), kExample, QStringLiteral("--set"),
+           QStringLiteral("b.e=0.5:0.1:0.9"), QStringLiteral("--measure"),
+           QStringLiteral("apex=max(b.apex)"), QStringLiteral("--require"),
+           QStringLiteral("max(b.apex) < 1"), QStringLiteral("--plot"), out,
+           QStringLiteral("--plot-size"), QStringLiteral("800x500"), QStringLiteral("--quiet")});
+      cli.waitForFinished(60000);
+      return cli.exitCode();
+    };
+    QCOMPARE(sweep(png), 64 + 2);  // e = 0.8 and 0.9 bounce above 1 m: two runs fail
+    QImage img(png);
+    QCOMPARE(img.size(), QSize(800, 500));
+    int green = 0, red = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        QColor c = img.pixelColor(x, y);
+        green += c.green() > 100 && c.red() < 80 && c.blue() < 80;
+        red += c.red() > 160 && c.green() < 80 && c.blue() < 80;
+      }
+    QVERIFY2(green > 3 * 30, qPrintable(QString::number(green)));  // three passing markers
+    QVERIFY2(red > 2 * 30, qPrintable(QString::number(red)));      // two failing markers
+    QCOMPARE(sweep(pdf), 64 + 2);
+    QFile f(pdf);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QVERIFY(f.read(5) == "%PDF-");
+  }
+
   void doubleClickOpensTheRunInTheMainWindow() {
     MainWindow w;
     w.show();

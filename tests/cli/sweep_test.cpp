@@ -120,6 +120,9 @@ TEST(CliSweep, BadInputIsAUsageError) {
       {"--measure p='max(b.hh)'", "measure p ('max(b.hh)'): #0.1 : Ball has no field hh"},
       {"--measure 'max(b.h)'", "--measure needs NAME=EXPR"},
       {"--threads 0", "--threads needs a positive integer"},
+      {"--plot runs.txt", "--plot writes a .png or .pdf file, not runs.txt"},
+      {"--plot a.png --plot-size 10x10", "--plot-size needs WxH from 100x100"},
+      {"--plot a.png --plot-measure nope", "--plot-measure nope: no --measure has that name"},
       {"--frobnicate", "unknown option '--frobnicate'"},
   };
   for (const Case& c : cases) {
