@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@
 
 #include "app/cli/command.h"
 #include "app/engine_environment.h"
+#include "core/scene/frames.h"
 #include "core/sim/hypotheses.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/semantics_reference.h"
@@ -53,6 +55,9 @@ constexpr const char* kRunHelp =
     "  --engine E            reference (the interpreter alone), kernels (compiled kernels) or\n"
     "                        native (kernels and native code; the default). Same results bit for\n"
     "                        bit; for comparing and timing\n"
+    "  --check-3d warn|error|off  check every row's _3D and _3DView as 'render' would draw\n"
+    "                        them: warn (the default) reports the first invalid value and\n"
+    "                        runs on, error stops the run there (exit 1), off skips it\n"
     "  --stats               print the kernel report (lanes run, lanes that fell back) on stderr\n"
     "  --no-kernels          the same as --engine reference\n"
     "  --no-native           the same as --engine kernels (no native code; same results)\n"
@@ -90,6 +95,33 @@ class CheckedTrace : public sim::RowListener {
   std::unique_ptr<Writer> w_;
 };
 
+// `_3D` and `_3DView` validated on every output row with the renderer's own rules
+// (scene::FrameBuilder), so `run` does not pass a scene that `render` rejects. The first invalid
+// value is kept; in error mode it also stops the run.
+class SceneCheck : public sim::RowListener {
+ public:
+  SceneCheck(const CompiledModel& m, std::string objDir, bool stop)
+      : builder_(m, std::move(objDir)), stop_(stop) {}
+  static bool modelHasScene(const CompiledModel& m) {
+    return m.nameId(Name{"_3D", 0}) >= 0 || m.nameId(Name{"_3DView", 0}) >= 0;
+  }
+  void onRow(const sim::RowView& row) override {
+    if (failed_) return;
+    if (builder_.build(row, scene_, diag_)) return;
+    failed_ = true;
+    if (stop_) gInterrupted.store(true);
+  }
+  bool failed() const { return failed_; }
+  const Diagnostic& diagnostic() const { return diag_; }
+
+ private:
+  scene::FrameBuilder builder_;
+  scene::Scene scene_;
+  Diagnostic diag_;
+  bool stop_;
+  bool failed_ = false;
+};
+
 struct TraceSink {
   std::unique_ptr<sim::RowListener> listener;
   std::function<bool()> ok;
@@ -121,7 +153,7 @@ bool parseCount(const std::string& s, double max, uint64_t& out) {
 }
 
 int runRun(const std::vector<std::string>& args) {
-  std::string file, semanticsId, tracePath, format = "csv";
+  std::string file, semanticsId, tracePath, format = "csv", check3d = "warn";
   bool finalJson = false, snapshots = false;
   std::vector<std::string> initialValues;
   sim::SimulationOptions opts;
@@ -159,6 +191,9 @@ int runRun(const std::vector<std::string>& args) {
     } else if (a == "--format") {
       if (!value(format) || (format != "csv" && format != "json"))
         return usageError("run: --format must be csv or json");
+    } else if (a == "--check-3d") {
+      if (!value(check3d) || (check3d != "warn" && check3d != "error" && check3d != "off"))
+        return usageError("run: --check-3d must be warn, error or off");
     } else if (a == "--final-json") {
       finalJson = true;
     } else if (a == "--snapshots") {
@@ -239,6 +274,14 @@ int runRun(const std::vector<std::string>& args) {
   }
 
   if (trace.listener) simulation.addListener(trace.listener.get());
+  std::unique_ptr<SceneCheck> sceneCheck;
+  if (check3d != "off" && SceneCheck::modelHasScene(*model)) {
+    // OBJ files live in the `_3D` folder beside the model (10.4), as for render.
+    sceneCheck = std::make_unique<SceneCheck>(
+        *model, (std::filesystem::path(file).parent_path() / "_3D").lexically_normal().string(),
+        check3d == "error");
+    simulation.addListener(sceneCheck.get());
+  }
   std::unique_ptr<sim::SnapshotRecorder> recorder;
   if (snapshots) {
     recorder = std::make_unique<sim::SnapshotRecorder>(*model, semantics->legacySnapshots(),
@@ -260,11 +303,22 @@ int runRun(const std::vector<std::string>& args) {
     std::cerr << "acumen-cli: error: " << trace.error() << " (the trace is incomplete)\n";
     return 1;
   }
+  if (sceneCheck && sceneCheck->failed()) {
+    Diagnostic d = sceneCheck->diagnostic();
+    if (check3d == "error") {
+      std::cerr << renderDiagnostic(source, d);
+      return 1;
+    }
+    d.severity = Severity::Warning;
+    d.message +=
+        "; the run went on, 'acumen-cli render' stops there (so does run --check-3d error)";
+    std::cerr << renderDiagnostic(source, d);
+  }
   switch (status) {
     case sim::RunStatus::Error: {
       // A time step or end time given on the command line that cannot work is a usage error.
       const RuntimeError& info = simulation.errorInfo();
-      const char* flag = info.object != Store::kSimulator ? nullptr
+      const char* flag = info.object != Store::kSimulator            ? nullptr
                          : info.field == "timeStep" && opts.timeStep ? "--time-step"
                          : info.field == "endTime" && opts.endTime   ? "--end-time"
                                                                      : nullptr;
@@ -274,9 +328,9 @@ int runRun(const std::vector<std::string>& args) {
     }
     case sim::RunStatus::Cancelled: {
       int sig = gSignal ? static_cast<int>(gSignal) : SIGINT;
-      std::cerr << "acumen-cli: " << (sig == SIGTERM ? "terminated" : "interrupted")
-                << " at time " << formatDouble(simulation.time()) << " after "
-                << simulation.rowCount() << " rows\n";
+      std::cerr << "acumen-cli: " << (sig == SIGTERM ? "terminated" : "interrupted") << " at time "
+                << formatDouble(simulation.time()) << " after " << simulation.rowCount()
+                << " rows\n";
       return 128 + sig;
     }
     default:

@@ -2,6 +2,7 @@
 // index or an interned field-name id, so the interpreter never looks a string up.
 #include <algorithm>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/eval/program.h"
@@ -40,6 +41,8 @@ class Compiler {
   CompiledModel& m_;
   std::map<Name, int32_t> nameIds_;
   ClassInfo* cls_ = nullptr;
+  // cls_'s field -> slot: a class can have 10^5 fields, so no linear search per reference.
+  std::map<Name, int32_t> fieldSlots_;
   std::vector<std::pair<Name, int32_t>> scope_;
   uint32_t nextLocal_ = 0;
 
@@ -172,10 +175,10 @@ class Compiler {
         return classValue(e.name.id, e.range);
       case ExprKind::Field: {
         if (isSelf(*e.args[0])) {
-          auto it = std::find(cls_->fields.begin(), cls_->fields.end(), e.name);
-          if (it != cls_->fields.end()) {
+          auto it = fieldSlots_.find(e.name);
+          if (it != fieldSlots_.end()) {
             n.op = NodeOp::SelfSlot;
-            n.a = static_cast<int32_t>(it - cls_->fields.begin());
+            n.a = it->second;
             return addNode(n);
           }
         }
@@ -291,9 +294,9 @@ class Compiler {
   void target(const Expr& t, CStmt& s) {
     s.targetRange = t.range;
     if (t.kind == ExprKind::Field && isSelf(*t.args[0])) {
-      auto it = std::find(cls_->fields.begin(), cls_->fields.end(), t.name);
-      if (it != cls_->fields.end()) {
-        s.slot = static_cast<int32_t>(it - cls_->fields.begin());
+      auto it = fieldSlots_.find(t.name);
+      if (it != fieldSlots_.end()) {
+        s.slot = it->second;
         return;
       }
     }
@@ -369,8 +372,9 @@ class Compiler {
       case StmtKind::SolveLinear:
         c.op = StmtOp::SolveLinear;
         for (const Name& n : s.names) {
-          auto it = std::find(cls_->fields.begin(), cls_->fields.end(), n);
-          c.unknownSlots.push_back(static_cast<int32_t>(it - cls_->fields.begin()));
+          auto it = fieldSlots_.find(n);
+          c.unknownSlots.push_back(
+              it != fieldSlots_.end() ? it->second : static_cast<int32_t>(cls_->fields.size()));
         }
         for (const ExprPtr& e : s.exprs) c.coeffs.push_back(expr(*e));
         return c;
@@ -383,6 +387,9 @@ class Compiler {
 
   void compileClass(const ResolvedClass& rc, ClassInfo& c) {
     cls_ = &c;
+    fieldSlots_.clear();
+    for (size_t i = 0; i < c.fields.size(); ++i)
+      fieldSlots_.emplace(c.fields[i], static_cast<int32_t>(i));
     scope_.clear();
     nextLocal_ = 0;
     for (const ResolvedInit& ri : rc.inits) {
@@ -435,11 +442,9 @@ class Compiler {
     c.slotByName[static_cast<size_t>(intern({"parent", 0}))] = kSlotParent;
     c.slotByName[static_cast<size_t>(intern({"children", 0}))] = kSlotChildren;
     c.hasDerivative.assign(c.fields.size(), false);
-    for (size_t i = 0; i < c.fields.size(); ++i) {
-      Name up{c.fields[i].id, c.fields[i].primes + 1};
-      if (std::find(c.fields.begin(), c.fields.end(), up) != c.fields.end())
-        c.hasDerivative[i] = true;
-    }
+    std::set<Name> names(c.fields.begin(), c.fields.end());
+    for (size_t i = 0; i < c.fields.size(); ++i)
+      c.hasDerivative[i] = names.count(Name{c.fields[i].id, c.fields[i].primes + 1}) > 0;
     std::vector<std::pair<Name, RowField>> rf;
     if (c.isSimulator) {
       for (int s : {kSimEndTime, kSimExpects, kSimObserves, kSimResultType, kSimTime})

@@ -156,6 +156,14 @@ static nlohmann::json jsonValue(const Value& v, const Store& st) {
   return nullptr;
 }
 
+// Appends KEY: VALUE to an object whose keys are known to be distinct (one object's fields).
+// ordered_json's operator[] searches the keys linearly: quadratic in a class of 10^5 fields.
+static void appendDistinct(nlohmann::ordered_json& object, std::string key,
+                           nlohmann::ordered_json value) {
+  using Object = nlohmann::ordered_json::object_t;
+  object.get_ref<Object&>().Object::Container::emplace_back(std::move(key), std::move(value));
+}
+
 static nlohmann::ordered_json storeDoc(const CompiledModel& m, const Store& st, double time,
                                        bool typeField) {
   nlohmann::ordered_json doc;
@@ -174,7 +182,7 @@ static nlohmann::ordered_json storeDoc(const CompiledModel& m, const Store& st, 
     std::sort(idx.begin(), idx.end(),
               [&](size_t a, size_t b) { return c.fields[a] < c.fields[b]; });
     for (size_t k : idx)
-      fields[c.fields[k].str()] = jsonValue(st.slot(o, static_cast<int32_t>(k)), st);
+      appendDistinct(fields, c.fields[k].str(), jsonValue(st.slot(o, static_cast<int32_t>(k)), st));
     // Reference 2015 gives every object a field `type` holding its class (DIALECT-2015 3.1).
     if (typeField && !c.isSimulator && !fields.contains("type"))
       fields["type"] = {{"class", c.name}};
@@ -221,7 +229,7 @@ std::string rowJson(const RowView& row) {
     nlohmann::ordered_json fields = nlohmann::ordered_json::object();
     for (size_t k = 0; k < row.fieldCount(i); ++k) {
       if (row.fieldName(i, k) == "className") continue;
-      fields[row.fieldName(i, k)] = jsonValue(row.fieldValue(i, k), row.store());
+      appendDistinct(fields, row.fieldName(i, k), jsonValue(row.fieldValue(i, k), row.store()));
     }
     obj["fields"] = std::move(fields);
     objs.push_back(std::move(obj));

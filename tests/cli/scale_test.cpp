@@ -1,0 +1,132 @@
+// Regression tests for the "slow without bound" and scene findings of issue 17 (item 3),
+// through the real acumen-cli binary: large models either finish in time linear in their size
+// or stop at a documented limit whose message names it; `run` checks `_3D` as `render` does.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tests/cli/cli_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using cli_test::Result;
+
+// The debug preset builds with AddressSanitizer: everything runs a few times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 5;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSlowdown = 5;
+#else
+constexpr double kSlowdown = 1;
+#endif
+#else
+constexpr double kSlowdown = 1;
+#endif
+
+const fs::path kTmp = cli_test::tmpDir("scale");
+
+std::string write(const std::string& name, const std::string& text) {
+  fs::path p = kTmp / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return "'" + p.string() + "'";
+}
+
+// acumen-cli ARGS stopped after `limitSeconds` (a hang fails with 124), with its wall time.
+Result cli(const std::string& args, double limitSeconds, double* seconds = nullptr) {
+  fs::path out = kTmp / "stdout.txt", err = kTmp / "stderr.txt";
+  const std::string cmd = "timeout " + std::to_string(static_cast<int>(limitSeconds)) + " '" +
+                          ACUMEN_CLI + "' " + args + " >'" + out.string() + "' 2>'" + err.string() +
+                          "'";
+  auto t0 = std::chrono::steady_clock::now();
+  int status = std::system(cmd.c_str());
+  if (seconds)
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = cli_test::slurp(out);
+  r.err = cli_test::slurp(err);
+  return r;
+}
+
+// --- one class with 10^5 fields ------------------------------------------------------------
+
+TEST(Scale, RunTimeIsLinearInTheFieldCountOfAClass) {
+  // Before: every field looked up its derivative and every reference its slot by a linear
+  // search, and the JSON writers searched the keys written so far: 100 000 fields took 29 s
+  // (170 s with --final-json on a loaded machine). Now about a second.
+  std::string model = "class Main(simulator)\n  private ";
+  for (int i = 0; i < 100000; ++i)
+    model += (i ? "; f" : "f") + std::to_string(i) + " := " + std::to_string(i);
+  model += " end\n  f99999 = f1 + f2;\n  simulator.endTime := 0.02\nend\n";
+  std::string p = write("fields.acm", model);
+  double s = 0;
+  Result r = cli("run " + p + " --final-json", 120 * kSlowdown, &s);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"f99999\": 3"), std::string::npos);  // the equation ran
+  EXPECT_NE(r.out.find("\"f0\": 0"), std::string::npos);
+  EXPECT_LT(s, 25 * kSlowdown);
+  Result j = cli("run " + p + " --trace '" + (kTmp / "fields.json").string() + "' --format json",
+                 120 * kSlowdown, &s);
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_LT(s, 25 * kSlowdown);
+  fs::remove(kTmp / "fields.json");
+}
+
+// --- `_3D` checked during run ------------------------------------------------------------------
+
+const std::string kBad3D =
+    "class Main(simulator)\n"
+    "  private x := 0; x' := 1; _3D := [] end\n"
+    "  x' = 1;\n"
+    "  if x > 0.5 _3D := [\"Sphere\", [0, 0], 0.1, [1, 0, 0], [0, 0, 0]] end;\n"
+    "  simulator.endTime := 1\n"
+    "end\n";
+
+TEST(Scale, RunWarnsAboutAnInvalid3DByDefault) {
+  std::string p = write("bad3d.acm", kBad3D);
+  Result r = cli("run " + p + " --final-json", 60);
+  EXPECT_EQ(r.code, 0) << r.err;  // the simulation itself is fine and reaches its end
+  EXPECT_NE(r.err.find("bad3d.acm:4:14: warning: position, colour and angles must be vectors of "
+                       "three numbers; the position is [0, 0]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("at time 0.5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--check-3d error"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"time\": 1.0"), std::string::npos);
+}
+
+TEST(Scale, RunStopsAtAnInvalid3DWithCheck3DError) {
+  std::string p = write("bad3d.acm", kBad3D);
+  Result r =
+      cli("run " + p + " --check-3d error --trace '" + (kTmp / "bad3d.csv").string() + "'", 60);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("bad3d.acm:4:14: error: position, colour and angles"), std::string::npos)
+      << r.err;
+  Result off = cli("run " + p + " --check-3d off", 60);
+  EXPECT_EQ(off.code, 0);
+  EXPECT_EQ(off.err, "");
+  Result bad = cli("run " + p + " --check-3d maybe", 60);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--check-3d must be warn, error or off"), std::string::npos) << bad.err;
+}
+
+TEST(Scale, AValid3DGivesNoWarning) {
+  std::string p = write("good3d.acm",
+                        "class Main(simulator)\n"
+                        "  private x := 0; x' := 1;\n"
+                        "    _3D := [\"Sphere\", [0, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]] end\n"
+                        "  x' = 1;\n"
+                        "  _3D = [\"Sphere\", [x, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]];\n"
+                        "  simulator.endTime := 1\nend\n");
+  Result r = cli("run " + p, 60);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+}
+
+}  // namespace
