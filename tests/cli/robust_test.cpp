@@ -22,6 +22,19 @@ namespace {
 
 using cli_test::Result;
 
+// The debug preset builds acumen-cli and this test with AddressSanitizer.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 const fs::path kTmp = cli_test::tmpDir("robust");
 
 // Runs a shell command line, stdout and stderr apart.
@@ -289,6 +302,9 @@ TEST(Robust, DoublingVectorStopsAtTheVectorLimit) {
 }
 
 TEST(Robust, MemoryExhaustionIsReportedNotAnAbort) {
+  if (kSanitized)  // ASan reserves terabytes of shadow memory: no `ulimit -v` cap can hold it
+    GTEST_SKIP() << "an address-space cap cannot run under AddressSanitizer (debug preset); "
+                    "the release build runs this case";
   // With the vector limit lifted, writing the doubling vector to the trace exhausts a 400 MB
   // address space: an error with exit 1, not std::bad_alloc and exit 134.
   std::string p = write("dblm.acm", "class Main(simulator) private v := [1] end v = [v, v] end\n");
