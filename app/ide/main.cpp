@@ -19,31 +19,80 @@
 
 using acumen::ide::MainWindow;
 
-int main(int argc, char** argv) {
-  QApplication app(argc, argv);
-  QApplication::setApplicationName(QStringLiteral("acumen"));
-  QApplication::setOrganizationName(QStringLiteral("Acumen"));
-  QApplication::setApplicationVersion(QStringLiteral(ACUMEN_VERSION));
+namespace {
 
-  QCommandLineParser cli;
-  cli.setApplicationDescription(QStringLiteral("Acumen: modelling and simulation IDE"));
-  cli.addHelpOption();
-  cli.addVersionOption();
-  cli.addPositionalArgument(QStringLiteral("file"), QStringLiteral("The model to open (.acm)."));
-  QCommandLineOption run(QStringLiteral("run"), QStringLiteral("Run the model after opening it."));
-  QCommandLineOption semantics(QStringLiteral("semantics"),
+// The command line; main() parses it twice at most: under a QCoreApplication for the flags that
+// only print (so `acumen --help` works without a display), then under the QApplication.
+struct CommandLine {
+  QCommandLineParser parser;
+  QCommandLineOption run{QStringLiteral("run"), QStringLiteral("Run the model after opening it.")};
+  QCommandLineOption semantics{QStringLiteral("semantics"),
                                QStringLiteral("Semantics to select (see the Semantics menu)."),
-                               QStringLiteral("id"));
-  QCommandLineOption shot(QStringLiteral("screenshot"),
+                               QStringLiteral("id")};
+  QCommandLineOption shot{QStringLiteral("screenshot"),
                           QStringLiteral("Save a picture of the window to this PNG and quit."),
-                          QStringLiteral("out.png"));
-  QCommandLineOption at(QStringLiteral("at"),
+                          QStringLiteral("out.png")};
+  QCommandLineOption at{QStringLiteral("at"),
                         QStringLiteral("Simulated time shown in the 3D view for --screenshot."),
-                        QStringLiteral("T"));
-  QCommandLineOption size(QStringLiteral("size"),
+                        QStringLiteral("T")};
+  QCommandLineOption size{QStringLiteral("size"),
                           QStringLiteral("Window size for --screenshot (default: the screen's)."),
-                          QStringLiteral("WxH"));
-  cli.addOptions({run, semantics, shot, at, size});
+                          QStringLiteral("WxH")};
+
+  CommandLine() {
+    parser.setApplicationDescription(QStringLiteral("Acumen: modelling and simulation IDE"));
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addPositionalArgument(QStringLiteral("file"),
+                                 QStringLiteral("The model to open (.acm)."));
+    parser.addOptions({run, semantics, shot, at, size});
+  }
+};
+
+void nameApplication() {
+  QCoreApplication::setApplicationName(QStringLiteral("acumen"));
+  QCoreApplication::setOrganizationName(QStringLiteral("Acumen"));
+  QCoreApplication::setApplicationVersion(QStringLiteral(ACUMEN_VERSION));
+}
+
+// --help, --help-all, -h, -?, --version, -v: answered before any display is opened.
+bool onlyPrints(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const QByteArray a(argv[i]);
+    if (a == "--") break;
+    if (a == "-h" || a == "-?" || a == "--help" || a == "--help-all" || a == "-v" ||
+        a == "--version")
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (onlyPrints(argc, argv)) {
+    QCoreApplication app(argc, argv);
+    nameApplication();
+    CommandLine cli;
+    cli.parser.process(app);  // prints and exits
+    return 0;
+  }
+#ifdef Q_OS_LINUX
+  // Without a display Qt aborts with a plugin dump; say what is missing instead.
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") && qEnvironmentVariableIsEmpty("DISPLAY") &&
+      qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {
+    std::fprintf(stderr,
+                 "acumen: no display to open the IDE on (DISPLAY and WAYLAND_DISPLAY are not "
+                 "set); acumen-cli checks, runs and renders models without one\n");
+    return 2;
+  }
+#endif
+  QApplication app(argc, argv);
+  nameApplication();
+  CommandLine line;
+  QCommandLineParser& cli = line.parser;
+  const QCommandLineOption &run = line.run, &semantics = line.semantics, &shot = line.shot,
+                           &at = line.at, &size = line.size;
   cli.process(app);
 
   const QStringList files = cli.positionalArguments();
