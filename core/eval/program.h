@@ -132,12 +132,12 @@ struct ClassInfo {
   // one); if/switch/for stay, with their bodies filtered, since their conditions are still
   // evaluated. Indexed [body2012][continuous]; what the interpreter runs.
   std::vector<CStmt> phaseBody[2][2];
-  std::vector<Integration> integrations;  // appended after body, in order (4.4)
+  std::vector<Integration> integrations;   // appended after body, in order (4.4)
   std::vector<HypothesisInfo> hypotheses;  // Reference 2014/2015 only; traditional ignores them
-  std::vector<int32_t> slotByName;        // interned name id -> slot or kNoSlot / kSlot*
-  std::vector<RowField> rowFields;        // fields of an output row, in name order (8.11, 11.9)
-  std::vector<bool> hasDerivative;        // per slot: is it integrated (x with x' declared)
-  uint32_t localCount = 0;                // locals needed by this class's code
+  std::vector<int32_t> slotByName;         // interned name id -> slot or kNoSlot / kSlot*
+  std::vector<RowField> rowFields;         // fields of an output row, in name order (8.11, 11.9)
+  std::vector<bool> hasDerivative;         // per slot: is it integrated (x with x' declared)
+  uint32_t localCount = 0;                 // locals needed by this class's code
   SourceRange range;
   bool isSimulator = false;
 };

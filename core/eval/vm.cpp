@@ -45,8 +45,8 @@ std::string Machine::describeObject(uint32_t obj) const {
   const ObjectRec& r = store.objects[obj];
   std::string id = r.idText;
   if (id.size() > 48)  // a deep object: its id is as long as its depth
-    id = id.substr(0, 24) + "..." + id.substr(id.size() - 12) + " (" +
-         std::to_string(r.id.size()) + " deep)";
+    id = id.substr(0, 24) + "..." + id.substr(id.size() - 12) + " (" + std::to_string(r.id.size()) +
+         " deep)";
   return id + " : " + m_->classes[static_cast<size_t>(r.cls)].name;
 }
 
@@ -859,8 +859,7 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range, int32_
          range);
   if (store.objects[self_].id.size() >= maxObjectDepth)
     fail("objects nested more than " + std::to_string(maxObjectDepth) +
-             " deep (run option max-object-depth); does each " + ci.name +
-             " create another one?",
+             " deep (run option max-object-depth); does each " + ci.name + " create another one?",
          range);
   if (createDepth_ >= kMaxCreateDepth)
     fail("objects created inside private sections are nested more than " +

@@ -21,7 +21,6 @@
 
 namespace acumen::parse_detail {
 
-
 using namespace prec;
 
 inline constexpr const char* kStopMessage = "too many errors; stopping here";
@@ -1108,6 +1107,5 @@ class Parser {
   uint32_t lastErrorAt_ = UINT32_MAX;
   bool d15_ = false;  // the 2015 dialect
 };
-
 
 }  // namespace acumen::parse_detail
