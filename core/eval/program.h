@@ -66,7 +66,8 @@ enum class StmtOp : uint8_t {
   CreateAssign,  // target (self slot or dynamic) := nodes[expr] (a Create node): written at once
   Terminate,     // nodes[expr]
   Move,          // nodes[obj].name moves to nodes[expr]
-  SolveLinear,   // n unknowns in self slots `unknownSlots`; nodes args: A row-major then b
+  SolveLinear,   // n unknowns in self slots `unknownSlots`; nodes args: A row-major, b, then
+                 // m constraint residuals (constrained lagrange: the last m unknowns are lambda)
 };
 
 struct CStmt {
@@ -84,7 +85,7 @@ struct CStmt {
   std::vector<SourceRange> caseRanges;
   std::vector<std::vector<CStmt>> cases;  // Switch
   std::vector<int32_t> unknownSlots;      // SolveLinear
-  std::vector<int32_t> coeffs;            // SolveLinear: n*n + n nodes
+  std::vector<int32_t> coeffs;            // SolveLinear: n*n + n (+ m constraints) nodes
 };
 
 // Calls f on every statement of `body` and of the bodies nested in it, in source order.

@@ -95,6 +95,7 @@ void Machine::checkCancel() {
 void Machine::initialStore() {
   store = Store{};
   runs_.clear();  // a new store: the cached sibling runs and field addresses are stale
+  constraintsChecked_.clear();
   for (TraversalPlan& p : plans_) p.valid = false;
   for (KernelSlot& ks : kernels_) ks.cacheObj = kNoObject;
   const ClassInfo& mainCls = m_->classes[static_cast<size_t>(m_->mainClass)];
@@ -689,10 +690,78 @@ void Machine::applyDeferred() {
   deferred.clear();
 }
 
+namespace {
+constexpr size_t kSolveMax = 16;
+}
+
+void Machine::checkConstraints(const CStmt& s, const double* a, size_t n, size_t m) {
+  auto key = std::make_pair(&s, self_);
+  for (const auto& k : constraintsChecked_)
+    if (k == key) return;
+  constraintsChecked_.push_back(key);
+  const size_t nq = n - m, stride = kSolveMax + 1;
+  auto rangeOf = [&](size_t k) {
+    return m_->nodes[static_cast<size_t>(s.coeffs[n * n + n + k])].range;
+  };
+  auto jac = [&](size_t k, size_t j) { return a[(nq + k) * stride + j]; };
+  // The residuals: 1e-8 relative to the constraint's gradient (so a constraint in mm^2
+  // is judged like one in m^2), and at least 1e-8 absolute.
+  for (size_t k = 0; k < m; ++k) {
+    Value v = eval(s.coeffs[n * n + n + k]);
+    if (!v.isNumber()) fail("constraint is not a number: " + shortText(v, store), rangeOf(k));
+    double scale = 1;
+    for (size_t j = 0; j < nq; ++j) scale = std::max(scale, std::fabs(jac(k, j)));
+    double c = v.asDouble();
+    if (!(std::fabs(c) <= 1e-8 * scale))
+      fail("the initial values violate constraint " + std::to_string(k + 1) + ": its residual is " +
+               formatDouble(c) + " (at most " + formatDouble(1e-8 * scale) + " is allowed)",
+           rangeOf(k));
+  }
+  // Independence: Gram-Schmidt over the gradients in the order written; a gradient that is
+  // (numerically) a combination of the earlier ones names them.
+  double basis[kSolveMax][kSolveMax];
+  size_t owner[kSolveMax], rank = 0;
+  for (size_t k = 0; k < m; ++k) {
+    double r[kSolveMax], norm0 = 0, coef[kSolveMax];
+    for (size_t j = 0; j < nq; ++j) {
+      r[j] = jac(k, j);
+      norm0 += r[j] * r[j];
+    }
+    norm0 = std::sqrt(norm0);
+    for (size_t p = 0; p < rank; ++p) {
+      double d = 0;
+      for (size_t j = 0; j < nq; ++j) d += r[j] * basis[p][j];
+      coef[p] = d;
+      for (size_t j = 0; j < nq; ++j) r[j] -= d * basis[p][j];
+    }
+    double norm = 0;
+    for (size_t j = 0; j < nq; ++j) norm += r[j] * r[j];
+    norm = std::sqrt(norm);
+    if (norm0 == 0)
+      fail("constraint " + std::to_string(k + 1) +
+               " has a zero gradient at the initial values (it does not constrain the "
+               "coordinates there)",
+           rangeOf(k));
+    if (norm <= 1e-10 * norm0) {
+      std::string others;
+      for (size_t p = 0; p < rank; ++p)
+        if (std::fabs(coef[p]) > 1e-12 * norm0)
+          others += (others.empty() ? "" : ", ") + std::to_string(owner[p] + 1);
+      fail("constraint " + std::to_string(k + 1) + " is redundant at the initial values: its " +
+               "gradient is a combination of constraint" + (others.find(',') != std::string::npos ? "s " : " ") +
+               others + " (the constraint Jacobian has rank " + std::to_string(rank) + " < " +
+               std::to_string(m) + "); remove it",
+           rangeOf(k));
+    }
+    for (size_t j = 0; j < nq; ++j) basis[rank][j] = r[j] / norm;
+    owner[rank++] = k;
+  }
+}
+
 // Gaussian elimination with partial pivoting for SolveLinear (spec 14.3).
 void Machine::execSolve(const CStmt& s) {
   const size_t n = s.unknownSlots.size();
-  constexpr size_t kMax = 16;
+  constexpr size_t kMax = kSolveMax;
   if (n == 0) return;
   if (n > kMax) fail("too many unknowns in implicit equations (at most 16)", s.range);
   double a[kMax][kMax + 1];
@@ -715,13 +784,20 @@ void Machine::execSolve(const CStmt& s) {
            m_->nodes[static_cast<size_t>(node)].range);
     a[i][n] = -v.asDouble();
   }
+  // Constrained lagrange: the m constraint residuals follow b (the last m unknowns are the
+  // multipliers, the last m rows the constraint rows).
+  const size_t m = s.coeffs.size() - n * n - n;
+  if (m > 0) checkConstraints(s, &a[0][0], n, m);
   for (size_t col = 0; col < n; ++col) {
     size_t piv = col;
     for (size_t r = col + 1; r < n; ++r)
       if (std::fabs(a[r][col]) > std::fabs(a[piv][col])) piv = r;
     if (!(std::fabs(a[piv][col]) > 1e-12 * maxAbs)) {
       std::string t = formatDouble(time());
-      fail("implicit equations are singular at time " + t, s.range);
+      fail(m > 0 ? "the constrained lagrange equations are singular at time " + t +
+                       " (the constraint gradients became dependent, or M is singular)"
+                 : "implicit equations are singular at time " + t,
+           s.range);
     }
     if (piv != col)
       for (size_t k = 0; k <= n; ++k) std::swap(a[piv][k], a[col][k]);

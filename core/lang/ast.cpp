@@ -93,6 +93,8 @@ StmtPtr Stmt::clone() const {
   c->elseBody = cloneStmts(elseBody);
   c->hasElse = hasElse;
   c->text = text;
+  c->dissipation = dissipation ? dissipation->clone() : nullptr;
+  for (const ExprPtr& e : constraints) c->constraints.push_back(e ? e->clone() : nullptr);
   for (const SwitchCase& sc : cases) {
     SwitchCase d;
     d.range = sc.range;

@@ -109,7 +109,8 @@ enum class StmtKind : uint8_t {
   Terminate,  // terminate exprs[0]
   Move,       // move exprs[0] exprs[1]
   Implicit,   // EXT: implicit names... equations (exprs pairs: lhs, rhs) end
-  Lagrange,   // EXT: lagrange exprs[0] over names... [forces exprs[1..]]
+  Lagrange,   // EXT: lagrange exprs[0] over names... [forces exprs[1..]] [dissipation]
+              //      [subject to constraints...]
   // Produced by the symbolic pass (core/sym) from Implicit/Lagrange, never by the parser:
   // solve A u = -b for the unknowns `names` (n of them) in the continuous phase, where
   // exprs[0 .. n*n) are A row-major and exprs[n*n .. n*n+n) are b (spec 14.3).
@@ -142,6 +143,8 @@ struct Stmt {
   bool hasElse = false;
   std::vector<SwitchCase> cases;  // Switch
   std::string text;               // Hypothesis: its name
+  ExprPtr dissipation;               // Lagrange: Rayleigh function R (may be null)
+  std::vector<ExprPtr> constraints;  // Lagrange: holonomic constraints c_k(q) = 0
 
   Stmt(StmtKind k, SourceRange r) : kind(k), range(r) {}
   StmtPtr clone() const;

@@ -764,7 +764,11 @@ class Parser {
   }
 
   // LagrangeStmt = "lagrange" Expr "over" VarName { "," VarName }    (2015: "over" "(" ... ")")
-  //                [ "forces" Expr { "," Expr } ] ;                            (EXT, 14.3)
+  //                [ "forces" Expr { "," Expr } ]                              (EXT, 14.3)
+  //                [ "dissipation" Expr ]                          (issue 15: Rayleigh R)
+  //                [ "subject" "to" Expr { "," Expr } ] ;   (issue 15: holonomic c_k(q) = 0)
+  // `dissipation`, `subject` and `to` are words only here: after a complete list an
+  // identifier cannot continue the statement, so no program that parsed before changes.
   StmtPtr parseLagrange() {
     Token kw = take();
     auto s = std::make_unique<Stmt>(StmtKind::Lagrange, kw.range);
@@ -786,9 +790,25 @@ class Parser {
       } while ((fparen || !d15_) && accept(Tok::Comma));
       if (fparen) expect(Tok::RParen);
     }
+    if (atWord("dissipation")) {
+      take();
+      s->dissipation = parseExpr();
+    }
+    if (atWord("subject")) {
+      take();
+      if (!atWord("to")) fail("'to' after 'subject'");
+      take();
+      bool cparen = d15_ && accept(Tok::LParen);
+      do {
+        s->constraints.push_back(parseExpr());
+      } while ((cparen || !d15_) && accept(Tok::Comma));
+      if (cparen) expect(Tok::RParen);
+    }
     s->range.end = prevEnd_;
     return s;
   }
+
+  bool atWord(std::string_view w) { return at(Tok::Ident) && file_.slice(tok().range) == w; }
 
   // CreateExpr = "create" Ident "(" [ Expr { "," Expr } ] ")" ;
   ExprPtr parseCreate() {

@@ -360,6 +360,14 @@ class Printer {
             expr(*s.exprs[i], kOr);
           }
         }
+        if (s.dissipation) {
+          out += " dissipation ";
+          expr(*s.dissipation, kOr);
+        }
+        for (size_t i = 0; i < s.constraints.size(); ++i) {
+          out += i ? ", " : " subject to ";
+          expr(*s.constraints[i], kOr);
+        }
         break;
       case StmtKind::SolveLinear:
         solveLinear(s, ind);

@@ -101,11 +101,20 @@ class ClassExpander {
   bool expandImplicit(Stmt& st);
   bool expandLagrange(Stmt& st);
   bool buildSolve(Stmt& st, const std::vector<Name>& unknowns, const std::vector<SymVal>& residuals,
-                  const std::vector<SourceRange>& eqRanges);
+                  const std::vector<SourceRange>& eqRanges,
+                  const std::vector<NodeId>& constraints = {},
+                  const std::vector<SourceRange>& constraintRanges = {},
+                  const std::vector<NodeId>& plainRows = {});
+  bool constraintRows(const Stmt& st, std::vector<NodeId>& c, std::vector<SourceRange>& ranges);
+  bool constrain(Stmt& st, std::vector<SymVal>& residuals, std::vector<Name>& unknowns,
+                 std::vector<NodeId>& c, std::vector<SourceRange>& cRanges,
+                 std::vector<SourceRange>& eqRanges, std::vector<NodeId>& plainRows);
+  Name multiplierField(size_t k, SourceRange range);
   bool checkUnknowns(const Stmt& st, const std::vector<Name>& unknowns,
                      const std::vector<SourceRange>& ranges);
   void recordDerived(const Stmt& st, const std::vector<Name>& unknowns,
-                     const std::vector<NodeId>& A, const std::vector<NodeId>& b);
+                     const std::vector<NodeId>& A, const std::vector<NodeId>& b,
+                     const std::vector<NodeId>& constraints);
   void checkPrivateInits();
 
   const std::set<std::string>& classNames_;
@@ -919,7 +928,17 @@ bool ClassExpander::expandLagrange(Stmt& st) {
                  "the Lagrangian " + printExpr(*st.exprs[0]) + " is a vector, not a number");
     return false;
   }
-  // d/dt (dL/dq') - dL/dq = Q, for each coordinate q.
+  SymVal R;
+  if (st.dissipation) {
+    if (!convert(*st.dissipation, R) || !checkBudget(st.range)) return false;
+    if (R.isVec) {
+      diags_.error(DiagKind::CannotDifferentiate, st.dissipation->range,
+                   "the dissipation function " + printExpr(*st.dissipation) +
+                       " is a vector, not a number");
+      return false;
+    }
+  }
+  // d/dt (dL/dq') - dL/dq [+ dR/dq'] = Q, for each coordinate q.
   std::vector<SymVal> residuals;
   std::vector<SourceRange> eqRanges;
   for (size_t j = 0; j < st.names.size(); ++j) {
@@ -933,6 +952,15 @@ bool ClassExpander::expandLagrange(Stmt& st) {
     }
     if (!checkBudget(st.range) || !ddtValue(dqdot, st.range, ddt)) return false;
     NodeId r = g_.sub(ddt.node, dq.node);
+    if (st.dissipation) {
+      // Rayleigh: the generalised force -dR/dq' joins the left side as +dR/dq'.
+      SymVal dR;
+      if (!partial(g_, R, g_.symbol(primed(q)), dR, &fail)) {
+        if (checkBudget(st.range)) reportDiffFailure(fail, st.dissipation->range);
+        return false;
+      }
+      r = g_.add(r, dR.node);
+    }
     SourceRange eqRange = j < st.nameRanges.size() ? st.nameRanges[j] : st.range;
     if (forces) {
       SymVal Q;
@@ -948,12 +976,133 @@ bool ClassExpander::expandLagrange(Stmt& st) {
     residuals.push_back(SymVal::scalar(r));
     eqRanges.push_back(eqRange);
   }
-  return buildSolve(st, unknowns, residuals, eqRanges);
+  if (st.constraints.empty()) return buildSolve(st, unknowns, residuals, eqRanges);
+  std::vector<NodeId> c;
+  std::vector<SourceRange> cRanges;
+  std::vector<NodeId> plainRows;
+  if (!constrain(st, residuals, unknowns, c, cRanges, eqRanges, plainRows)) return false;
+  return buildSolve(st, unknowns, residuals, eqRanges, c, cRanges, plainRows);
+}
+
+// The constraints c_k(q) of `subject to`, one per scalar (a vector counts element by element),
+// checked: differentiable, depending on some coordinate, on no velocity, at most n of them.
+bool ClassExpander::constraintRows(const Stmt& st, std::vector<NodeId>& c,
+                                   std::vector<SourceRange>& ranges) {
+  for (const ExprPtr& e : st.constraints) {
+    SymVal v;
+    if (!convert(*e, v) || !checkBudget(st.range)) return false;
+    size_t before = c.size();
+    flatten(v, c);
+    ranges.insert(ranges.end(), c.size() - before, e->range);
+  }
+  bool ok = true;
+  for (size_t k = 0; k < c.size(); ++k) {
+    bool depends = false;
+    for (const Name& q : st.names) {
+      DiffFailure fail;
+      NodeId dq = partial(g_, c[k], g_.symbol(q), &fail);
+      NodeId dv = dq == kNoNode ? kNoNode : partial(g_, c[k], g_.symbol(primed(q)), &fail);
+      if (dv == kNoNode) {
+        if (checkBudget(st.range)) reportDiffFailure(fail, ranges[k]);
+        return false;
+      }
+      if (!g_.isConst(simp_.simplify(dv), 0.0)) {
+        diags_.error(DiagKind::NotLinear, ranges[k],
+                     "constraint " + std::to_string(k + 1) + " depends on the velocity " +
+                         primed(q).str() +
+                         ": only holonomic constraints c(q) = 0 of the coordinates are supported");
+        ok = false;
+      }
+      depends = depends || !g_.isConst(simp_.simplify(dq), 0.0);
+    }
+    if (!depends) {
+      std::string qs;
+      for (const Name& q : st.names) qs += (qs.empty() ? "" : ", ") + q.str();
+      diags_.error(DiagKind::NotLinear, ranges[k],
+                   "constraint " + std::to_string(k + 1) + " does not depend on any coordinate (" +
+                       qs + ")");
+      ok = false;
+    }
+  }
+  if (c.size() > st.names.size()) {
+    diags_.error(DiagKind::UnknownsEquationsMismatch,
+                 SourceRange::cover(st.constraints.front()->range, st.constraints.back()->range),
+                 std::to_string(c.size()) + " constraints but only " +
+                     std::to_string(st.names.size()) +
+                     (st.names.size() == 1 ? " coordinate" : " coordinates") +
+                     ": at most one constraint per coordinate");
+    ok = false;
+  }
+  return ok;
+}
+
+// The field that receives multiplier k: lambda1, lambda2, ...; declared by the pass (starting
+// at 0) unless the class declares it, and then not assigned anywhere else.
+Name ClassExpander::multiplierField(size_t k, SourceRange range) {
+  Name n{"lambda" + std::to_string(k + 1), 0};
+  if (contAssigned_.count(n)) {
+    diags_.error(DiagKind::BadCoordinate, range,
+                 n.str() + " receives the multiplier of constraint " + std::to_string(k + 1) +
+                     " and cannot be assigned elsewhere");
+  } else if (!fields_.count(n)) {
+    PrivateInit p;
+    p.name = n;
+    p.range = range;
+    p.nameRange = range;
+    p.value = std::make_unique<Expr>(ExprKind::FloatLit, range);
+    p.value->dval = 0.0;
+    p.value->text = "0.0";
+    cls_.privates.push_back(std::move(p));
+    fields_.insert(n);
+  }
+  return n;
+}
+
+// Lagrange multipliers (issue 15 item 4). With J = dc/dq the rows become
+//   M q'' + J^T lambda = f                                    (one per coordinate)
+//   c'' + 2 w c' + w^2 c = 0, i.e. J q'' = -J' q' - 2 w J q' - w^2 c   (one per constraint)
+// a linear system in (q'', lambda) that the engine solves like any implicit one (index 1).
+// The second row is Baumgarte's stabilisation, critically damped with w = kBaumgarteRate: a
+// drift of the constraint decays like exp(-w t) instead of growing. Exactly on the
+// constraint (c = c' = 0) it is the plain index-1 row, so the dynamics are unchanged.
+constexpr double kBaumgarte = kBaumgarteRate;
+
+bool ClassExpander::constrain(Stmt& st, std::vector<SymVal>& residuals, std::vector<Name>& unknowns,
+                              std::vector<NodeId>& c, std::vector<SourceRange>& cRanges,
+                              std::vector<SourceRange>& eqRanges,
+                              std::vector<NodeId>& plainRows) {
+  if (!constraintRows(st, c, cRanges)) return false;
+  size_t n = st.names.size(), m = c.size();
+  std::vector<Name> lambdas;
+  for (size_t k = 0; k < m; ++k) lambdas.push_back(multiplierField(k, cRanges[k]));
+  if (!checkUnknowns(st, lambdas, cRanges)) return false;
+  NodeId w = g_.constant(kBaumgarte), w2 = g_.constant(kBaumgarte * kBaumgarte);
+  for (size_t k = 0; k < m; ++k) {
+    NodeId lam = g_.symbol(lambdas[k]);
+    for (size_t i = 0; i < n; ++i) {
+      DiffFailure fail;
+      NodeId J = simp_.simplify(partial(g_, c[k], g_.symbol(st.names[i]), &fail));
+      residuals[i] = SymVal::scalar(g_.add(residuals[i].node, g_.mul(J, lam)));
+    }
+    SymVal cd, cdd;
+    if (!ddtValue(SymVal::scalar(c[k]), cRanges[k], cd) || !ddtValue(cd, cRanges[k], cdd))
+      return false;
+    NodeId row = g_.add(cdd.node, g_.add(g_.mul(g_.mul(g_.constant(2, true), w), cd.node),
+                                          g_.mul(w2, c[k])));
+    residuals.push_back(SymVal::scalar(row));
+    plainRows.push_back(cdd.node);
+    eqRanges.push_back(cRanges[k]);
+    unknowns.push_back(lambdas[k]);
+  }
+  return checkBudget(st.range);
 }
 
 bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
                                const std::vector<SymVal>& residuals,
-                               const std::vector<SourceRange>& eqRanges) {
+                               const std::vector<SourceRange>& eqRanges,
+                               const std::vector<NodeId>& constraints,
+                               const std::vector<SourceRange>& constraintRanges,
+                               const std::vector<NodeId>& plainRows) {
   std::vector<NodeId> r;
   std::vector<SourceRange> rRange;
   for (size_t i = 0; i < residuals.size(); ++i) {
@@ -1006,7 +1155,23 @@ bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
   for (size_t k = 0; k < n * n; ++k)
     out->exprs.push_back(emit(SymVal::scalar(A[k]), rRange[k / n]));
   for (size_t k = 0; k < n; ++k) out->exprs.push_back(emit(SymVal::scalar(b[k]), rRange[k]));
-  if (opts_.derived) recordDerived(st, unknowns, A, b);
+  // Constrained lagrange: the residuals c_k follow b, so that the engine can check the
+  // initial values and name a redundant constraint at its position (the last m unknowns are
+  // the multipliers, the last m rows the constraint rows).
+  std::vector<NodeId> cs;
+  for (size_t k = 0; k < constraints.size(); ++k) {
+    cs.push_back(simp_.simplify(constraints[k]));
+    out->exprs.push_back(emit(SymVal::scalar(cs.back()), constraintRanges[k]));
+  }
+  if (!checkBudget(st.range)) return false;
+  if (opts_.derived) {
+    // Shown without the Baumgarte terms (J q'' = -J' q', exact on the constraint), so that
+    // the printed system is the textbook one; the engine evaluates the stabilised rows.
+    std::vector<NodeId> shown = b;
+    for (size_t k = 0; k < plainRows.size(); ++k)
+      shown[n - plainRows.size() + k] = simp_.simplify(substitute(g_, plainRows[k], toZero));
+    recordDerived(st, unknowns, A, shown, cs);
+  }
   st = std::move(*out);
   return true;
 }
@@ -1029,8 +1194,10 @@ NodeId det(Graph& g, const std::vector<NodeId>& m, size_t n) {
 }
 
 void ClassExpander::recordDerived(const Stmt& st, const std::vector<Name>& unknowns,
-                                  const std::vector<NodeId>& A, const std::vector<NodeId>& b) {
+                                  const std::vector<NodeId>& A, const std::vector<NodeId>& b,
+                                  const std::vector<NodeId>& constraints) {
   DerivedSystem d;
+  d.constraints = constraints;
   d.className = cls_.name;
   d.range = st.range;
   d.lagrange = st.kind == StmtKind::Lagrange;

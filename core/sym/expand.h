@@ -40,7 +40,17 @@ struct DerivedSystem {
   std::vector<NodeId> mass;     // n*n, row-major: M = A
   std::vector<NodeId> forcing;  // n: f = -b
   std::vector<NodeId> accel;    // u = M^-1 f, simplified, as `solved`; else empty
+  // `subject to` (issue 15 item 4): the m constraints c_k(q). Then the last m unknowns are the
+  // multipliers lambda_k and A = [[M, J^T], [J, 0]], f = [f; g] with J = dc/dq and
+  // g = -J' q' (shown without the Baumgarte terms -2 w J q' - w^2 c that the engine adds,
+  // w = kBaumgarteRate): `mass`, `forcing` and `accel` hold the whole system.
+  std::vector<NodeId> constraints;
 };
+
+// Baumgarte stabilisation of `subject to` (issue 15 item 4): each constraint row is
+// c'' + 2 w c' + w^2 c = 0 with w = kBaumgarteRate (1/s, critically damped), so a drift decays
+// like exp(-w t); w h = 0.1 at the common time step 0.01 keeps Euler stable.
+inline constexpr double kBaumgarteRate = 10.0;
 
 struct ExpandOptions {
   size_t maxNodes = 100000;  // DAG budget per class: beyond it, ExpansionTooLarge

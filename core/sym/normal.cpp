@@ -527,6 +527,8 @@ struct Simplifier::Impl {
         const Node& h = g.node(head.node);
         NodeId num = g.isConst(h.a, 1.0) ? inner.node : g.make(Op::Mul, h.a, inner.node);
         node = g.make(Op::Div, num, h.b);
+      } else if (g.isConst(head.node, 1.0)) {
+        node = inner.node;  // the content is -1: only the sign moves out
       } else {
         node = g.make(Op::Mul, head.node, inner.node);
       }

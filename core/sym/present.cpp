@@ -104,6 +104,9 @@ class Printer {
     return it == names_->end() ? nullptr : &it->second;
   }
 
+  // -1*u (how the normal form rebuilds a negated sum) is printed as -u.
+  bool minusOne(const Node& nd) const { return nd.op == Op::Mul && g_.isConst(nd.a, -1.0); }
+
   // Binding strength (3.4); a LaTeX fraction is atomic.
   int level(NodeId n) const {
     if (named(n)) return 16;
@@ -113,7 +116,7 @@ class Printer {
       case Op::Sub:
         return 10;
       case Op::Mul:
-        return 11;
+        return minusOne(nd) ? 14 : 11;
       case Op::Div:
         return latex() ? 16 : 11;
       case Op::Pow:
@@ -140,6 +143,13 @@ class Printer {
     return wrap ? paren(s) : s;
   }
 
+  std::string negation(NodeId a) {
+    int l = level(a);
+    bool wrap = l < 11 || g_.node(a).op == Op::Pow || l == 14;
+    std::string s = body(a);
+    return "-" + (wrap ? paren(s) : s);
+  }
+
   std::string body(NodeId n) {
     if (const std::string* nm = named(n)) return latex() ? latexWord(*nm) : *nm;
     const Node& nd = g_.node(n);
@@ -164,6 +174,7 @@ class Printer {
         return operand(nd.a, 10, false) + (nd.op == Op::Add ? " + " : " - ") +
                operand(nd.b, 11, true);
       case Op::Mul: {
+        if (minusOne(nd)) return negation(nd.b);
         std::string a = operand(nd.a, 11, false), b = operand(nd.b, 12, true);
         if (!latex()) return a + "*" + b;
         bool digit = !b.empty() && (std::isdigit(static_cast<unsigned char>(b[0])) != 0);
@@ -183,12 +194,8 @@ class Printer {
         }
         return operand(nd.a, 15, false) + "^" + operand(nd.b, 15, true);
       }
-      case Op::Neg: {
-        int l = level(nd.a);
-        bool wrap = l < 11 || g_.node(nd.a).op == Op::Pow || l == 14;
-        std::string s = body(nd.a);
-        return "-" + (wrap ? paren(s) : s);
-      }
+      case Op::Neg:
+        return negation(nd.a);
       default: {
         const OpInfo& info = opInfo(nd.op);
         if (latex()) {
@@ -330,6 +337,7 @@ SystemText present(const DerivedSystem& d, const PresentOptions& options) {
   if (options.matrix) {
     roots.insert(roots.end(), d.mass.begin(), d.mass.end());
     roots.insert(roots.end(), d.forcing.begin(), d.forcing.end());
+    roots.insert(roots.end(), d.constraints.begin(), d.constraints.end());
   }
   if (options.solved) roots.insert(roots.end(), d.accel.begin(), d.accel.end());
   std::unordered_map<NodeId, std::string> names;
@@ -344,6 +352,7 @@ SystemText present(const DerivedSystem& d, const PresentOptions& options) {
   if (options.matrix) {
     for (NodeId n : d.mass) out.mass.push_back(p.print(n));
     for (NodeId n : d.forcing) out.forcing.push_back(p.print(n));
+    for (NodeId n : d.constraints) out.constraints.push_back(p.print(n));
   }
   if (options.solved) {
     for (NodeId n : d.accel) out.accel.push_back(p.print(n));

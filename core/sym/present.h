@@ -33,6 +33,7 @@ struct SystemText {
   std::vector<Definition> definitions;     // each uses only earlier ones
   std::vector<std::string> mass, forcing;  // n*n row-major, n (empty unless options.matrix)
   std::vector<std::string> accel;          // n, empty unless options.solved and solvable
+  std::vector<std::string> constraints;    // c_k of `subject to` (with options.matrix)
 };
 
 SystemText present(const DerivedSystem& d, const PresentOptions& options);
