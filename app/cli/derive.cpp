@@ -14,8 +14,8 @@
 #include "core/support/diagnostics.h"
 #include "core/support/source.h"
 #include "core/sym/emit.h"
-#include "core/sym/expr.h"
 #include "core/sym/expand.h"
+#include "core/sym/expr.h"
 #include "core/sym/present.h"
 
 namespace acumen::cli {
@@ -52,7 +52,9 @@ struct Format {
 struct Blocks {
   size_t N = 0, n = 0, m = 0;  // all unknowns, coordinates, constraints
   explicit Blocks(const sym::DerivedSystem& d)
-      : N(d.unknowns.size()), n(d.unknowns.size() - d.constraints.size()), m(d.constraints.size()) {}
+      : N(d.unknowns.size()),
+        n(d.unknowns.size() - d.constraints.size()),
+        m(d.constraints.size()) {}
   // Rows [r0, r1) and columns [c0, c1) of the row-major N*N strings.
   std::vector<std::vector<std::string>> sub(const std::vector<std::string>& a, size_t r0, size_t r1,
                                             size_t c0, size_t c1) const {
@@ -76,9 +78,11 @@ std::string header(const SourceFile& src, const sym::DerivedSystem& d) {
     for (size_t j = 0; j < b.N; ++j) s += (j ? ", " : " ") + d.unknowns[j].str();
     std::string w2 = sym::formatNumber(2 * sym::kBaumgarteRate, true),
                 ww = sym::formatNumber(sym::kBaumgarteRate * sym::kBaumgarteRate, true);
-    return s + ":\n//   M(q) q'' + J(q)^T lambda = f(q, q'),  J(q) q'' = gamma(q, q') = -J' q'  (J = dc/dq;\n" +
-           "//   the engine adds the Baumgarte terms -" + w2 + " J q' - " + ww + " c to gamma, so that " +
-           "c'' + " + w2 + " c' + " + ww + " c = 0)";
+    return s +
+           ":\n//   M(q) q'' + J(q)^T lambda = f(q, q'),  J(q) q'' = gamma(q, q') = -J' q'  (J = "
+           "dc/dq;\n" +
+           "//   the engine adds the Baumgarte terms -" + w2 + " J q' - " + ww +
+           " c to gamma, so that " + "c'' + " + w2 + " c' + " + ww + " c = 0)";
   }
   size_t n = d.unknowns.size();
   s += std::to_string(n) + (n == 1 ? " equation" : " equations") + " linear in";
@@ -97,8 +101,8 @@ void printMatrix(const std::string& name, const std::vector<std::vector<std::str
   std::cout << "];\n";
 }
 
-void printVector(const std::string& name, const std::vector<std::string>& v, size_t i0,
-                 size_t i1, bool last) {
+void printVector(const std::string& name, const std::vector<std::string>& v, size_t i0, size_t i1,
+                 bool last) {
   std::cout << name << " = [";
   std::string indent(name.size() + 4, ' ');
   for (size_t i = i0; i < i1; ++i) std::cout << (i > i0 ? ",\n" + indent : "") << v[i];

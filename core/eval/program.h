@@ -67,7 +67,8 @@ enum class StmtOp : uint8_t {
   Terminate,     // nodes[expr]
   Move,          // nodes[obj].name moves to nodes[expr]
   SolveLinear,   // n unknowns in self slots `unknownSlots`; nodes args: A row-major, b, then
-                 // m constraint residuals (constrained lagrange: the last m unknowns are lambda)
+                 // m constraints c and m rates c' (constrained lagrange: the last m unknowns
+                 // are the multipliers)
 };
 
 struct CStmt {
@@ -85,7 +86,7 @@ struct CStmt {
   std::vector<SourceRange> caseRanges;
   std::vector<std::vector<CStmt>> cases;  // Switch
   std::vector<int32_t> unknownSlots;      // SolveLinear
-  std::vector<int32_t> coeffs;            // SolveLinear: n*n + n (+ m constraints) nodes
+  std::vector<int32_t> coeffs;            // SolveLinear: n*n + n (+ 2m constraint) nodes
 };
 
 // Calls f on every statement of `body` and of the bodies nested in it, in source order.

@@ -717,6 +717,19 @@ void Machine::checkConstraints(const CStmt& s, const double* a, size_t n, size_t
                formatDouble(c) + " (at most " + formatDouble(1e-8 * scale) + " is allowed)",
            rangeOf(k));
   }
+  for (size_t k = 0; k < m; ++k) {
+    Value v = eval(s.coeffs[n * n + n + m + k]);
+    double scale = 1;
+    for (size_t j = 0; j < nq; ++j) scale = std::max(scale, std::fabs(jac(k, j)));
+    double cd = v.isNumber() ? v.asDouble() : 0;
+    if (!(std::fabs(cd) <= 1e-8 * scale))
+      fail("the initial velocities violate constraint " + std::to_string(k + 1) +
+               ": its rate of change J q' is " + formatDouble(cd) + " (at most " +
+               formatDouble(1e-8 * scale) +
+               " is allowed; the velocities must be tangent to the "
+               "constraint)",
+           rangeOf(k));
+  }
   // Independence: Gram-Schmidt over the gradients in the order written; a gradient that is
   // (numerically) a combination of the earlier ones names them.
   double basis[kSolveMax][kSolveMax];
@@ -748,8 +761,9 @@ void Machine::checkConstraints(const CStmt& s, const double* a, size_t n, size_t
         if (std::fabs(coef[p]) > 1e-12 * norm0)
           others += (others.empty() ? "" : ", ") + std::to_string(owner[p] + 1);
       fail("constraint " + std::to_string(k + 1) + " is redundant at the initial values: its " +
-               "gradient is a combination of constraint" + (others.find(',') != std::string::npos ? "s " : " ") +
-               others + " (the constraint Jacobian has rank " + std::to_string(rank) + " < " +
+               "gradient is a combination of constraint" +
+               (others.find(',') != std::string::npos ? "s " : " ") + others +
+               " (the constraint Jacobian has rank " + std::to_string(rank) + " < " +
                std::to_string(m) + "); remove it",
            rangeOf(k));
     }
@@ -784,9 +798,9 @@ void Machine::execSolve(const CStmt& s) {
            m_->nodes[static_cast<size_t>(node)].range);
     a[i][n] = -v.asDouble();
   }
-  // Constrained lagrange: the m constraint residuals follow b (the last m unknowns are the
-  // multipliers, the last m rows the constraint rows).
-  const size_t m = s.coeffs.size() - n * n - n;
+  // Constrained lagrange: the m constraint residuals c_k and then their rates c_k' follow b
+  // (the last m unknowns are the multipliers, the last m rows the constraint rows).
+  const size_t m = (s.coeffs.size() - n * n - n) / 2;
   if (m > 0) checkConstraints(s, &a[0][0], n, m);
   for (size_t col = 0; col < n; ++col) {
     size_t piv = col;

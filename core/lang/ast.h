@@ -141,8 +141,8 @@ struct Stmt {
   std::vector<StmtPtr> body;      // If: then branch; For: body
   std::vector<StmtPtr> elseBody;  // If
   bool hasElse = false;
-  std::vector<SwitchCase> cases;  // Switch
-  std::string text;               // Hypothesis: its name
+  std::vector<SwitchCase> cases;     // Switch
+  std::string text;                  // Hypothesis: its name
   ExprPtr dissipation;               // Lagrange: Rayleigh function R (may be null)
   std::vector<ExprPtr> constraints;  // Lagrange: holonomic constraints c_k(q) = 0
 

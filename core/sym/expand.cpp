@@ -932,9 +932,9 @@ bool ClassExpander::expandLagrange(Stmt& st) {
   if (st.dissipation) {
     if (!convert(*st.dissipation, R) || !checkBudget(st.range)) return false;
     if (R.isVec) {
-      diags_.error(DiagKind::CannotDifferentiate, st.dissipation->range,
-                   "the dissipation function " + printExpr(*st.dissipation) +
-                       " is a vector, not a number");
+      diags_.error(
+          DiagKind::CannotDifferentiate, st.dissipation->range,
+          "the dissipation function " + printExpr(*st.dissipation) + " is a vector, not a number");
       return false;
     }
   }
@@ -1069,8 +1069,7 @@ constexpr double kBaumgarte = kBaumgarteRate;
 
 bool ClassExpander::constrain(Stmt& st, std::vector<SymVal>& residuals, std::vector<Name>& unknowns,
                               std::vector<NodeId>& c, std::vector<SourceRange>& cRanges,
-                              std::vector<SourceRange>& eqRanges,
-                              std::vector<NodeId>& plainRows) {
+                              std::vector<SourceRange>& eqRanges, std::vector<NodeId>& plainRows) {
   if (!constraintRows(st, c, cRanges)) return false;
   size_t n = st.names.size(), m = c.size();
   std::vector<Name> lambdas;
@@ -1087,8 +1086,8 @@ bool ClassExpander::constrain(Stmt& st, std::vector<SymVal>& residuals, std::vec
     SymVal cd, cdd;
     if (!ddtValue(SymVal::scalar(c[k]), cRanges[k], cd) || !ddtValue(cd, cRanges[k], cdd))
       return false;
-    NodeId row = g_.add(cdd.node, g_.add(g_.mul(g_.mul(g_.constant(2, true), w), cd.node),
-                                          g_.mul(w2, c[k])));
+    NodeId row = g_.add(cdd.node,
+                        g_.add(g_.mul(g_.mul(g_.constant(2, true), w), cd.node), g_.mul(w2, c[k])));
     residuals.push_back(SymVal::scalar(row));
     plainRows.push_back(cdd.node);
     eqRanges.push_back(cRanges[k]);
@@ -1155,13 +1154,20 @@ bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
   for (size_t k = 0; k < n * n; ++k)
     out->exprs.push_back(emit(SymVal::scalar(A[k]), rRange[k / n]));
   for (size_t k = 0; k < n; ++k) out->exprs.push_back(emit(SymVal::scalar(b[k]), rRange[k]));
-  // Constrained lagrange: the residuals c_k follow b, so that the engine can check the
-  // initial values and name a redundant constraint at its position (the last m unknowns are
-  // the multipliers, the last m rows the constraint rows).
+  // Constrained lagrange: the residuals c_k follow b, then their rates, so that the engine can
+  // check the initial values and name a redundant constraint at its position (the last m unknowns
+  // are the multipliers, the last m rows the constraint rows). Then their time derivatives c_k' =
+  // J_k q', so that inconsistent initial velocities are reported too (Baumgarte would pull them
+  // onto the constraint, but not without changing the energy).
   std::vector<NodeId> cs;
   for (size_t k = 0; k < constraints.size(); ++k) {
     cs.push_back(simp_.simplify(constraints[k]));
     out->exprs.push_back(emit(SymVal::scalar(cs.back()), constraintRanges[k]));
+  }
+  for (size_t k = 0; k < constraints.size(); ++k) {
+    SymVal cd;
+    if (!ddtValue(SymVal::scalar(constraints[k]), constraintRanges[k], cd)) return false;
+    out->exprs.push_back(emit(SymVal::scalar(simp_.simplify(cd.node)), constraintRanges[k]));
   }
   if (!checkBudget(st.range)) return false;
   if (opts_.derived) {
