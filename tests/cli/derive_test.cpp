@@ -121,3 +121,40 @@ TEST(CliDerive, ErrorsExitOneWithPosition) {
   EXPECT_EQ(run("derive").code, 2);
   EXPECT_EQ(run("derive --bogus x.acm").code, 2);
 }
+
+// Issue 15 item 4: the constrained system M q'' + J^T lambda = f, J q'' = gamma = -J' q'.
+TEST(CliDerive, CartesianPendulumShowsTheConstrainedSystem) {
+  Result r = run("derive " + example("lagrange_cartesian_pendulum.acm"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 coordinates and 1 constraint, unknowns x'', z'', lambda1:"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("the engine adds the Baumgarte terms -20 J q' - 100 c"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("M = [[m, 0],\n     [0, m]];\nJ = [[x/l, z/l]];\nf = [0,\n     -g*m];\n"),
+            std::string::npos)
+      << r.out;
+  // x x'' + z z'' = -(x'^2 + z'^2), divided by l; and the tension m (x'^2 + z'^2 - g z)/l on
+  // the circle x^2 + z^2 = l^2.
+  EXPECT_NE(r.out.find("gamma = [-w1/l];"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("w1 = x'^2 + z'^2;"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lambda1 = l*m*(x'^2 - g*z + z'^2)/w2"), std::string::npos) << r.out;
+
+  Result tex = run("derive --latex " + example("lagrange_cartesian_pendulum.acm"));
+  EXPECT_EQ(tex.code, 0) << tex.err;
+  EXPECT_NE(tex.out.find("J &= \\begin{pmatrix} \\frac{x}{l} & \\frac{z}{l} \\end{pmatrix}"),
+            std::string::npos)
+      << tex.out;
+  EXPECT_NE(tex.out.find("\\gamma &= "), std::string::npos) << tex.out;
+  EXPECT_NE(tex.out.find("\\lambda_{1} &= "), std::string::npos) << tex.out;
+
+  Result js = run("derive --json " + example("lagrange_slider_crank.acm"));
+  EXPECT_EQ(js.code, 0) << js.err;
+  EXPECT_NE(js.out.find("\"constraints\": [\n        \"l1*cos(a) + l2*cos(b) - s\",\n"
+                        "        \"l1*sin(a) - l2*sin(b)\"\n      ]"),
+            std::string::npos)
+      << js.out;
+  EXPECT_NE(js.out.find("\"J\": ["), std::string::npos) << js.out;
+  EXPECT_NE(js.out.find("\"gamma\": ["), std::string::npos) << js.out;
+  EXPECT_NE(js.out.find("\"baumgarteRate\": 10.0"), std::string::npos) << js.out;
+}
