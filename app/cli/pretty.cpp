@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "core/lang/ast.h"
 #include "core/lang/parser.h"
 #include "core/lang/pretty.h"
 #include "core/support/diagnostics.h"
@@ -14,15 +15,26 @@ namespace {
 
 int runPretty(const std::vector<std::string>& args) {
   ParseOptions opts;
-  std::string file;
-  for (const std::string& a : args) {
+  std::string file, dialect;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
-      std::cout << "Usage: acumen-cli pretty [--strict-2013] [--no-ext] FILE\n\n"
-                   "Parses FILE and prints it in canonical layout on standard output.\n"
-                   "Exit status: 0 success, 1 the file has a syntax error, 2 usage error.\n";
+      std::cout
+          << "Usage: acumen-cli pretty [--dialect 2013|2015] [--strict-2013] [--no-ext] FILE\n\n"
+             "Parses FILE and prints it in canonical layout on standard output, in its own\n"
+             "dialect or the one --dialect names: a 2013 class model in the modern syntax\n"
+             "(with #semantics \"reference2013\", so it keeps its results), or a 2015 model\n"
+             "as the 2013 core it desugars to. A construct the other dialect cannot write is\n"
+             "an error at its position. Comments are not carried over.\n"
+             "Exit status: 0 success, 1 a syntax error or an untranslatable construct, 2 usage\n"
+             "error.\n";
       return 0;
     }
-    if (a == "--strict-2013") {
+    if (a == "--dialect") {
+      if (i + 1 >= args.size() || (args[i + 1] != "2013" && args[i + 1] != "2015"))
+        return usageError("pretty: --dialect must be 2013 or 2015");
+      dialect = args[++i];
+    } else if (a == "--strict-2013") {
       opts.strict2013 = true;
     } else if (a == "--no-ext") {
       opts.ext = false;
@@ -41,7 +53,22 @@ int runPretty(const std::vector<std::string>& args) {
   ParseResult parsed = parseProgram(src, diags, opts);
   std::cerr << renderDiagnostics(src, diags.all());
   if (!parsed.ok()) return 1;
-  std::cout << printProgram(parsed.program);
+  Dialect target = dialect.empty()     ? parsed.program.dialect
+                   : dialect == "2013" ? Dialect::Acumen2013
+                                       : Dialect::Acumen2015;
+  Diagnostics problems;
+  std::string text = target == parsed.program.dialect && target == Dialect::Acumen2013
+                         ? printProgram(parsed.program)
+                         : printProgramAs(parsed.program, target, problems);
+  if (!problems.all().empty()) {
+    std::cerr << renderDiagnostics(src, problems.all());
+    return 1;  // nothing half-translated on standard output
+  }
+  std::cout << text;
+  if (target == Dialect::Acumen2013 && parsed.program.dialect == Dialect::Acumen2015)
+    std::cerr << "acumen-cli: note: the 2013 dialect has no #semantics line; run the result with "
+                 "--semantics "
+              << defaultSemanticsId(readFileHeader(src)) << " for the results of " << file << "\n";
   return 0;
 }
 

@@ -559,6 +559,10 @@ void dump(const Expr& e, std::string& out) {
 
 }  // namespace
 
+std::string floatSpelling(const Expr& e) {
+  return formatDouble(e);
+}
+
 std::string dumpExpr(const Expr& expr) {
   std::string out;
   dump(expr, out);

@@ -349,7 +349,9 @@ void step2014(const CompiledModel& m, State& s, ReferenceData& d) {
     for (size_t i = 0; i < M.cAssigns.size(); ++i) {
       const Collected& a = M.cAssigns[i];
       d.vals[i] = M.evalCollected(a);
-      if (!(d.vals[i] == M.store.slot(a.obj, a.slot))) changed = true;
+      // A write the command line pinned (--end-time, --time-step) is dropped, so it is no change.
+      if (!M.pinned[absOf(M, a.obj, a.slot)] && !(d.vals[i] == M.store.slot(a.obj, a.slot)))
+        changed = true;
     }
     if (!changed) {
       s.setResultType(ResultType::FixedPoint);
@@ -425,7 +427,8 @@ void step2015(const CompiledModel& m, State& s, ReferenceData& d) {
     bool changed = born || !M.terminated.empty() || !M.reparent.empty();
     for (size_t i = 0; i < M.cAssigns.size() && !changed; ++i) {
       const Collected& a = M.cAssigns[i];
-      if (!isSpecialField(M, a.obj, a.slot) && !(dv[i] == M.store.slot(a.obj, a.slot)))
+      if (!isSpecialField(M, a.obj, a.slot) && !M.pinned[absOf(M, a.obj, a.slot)] &&
+          !(dv[i] == M.store.slot(a.obj, a.slot)))
         changed = true;
     }
     for (size_t j = 0; j < eqs.size() && !changed; ++j) {

@@ -103,6 +103,22 @@ TEST(CliRun, CsvTraceAndOverrides) {
   EXPECT_EQ(times, (std::vector<std::string>{"0.0", "0.05", "0.1", "0.15000000000000002"}));
 }
 
+// Under the reference semantics a model that writes simulator.endTime and .timeStep in every
+// step (the 2015 style: `simulator.endTime+ = 5`) still stops where the command line says: the
+// pinned writes are dropped and so never keep the discrete phase from its fixed point.
+TEST(CliRun, OverridesHoldUnderReferenceSemantics) {
+  std::string f = write("ref_override.acm",
+                        "model Main(simulator) =\ninitially\n  x = 0, x' = 1\nalways\n  x' = 1,\n"
+                        "  simulator.endTime+ = 5,\n  simulator.timeStep+ = 0.01\n");
+  for (const char* sem : {"reference-2014", "reference-2015"}) {
+    Result r = sh(kCli + " run " + f + " --semantics " + sem +
+                  " --end-time 0.5 --time-step 0.125 --final-json");
+    ASSERT_EQ(r.status, 0) << sem << "\n" << r.out;
+    EXPECT_NE(r.out.find("\"endTime\": 0.5"), std::string::npos) << sem << "\n" << r.out;
+    EXPECT_NE(r.out.find("\"timeStep\": 0.125"), std::string::npos) << sem << "\n" << r.out;
+  }
+}
+
 // --no-kernels runs the tree walk alone; the kernels must not change a bit of the trace.
 TEST(CliRun, NoKernelsGivesTheSameTrace) {
   std::string f = write("ball4.acm", kBall);
