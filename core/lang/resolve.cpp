@@ -206,7 +206,9 @@ class Resolver {
       if (existing >= 0 && addingPrivates && static_cast<size_t>(existing) < rc.paramCount) {
         // Issue 12 item 7 / DIALECT-2015 2.3: 2013 and HEAD let a private variable shadow a
         // parameter, and the private's initial value wins. Keep that, with a warning.
-        Diagnostic d{Severity::Warning, DiagKind::ShadowedParameter, r,
+        Diagnostic d{Severity::Warning,
+                     DiagKind::ShadowedParameter,
+                     r,
                      n.str() + " is also a parameter of " + c.name +
                          "; the initial value given here replaces the argument",
                      {{rc.fieldRanges[static_cast<size_t>(existing)], "the parameter"}}};
@@ -241,9 +243,10 @@ class Resolver {
     }
     const ClassDecl& m = *out_.classes[out_.mainClass].decl;
     if (m.params.size() != 1)
-      diags_.error(DiagKind::MainArity, m.nameRange,
-                   std::string(prog_.dialect == Dialect::Acumen2015 ? "Main takes" : "Main must have") +
-                       " exactly one parameter (it has " + std::to_string(m.params.size()) + ")");
+      diags_.error(
+          DiagKind::MainArity, m.nameRange,
+          std::string(prog_.dialect == Dialect::Acumen2015 ? "Main takes" : "Main must have") +
+              " exactly one parameter (it has " + std::to_string(m.params.size()) + ")");
   }
 
   bool isLocal(const Name& n) {
@@ -744,10 +747,10 @@ void referenceRules(const std::vector<StmtPtr>& ss, bool top, const Param* simul
     if (simulator && s->kind == StmtKind::Assign && s->assign == AssignKind::Continuous) {
       const Expr& t = *s->exprs[0];
       const Expr* o = t.kind == ExprKind::Field ? t.args[0].get() : nullptr;
-      bool isSim = o && ((o->kind == ExprKind::Var && o->name == simulator->name) ||
-                         (o->kind == ExprKind::Field && o->name == simulator->name &&
-                          o->args[0]->kind == ExprKind::Var &&
-                          o->args[0]->name == Name{"self", 0}));
+      bool isSim =
+          o && ((o->kind == ExprKind::Var && o->name == simulator->name) ||
+                (o->kind == ExprKind::Field && o->name == simulator->name &&
+                 o->args[0]->kind == ExprKind::Var && o->args[0]->name == Name{"self", 0}));
       if (isSim)
         diags.error(DiagKind::SemanticsRule, s->exprs[1]->range,
                     "Only discrete assignments to simulator parameters are allowed.");
