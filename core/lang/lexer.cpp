@@ -422,8 +422,8 @@ void Scanner::scanIdent(Token& t) {
   }
   pos_ = p;
   t.range.end = u32(p);
-  t.kind = keywordKind(text_.substr(t.range.begin, p - t.range.begin), opts_.ext,
-                       opts_.dialect2015);
+  t.kind =
+      keywordKind(text_.substr(t.range.begin, p - t.range.begin), opts_.ext, opts_.dialect2015);
 }
 
 Tok Scanner::directiveAt(size_t pos) const {
