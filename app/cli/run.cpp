@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -159,6 +160,11 @@ int runRun(const std::vector<std::string>& args) {
   sim::SimulationOptions opts;
   // The environment first (app/engine_environment.h), the flags over it.
   opts.engine = app::engineOptionsFromEnvironment();
+  // `print` writes to stderr, so --final-json and traces on stdout stay machine-readable.
+  opts.engine.print = [](const std::string& text) {
+    std::fputs(text.c_str(), stderr);
+    std::fputc('\n', stderr);
+  };
   bool stats = app::kernelStatsFromEnvironment();
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];

@@ -529,8 +529,7 @@ void markFastPaths(CompiledModel& m) {
         if (!args || static_cast<int>(n.argCount) != builtinArity(f)) break;
         if (f == Builtin::Not)
           n.flags = kNodeCond;
-        else if (f != Builtin::Dot && f != Builtin::Cross && f != Builtin::Norm &&
-                 f != Builtin::Length && f != Builtin::Xor && f != Builtin::Round)
+        else if (builtinIsNumeric(f))
           n.flags = kNodeNumeric;
         break;
       }
@@ -546,6 +545,7 @@ CompiledModel compileProgram(const ResolvedProgram& program,
                              std::shared_ptr<const SourceFile> src) {
   CompiledModel m;
   m.source = std::move(src);
+  m.rules = program.dialect == Dialect::Acumen2015 ? OpRules::Acumen2015 : OpRules::Acumen2013;
   Compiler(program, m).run();
   // Names interned while compiling later classes: widen every table.
   for (ClassInfo& c : m.classes)

@@ -500,9 +500,7 @@ class KernelCompiler {
         acc = emit(KOp::Add, acc, emit(KOp::Mul, reg(args[0].e[i]), reg(args[1].e[i])));
       return num(acc);
     }
-    if (f == Builtin::Cross || f == Builtin::Norm || f == Builtin::Length || f == Builtin::Xor ||
-        f == Builtin::Round)
-      unsupported();
+    if (!builtinIsNumeric(f)) unsupported();
     for (const KVal& a : args)
       if (a.kind != KVal::Num) unsupported();
     bool allInt = true;

@@ -178,6 +178,8 @@ struct CompiledModel {
   std::vector<Name> names;  // interned field names
   std::vector<std::string> nameStrings;
   uint32_t guardAtomCount = 0;
+  // The operator rules of the main file's dialect (builtins.h): matrices and slicing in 2015.
+  OpRules rules = OpRules::Acumen2013;
   std::vector<std::unique_ptr<std::string>> classNameStore;
   int32_t nameId(const Name& n) const;  // -1 when the name never occurs in the model
   int32_t classIndex(const std::string& name) const;

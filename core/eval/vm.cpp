@@ -1045,7 +1045,7 @@ Value Machine::evalBinary(const Node& n) {
     guards->push_back({self_, n.guardAtom, a.asDouble() - b.asDouble()});
   }
   try {
-    return binaryOp(op, a, b);
+    return binaryOp(op, a, b, m_->rules);
   } catch (EvalError& e) {
     fail(e.what(), n.range);
   }
@@ -1720,7 +1720,7 @@ Value Machine::evalGeneric(int32_t ni) {
       Value a = eval(n.a);
       if (a.isDouble()) return Value::real(-a.asDouble());
       try {
-        return negate(a);
+        return negate(a, m_->rules);
       } catch (EvalError& e) {
         fail(e.what(), n.range);
       }
@@ -1731,6 +1731,8 @@ Value Machine::evalGeneric(int32_t ni) {
         Value a = eval(m_->argPool[n.argBegin]);
         if (a.isDouble() && f == Builtin::Sqrt) return Value::real(std::sqrt(a.asDouble()));
         try {
+          if (f == Builtin::Print && printSink)
+            printSink(printText(&a, 1, [&](uint32_t o) { return store.idText(o); }));
           return callBuiltin(f, &a, 1);
         } catch (EvalError& e) {
           fail(e.what(), n.range);
@@ -1745,13 +1747,25 @@ Value Machine::evalGeneric(int32_t ni) {
       }
       for (uint32_t i = 0; i < n.argCount; ++i) p[i] = eval(m_->argPool[n.argBegin + i]);
       try {
-        return callBuiltin(f, p, n.argCount);
+        Value r = callBuiltin(f, p, n.argCount);
+        if (f == Builtin::Print && printSink)
+          printSink(printText(p, n.argCount, [&](uint32_t o) { return store.idText(o); }));
+        return r;
       } catch (EvalError& e) {
         fail(e.what(), n.range);
       }
     }
     case NodeOp::Index: {
       Value v = eval(n.a);
+      if (m_->rules == OpRules::Acumen2015) {  // m(rows, cols) slices (DIALECT-2015 2.7)
+        ValueVec ks(n.argCount);
+        for (uint32_t i = 0; i < n.argCount; ++i) ks[i] = eval(m_->argPool[n.argBegin + i]);
+        try {
+          return indexPath(v, ks.data(), ks.size());
+        } catch (EvalError& e) {
+          fail(e.what(), n.range);
+        }
+      }
       for (uint32_t i = 0; i < n.argCount; ++i) {
         Value k = eval(m_->argPool[n.argBegin + i]);
         try {
@@ -1802,7 +1816,7 @@ Value Machine::evalGeneric(int32_t ni) {
           continue;
         }
         try {
-          acc = binaryOp(BinOp::Add, acc, t);
+          acc = binaryOp(BinOp::Add, acc, t, m_->rules);
         } catch (EvalError& e) {
           fail(e.what(), n.range);
         }

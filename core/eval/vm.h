@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -47,6 +48,9 @@ struct EngineOptions {
   uint64_t jitThreshold = 200;  // runs of a kernel before it gets native code (Native)
   bool kernelDump = false;      // each kernel's listing, native code sizes, on stderr
   bool jitDump = false;         // the native code as assembly, on stderr
+  // Where `print` writes its text (DIALECT-2015 5.3), one call per evaluation, in evaluation
+  // order; empty: the text is dropped. The CLI writes to stderr, the IDE to its console.
+  std::function<void(const std::string&)> print;
 };
 
 // A run-time error of the model, with where it happened. Thrown inside the engine only; the
@@ -154,9 +158,10 @@ class Machine {
   // many times; kNoJit: never.
   static constexpr uint64_t kNoJit = ~uint64_t{0};
   uint64_t jitThreshold = 200;
-  bool kernelDump = false;  // EngineOptions::kernelDump
-  bool jitDump = false;     // EngineOptions::jitDump
-  bool useBatches = true;   // siblings of one class run as lanes of one batch (tests: false)
+  bool kernelDump = false;                            // EngineOptions::kernelDump
+  bool jitDump = false;                               // EngineOptions::jitDump
+  std::function<void(const std::string&)> printSink;  // EngineOptions::print
+  bool useBatches = true;  // siblings of one class run as lanes of one batch (tests: false)
   // Creation-time overrides and records (InitOverride, InitRecord); null: none. Read only by
   // initialStore; the overrides must outlive it.
   const std::vector<InitOverride>* initOverrides = nullptr;

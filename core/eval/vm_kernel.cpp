@@ -803,6 +803,7 @@ void Machine::configure(const EngineOptions& o) {
   jitThreshold = o.engine == EngineOptions::Engine::Native ? o.jitThreshold : kNoJit;
   kernelDump = o.kernelDump;
   jitDump = o.jitDump;
+  printSink = o.print;
 }
 
 void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {

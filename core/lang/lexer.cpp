@@ -11,6 +11,8 @@
 #include <string>
 #include <utility>
 
+#include "core/lang/functions.h"
+
 namespace acumen {
 
 namespace {
@@ -712,12 +714,8 @@ constexpr Word kKeywords2015[] = {
     {"forces", Tok::KwForces},
 };
 
-constexpr std::string_view kFunctions[] = {
-    "not",       "xor",   "atan2", "sin",  "cos",    "tan",     "asin",  "acos",
-    "atan",      "sinh",  "cosh",  "tanh", "exp",    "log",     "log10", "sqrt",
-    "cbrt",      "floor", "ceil",  "rint", "round",  "signum",  "abs",   "toRadians",
-    "toDegrees", "dot",   "cross", "norm", "length", "partial", "ddt",   "dif",
-};
+// The symbolic operators, highlighted like the functions of core/lang/functions.h.
+constexpr std::string_view kSymbolicOperators[] = {"partial", "ddt", "dif"};
 
 constexpr std::string_view kConstants[] = {"pi",    "red",    "green", "blue",   "white",
                                            "black", "yellow", "cyan",  "magenta"};
@@ -762,7 +760,7 @@ Tok keywordKind(std::string_view word, bool ext, bool dialect2015) {
 }
 
 bool isBuiltinFunction(std::string_view ident) {
-  return contains(kFunctions, ident);
+  return findFunction(ident) != nullptr || contains(kSymbolicOperators, ident);
 }
 bool isBuiltinConstant(std::string_view ident) {
   return contains(kConstants, ident);

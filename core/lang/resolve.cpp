@@ -10,17 +10,14 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/lang/functions.h"
+
 namespace acumen {
 
 namespace {
 
 // Names compared or hashed by all resolver runs (resolveWorkCounter).
 std::atomic<uint64_t> gWork{0};
-
-const char* const kFunctions[] = {
-    "not",  "xor",   "atan2", "dot",  "cross", "norm",   "length", "sin",       "cos",      "tan",
-    "asin", "acos",  "atan",  "sinh", "cosh",  "tanh",   "exp",    "log",       "log10",    "sqrt",
-    "cbrt", "floor", "ceil",  "rint", "round", "signum", "abs",    "toRadians", "toDegrees"};
 
 const char* const kEnclosureParams[] = {"bigDecimalDigits",
                                         "startTime",
@@ -114,6 +111,33 @@ class Resolver {
   }
 
  private:
+  // A call of a built-in function (core/lang/functions.h): known in this file's dialect, with
+  // a number of arguments it accepts (FIX-3 and a static arity check: a wrong count is found
+  // before the run, not when the branch first runs).
+  void checkCall(const Expr& e) {
+    const FunctionInfo* f = e.name.primes == 0 ? findFunction(e.name.id) : nullptr;
+    if (!f) {
+      error(DiagKind::UnknownFunction, e.range, "unknown function " + e.name.str());
+      return;
+    }
+    if (f->only2015 && prog_.dialect == Dialect::Acumen2013) {
+      error(DiagKind::UnknownFunction, e.range,
+            "unknown function " + e.name.str() + " (the 2013 dialect has no " + e.name.str() +
+                "; it came with the 2015 dialect `model ... initially ... always`)");
+      return;
+    }
+    size_t n = e.args.size();
+    if (n < f->minArgs || n > f->maxArgs) {
+      std::string want = f->minArgs == f->maxArgs ? std::to_string(f->minArgs)
+                         : f->maxArgs == 255
+                             ? "at least " + std::to_string(f->minArgs)
+                             : std::to_string(f->minArgs) + " or " + std::to_string(f->maxArgs);
+      error(DiagKind::UnknownFunction, e.range,
+            "function " + e.name.str() + " takes " + want + " argument" +
+                (f->maxArgs == 1 ? "" : "s") + ", not " + std::to_string(n));
+    }
+  }
+
   const Program& prog_;
   Diagnostics& diags_;
   ResolvedProgram& out_;
@@ -360,8 +384,7 @@ class Resolver {
           args(e, *out);
           return out;
         }
-        if (!isKnownFunction(e.name.id) || e.name.primes > 0)
-          error(DiagKind::UnknownFunction, e.range, "unknown function " + e.name.str());
+        checkCall(e);
         auto out = mk(ExprKind::Call, e.range);
         out->name = e.name;
         args(e, *out);
@@ -723,7 +746,7 @@ uint64_t resolveWorkCounter() {
 }
 
 bool isKnownFunction(std::string_view name) {
-  return std::find(std::begin(kFunctions), std::end(kFunctions), name) != std::end(kFunctions);
+  return findFunction(name) != nullptr;
 }
 
 bool isEnclosureOnlyParameter(std::string_view name) {
@@ -774,6 +797,7 @@ bool checkReferenceRules(const Program& program, Diagnostics& diags) {
 
 bool resolve(const Program& program, Diagnostics& diags, ResolvedProgram& out) {
   out = ResolvedProgram{};
+  out.dialect = program.dialect;
   return Resolver(program, diags, out).run();
 }
 

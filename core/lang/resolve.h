@@ -58,6 +58,7 @@ struct ResolvedClass {
 struct ResolvedProgram {
   std::vector<ResolvedClass> classes;
   int mainClass = -1;
+  Dialect dialect = Dialect::Acumen2013;        // of the main file: its operator rules (builtins.h)
   int classIndex(std::string_view name) const;  // -1 when not declared
 };
 
@@ -74,7 +75,7 @@ uint64_t resolveWorkCounter();
 // neither check; the semantics that need it call this after resolve().)
 bool checkReferenceRules(const Program& program, Diagnostics& diags);
 
-// The built-in function names of spec 6 (FIX-3 reports calls of any other name).
+// The built-in function names (core/lang/functions.h; FIX-3 reports calls of any other name).
 bool isKnownFunction(std::string_view name);
 
 // The simulator parameters that only the enclosure semantics knows (4.5).

@@ -46,9 +46,11 @@ StepStatus guardedRef(State& s, F&& f) {
   throw e;
 }
 
+// Integration arithmetic on state values; a matrix-valued state integrates element-wise
+// (the 2015 rules), which no 2013 file can reach (its matrices are errors before).
 Value arith(BinOp op, const Value& a, const Value& b, const Collected& at) {
   try {
-    return binaryOp(op, a, b);
+    return binaryOp(op, a, b, OpRules::Acumen2015);
   } catch (EvalError& e) {
     fail(e.what(), at.range, at.self);
   }

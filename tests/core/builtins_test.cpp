@@ -214,13 +214,117 @@ TEST(Builtins, Constants) {
 
 TEST(Builtins, ResolverKnowsExactlyTheseFunctions) {
   for (const char* f :
-       {"not",   "xor",    "atan2", "dot",       "cross",    "norm",  "length", "sin",
-        "cos",   "tan",    "asin",  "acos",      "atan",     "sinh",  "cosh",   "tanh",
-        "exp",   "log",    "log10", "sqrt",      "cbrt",     "floor", "ceil",   "rint",
-        "round", "signum", "abs",   "toRadians", "toDegrees"}) {
+       {"not",       "xor",       "atan2", "dot",   "cross", "norm",  "length", "sin",    "cos",
+        "tan",       "asin",      "acos",  "atan",  "sinh",  "cosh",  "tanh",   "exp",    "log",
+        "log10",     "sqrt",      "cbrt",  "floor", "ceil",  "rint",  "round",  "signum", "abs",
+        "toRadians", "toDegrees", "trans", "det",   "inv",   "print", "format"}) {
     EXPECT_TRUE(findBuiltin(f).has_value()) << f;
     EXPECT_TRUE(isKnownFunction(f)) << f;
   }
   EXPECT_FALSE(isKnownFunction("min"));
   EXPECT_FALSE(findBuiltin("max").has_value());
+}
+
+// DIALECT-2015 2.7 item 5: HEAD's evalOp on matrices, under the 2015 rules only.
+namespace {
+Value M(std::initializer_list<std::initializer_list<double>> rows) {
+  ValueVec out;
+  for (auto r : rows) out.push_back(V(r));
+  return Value::vector(out);
+}
+constexpr OpRules k15 = OpRules::Acumen2015;
+}  // namespace
+
+TEST(Builtins, MatrixArithmetic2015) {
+  Value a = M({{1, 2}, {3, 4}});
+  EXPECT_TRUE(binaryOp(BinOp::Mul, a, a, k15) == M({{7, 10}, {15, 22}}));
+  EXPECT_TRUE(binaryOp(BinOp::Add, a, a, k15) == M({{2, 4}, {6, 8}}));
+  EXPECT_TRUE(binaryOp(BinOp::Sub, a, a, k15) == M({{0, 0}, {0, 0}}));
+  EXPECT_TRUE(binaryOp(BinOp::Mul, I(10), a, k15) == M({{10, 20}, {30, 40}}));
+  EXPECT_TRUE(binaryOp(BinOp::Add, I(1), a, k15) == M({{2, 3}, {4, 5}}));
+  EXPECT_TRUE(binaryOp(BinOp::Div, a, D(0.5), k15) == M({{2, 4}, {6, 8}}));
+  EXPECT_TRUE(binaryOp(BinOp::EPow, a, I(2), k15) == M({{1, 4}, {9, 16}}));
+  EXPECT_TRUE(negate(a, k15) == M({{-1, -2}, {-3, -4}}));
+  // a plain vector is one row; a one-row product is a plain vector
+  EXPECT_TRUE(binaryOp(BinOp::Mul, V({1, 1}), a, k15) == V({4, 6}));
+  EXPECT_TRUE(binaryOp(BinOp::Mul, a, M({{1}, {1}}), k15) == M({{3}, {7}}));
+  // two plain vectors: the dot product
+  EXPECT_TRUE(binaryOp(BinOp::Mul, VI({1, 2, 3}), VI({4, 5, 6}), k15) == D(32));
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Mul, a, V({1, 1}), k15), "not suitable for multiplication");
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Add, a, M({{1, 2, 3}}), k15), "not suitable for +");
+  // the 2013 rules have no matrices and no vector product (spec 6.6)
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Mul, a, a), "operator * is not defined");
+  EXPECT_EVAL_ERROR(binaryOp(BinOp::Mul, VI({1}), VI({2})), "vector-vector");
+}
+
+TEST(Builtins, TransDetInv) {
+  EXPECT_TRUE(call("trans", {M({{1, 2, 3}, {4, 5, 6}})}) == M({{1, 4}, {2, 5}, {3, 6}}));
+  EXPECT_TRUE(call("trans", {VI({1, 2, 3})}) == M({{1}, {2}, {3}}));  // a column
+  EXPECT_TRUE(call("trans", {M({{1}, {2}, {3}})}) == V({1, 2, 3}));   // back to a row
+  EXPECT_EQ(call("det", {M({{1, 2}, {3, 4}})}).asDouble(), -2.0);
+  // expansion along the first row: 2*(3*1-0*0) - 0 + 1*(1*0-3*0) = 6
+  EXPECT_EQ(call("det", {M({{2, 0, 1}, {1, 3, 0}, {0, 0, 1}})}).asDouble(), 6.0);
+  EXPECT_TRUE(call("inv", {M({{1, 2}, {3, 4}})}) == M({{-2, 1}, {1.5, -0.5}}));
+  Value big = M({{4, 1, 0, 0, 0, 0, 0, 0, 0, 0},
+                 {1, 4, 1, 0, 0, 0, 0, 0, 0, 0},
+                 {0, 1, 4, 1, 0, 0, 0, 0, 0, 0},
+                 {0, 0, 1, 4, 1, 0, 0, 0, 0, 0},
+                 {0, 0, 0, 1, 4, 1, 0, 0, 0, 0},
+                 {0, 0, 0, 0, 1, 4, 1, 0, 0, 0},
+                 {0, 0, 0, 0, 0, 1, 4, 1, 0, 0},
+                 {0, 0, 0, 0, 0, 0, 1, 4, 1, 0},
+                 {0, 0, 0, 0, 0, 0, 0, 1, 4, 1},
+                 {0, 0, 0, 0, 0, 0, 0, 0, 1, 4}});
+  // tridiagonal (1, 4, 1): D(n) = 4 D(n-1) - D(n-2), D(1) = 4, D(2) = 15, 56, 209, 780, 2911,
+  // 10864, 40545, 151316, D(10) = 564719
+  EXPECT_NEAR(call("det", {big}).asDouble(), 564719.0, 1e-6);  // beyond 8x8: LU
+  EXPECT_EVAL_ERROR(call("det", {M({{1, 2, 3}, {4, 5, 6}})}), "needs a square matrix");
+  EXPECT_EVAL_ERROR(call("inv", {M({{1, 2}, {2, 4}})}), "singular");
+  EXPECT_EVAL_ERROR(call("trans", {I(3)}), "needs a matrix or a vector");
+}
+
+TEST(Builtins, IndexSlicing2015) {
+  Value a = M({{1, 2, 3}, {4, 5, 6}, {7, 8, 9}});
+  auto at = [&](std::vector<Value> ks) { return indexPath(a, ks.data(), ks.size()); };
+  EXPECT_TRUE(at({I(2), I(1)}) == D(8));
+  EXPECT_TRUE(at({VI({0, 1}), VI({0, 1})}) == M({{1, 2}, {4, 5}}));
+  EXPECT_TRUE(at({I(1), VI({0, 2})}) == V({4, 6}));
+  EXPECT_TRUE(at({VI({0, 2}), I(0)}) == M({{1}, {7}}));  // a column stays a column
+  EXPECT_TRUE(at({VI({2, 0})}) == Value::vector({V({7, 8, 9}), V({1, 2, 3})}));
+  EXPECT_EVAL_ERROR(at({I(3)}), "out of bounds");
+  EXPECT_EVAL_ERROR(at({D(1.0)}), "must be an integer");
+}
+
+TEST(Builtins, FormatIsJavasStringFormat) {
+  auto fmt = [](const char* f, std::vector<Value> a) { return javaFormat(f, a.data(), a.size()); };
+  EXPECT_EQ(fmt("%.2f", {D(0.125)}), "0.13");  // half-up on the decimal digits, like Java
+  EXPECT_EQ(fmt("%.1f", {D(-0.01)}), "-0.0");
+  EXPECT_EQ(fmt("%.0f", {I(2)}), "2");
+  EXPECT_EQ(fmt("%f", {I(3)}), "3.000000");  // integers become doubles
+  EXPECT_EQ(fmt("%s", {I(3)}), "3.0");
+  EXPECT_EQ(fmt("x=%6.2f|", {D(3.14159)}), "x=  3.14|");
+  EXPECT_EQ(fmt("%-6.1f|%06.1f", {D(2.25), D(-2.25)}), "2.3   |-002.3");
+  EXPECT_EQ(fmt("%.3e", {D(12345.678)}), "1.235e+04");
+  EXPECT_EQ(fmt("%.2g", {D(0.0123)}), "0.012");
+  EXPECT_EQ(fmt("%.3g", {D(2.0)}), "2.00");  // Java keeps the zeros
+  EXPECT_EQ(fmt("%.2g", {D(123456.0)}), "1.2e+05");
+  EXPECT_EQ(fmt("%g", {D(1e-5)}), "1.00000e-05");
+  EXPECT_EQ(fmt("%.1f", {D(9.96)}), "10.0");
+  EXPECT_EQ(fmt("%s and %S, 100%%", {Value::string("a"), Value::string("b")}), "a and B, 100%");
+  EXPECT_EQ(fmt("%f", {D(std::nan(""))}), "NaN");
+  EXPECT_EVAL_ERROR(fmt("%d", {I(1)}), "needs an integer");  // FIX-26
+  EXPECT_EVAL_ERROR(fmt("%f %f", {D(1)}), "no argument for %f");
+  EXPECT_EVAL_ERROR(fmt("%f", {Value::string("a")}), "needs a number");
+  EXPECT_TRUE(call("format", {Value::string("%.1f"), D(1.25)}) == Value::string("1.3"));
+}
+
+TEST(Builtins, PrintReturnsItsValue) {
+  Value v = V({1, 2.5});
+  EXPECT_TRUE(call("print", {v}) == v);
+  EXPECT_TRUE(call("print", {Value::string("v="), v}) == v);
+  Value args[] = {Value::string("v="), v};
+  EXPECT_EQ(printText(args, 2), "v=(1.0, 2.5)");
+  EXPECT_EQ(printText(args + 1, 1), "(1.0, 2.5)");
+  EXPECT_EVAL_ERROR(call("print", {I(1), v}), "is not a valid value name to print");
+  EXPECT_EVAL_ERROR(call("print", {}), "takes 1 or 2 arguments");
 }

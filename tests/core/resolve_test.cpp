@@ -164,3 +164,22 @@ TEST(Resolve, ClassNameWinsOverFieldAndParameterHidesConstant) {
   ASSERT_EQ(p->status, sim::RunStatus::Finished) << p->errorText();
   EXPECT_EQ(p->field("#0.1", "r").asInt(), 4);
 }
+
+// core/lang/functions.h: the 2015-only functions, and a static arity check.
+TEST(Resolve, FunctionsOfThe2015DialectOnly) {
+  expectError("class Main(s)\n  private m := [[1, 2], [3, 4]] end\n  m = trans(m)\nend\n",
+              DiagKind::UnknownFunction, 3, 7, "the 2013 dialect has no trans");
+  expectError("class Main(s)\n  private x := 0 end\n  x := print(x)\nend\n",
+              DiagKind::UnknownFunction, 3, 8, "unknown function print");
+  auto r = compileOnly(
+      "model Main(simulator) =\ninitially m = ((1, 2), (3, 4)), d = 0, s = \"\"\n"
+      "always d = det(trans(m)), s = format(\"%.1f\", print(\"d=\", d))\n");
+  EXPECT_TRUE(r->model.has_value()) << r->diagText();
+}
+
+TEST(Resolve, WrongNumberOfArgumentsIsStatic) {
+  expectError("class Main(s)\n  private x := 0 end\n  if false x := atan2(1) end\nend\n",
+              DiagKind::UnknownFunction, 3, 17, "function atan2 takes 2 arguments, not 1");
+  expectError("model Main(simulator) =\ninitially x = 0\nalways x = print(\"a\", 1, 2)\n",
+              DiagKind::UnknownFunction, 3, 12, "function print takes 1 or 2 arguments, not 3");
+}
