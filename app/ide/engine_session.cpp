@@ -1,11 +1,11 @@
 // The core headers come before any Qt header: Qt's `slots` macro would otherwise rewrite
 // Store::slots (core/eval/store.h).
+#include "app/engine_environment.h"
 #include "core/eval/store.h"
 #include "core/scene/bounds.h"
 #include "core/scene/frames.h"
 #include "core/scene/scene.h"
 #include "core/sim/pipeline.h"
-#include "app/engine_environment.h"
 #include "core/sim/semantics.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
@@ -234,11 +234,10 @@ std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const 
   request.semantics = sim::registry().find(semanticsId.toStdString());  // null: the default
   request.simulation.engine = app::engineOptionsFromEnvironment();
   QByteArray utf8 = text.toUtf8();
-  LoadedModel loaded =
-      load(std::make_shared<const SourceFile>(
-               fileName.toStdString(),
-               std::string(utf8.constData(), static_cast<size_t>(utf8.size()))),
-           request);
+  LoadedModel loaded = load(
+      std::make_shared<const SourceFile>(
+          fileName.toStdString(), std::string(utf8.constData(), static_cast<size_t>(utf8.size()))),
+      request);
   for (const Diagnostic& d : loaded.diags.all())
     if (d.severity != Severity::Note) diagnostics.push_back(toRunDiagnostic(*loaded.file, d));
   if (!loaded.requestError.empty()) {
