@@ -27,7 +27,7 @@ find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgDB osgViewer osgText osgG
 find_package(OpenGL REQUIRED)
 
 if(ACUMEN_BUILD_IDE)
-  find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Charts OpenGLWidgets OpenGL Test Concurrent)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Charts OpenGLWidgets OpenGL Test Concurrent Svg)
 endif()
 
 if(ACUMEN_BUILD_TESTS)

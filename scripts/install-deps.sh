@@ -4,7 +4,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
-  qt6-base-dev qt6-charts-dev libqt6opengl6-dev libgl-dev
+  qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libgl-dev
   libopenscenegraph-dev openscenegraph libosmesa6-dev
   libeigen3-dev nlohmann-json3-dev libsundials-dev libasmjit-dev libtbb-dev
   slurmctld slurmd slurm-client munge

@@ -17,7 +17,7 @@ file(RELATIVE_PATH ACUMEN_DATA_REL "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BIND
      "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/acumen")
 target_compile_definitions(acumen_ide_lib PRIVATE ACUMEN_DATA_REL="${ACUMEN_DATA_REL}")
 target_link_libraries(acumen_ide_lib PUBLIC Qt6::Widgets Qt6::Charts Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::Concurrent acumen_plot acumen::render acumen::core)
+                      Qt6::Concurrent Qt6::Svg acumen_plot acumen::render acumen::core)
 
 add_executable(acumen main.cpp)
 acumen_set_warnings(acumen)

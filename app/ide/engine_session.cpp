@@ -14,6 +14,7 @@
 #include <QFileInfo>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "app/ide/engine_session.h"
 
@@ -39,7 +40,12 @@ RunDiagnostic toRunDiagnostic(const SourceFile& file, const Diagnostic& d) {
 class TraceColumns final : public TraceAccess, public sim::RowListener {
  public:
   TraceColumns(const CompiledModel& model, QString objDirectory)
-      : m_frames(model, objDirectory.toStdString()), m_display(model, objDirectory.toStdString()) {}
+      : m_frames(model, objDirectory.toStdString()), m_display(model, objDirectory.toStdString()) {
+    // The state variables of each class: the fields it integrates.
+    for (const ClassInfo& c : model.classes)
+      for (size_t k = 0; k < c.fields.size() && k < c.hasDerivative.size(); ++k)
+        if (c.hasDerivative[k]) m_stateFields.insert(c.name + '\0' + c.fields[k].str());
+  }
 
   // Called by the simulation on the worker thread; the views' lock is taken only to append.
   void onRow(const sim::RowView& row) override {
@@ -95,6 +101,20 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
     last = static_cast<int>(std::min(o.endRow, col.firstRow + col.values.size()));
   }
 
+  bool plotList(int c, QStringList& fields) const override {
+    const sim::Trace::Column& col = m_trace.column(m_columns[c].traceColumn);
+    int pc = col.object < m_plotColumn.size() ? m_plotColumn[col.object] : -1;
+    if (pc < 0) return false;
+    const sim::Trace::ObjectInfo& o = m_trace.objects()[col.object];
+    size_t end = std::min(o.endRow, m_trace.rowCount());
+    const Value* v = end > 0 ? m_trace.value(end - 1, static_cast<size_t>(pc)) : nullptr;
+    if (!v || !v->isVector()) return false;
+    fields.clear();
+    for (const Value& e : v->elems())
+      if (e.isString()) fields << QString::fromStdString(e.str());
+    return true;
+  }
+
   bool hasScene() const override { return m_hasScene; }
 
   bool sceneAt(int row, scene::Scene& out, std::string* error) const override {
@@ -141,6 +161,11 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
       m.info.fieldName = QString::fromStdString(col.field);
       m.info.simulator = o.storeIndex == Store::kSimulator;
       m.info.internal = col.field == "_3D" || col.field == "_3DView";
+      m.info.state = m_stateFields.count(o.className + '\0' + col.field) > 0;
+      if (col.field == "_plot") {
+        if (m_plotColumn.size() <= col.object) m_plotColumn.resize(col.object + 1, -1);
+        m_plotColumn[col.object] = static_cast<int>(m_seen);
+      }
       const Value* first = col.values.empty() ? nullptr : &col.values.front();
       bool numberVector = first && first->isVector() && first->size() > 0;
       if (numberVector)
@@ -169,8 +194,10 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
   size_t m_seen = 0;
   bool m_hasScene = false;
   std::unordered_map<uint32_t, std::string> m_idOfStore;
-  scene::FrameBuilder m_frames;           // worker thread: validation and bounds
-  mutable scene::FrameBuilder m_display;  // GUI thread, under the lock: the shown frame
+  std::unordered_set<std::string> m_stateFields;  // "Class\0field" of the integrated fields
+  std::vector<int> m_plotColumn;                  // per trace object: its _plot column or -1
+  scene::FrameBuilder m_frames;                   // worker thread: validation and bounds
+  mutable scene::FrameBuilder m_display;          // GUI thread, under the lock: the shown frame
   scene::Scene m_rowScene;
   scene::Bounds m_nextBounds, m_bounds;  // m_bounds is read under the lock
   bool m_sceneFailed = false;

@@ -60,8 +60,10 @@ void Highlighter::formatVisible(int firstBlock, int lastBlock) {
 // readFileHeader() decides from the first definition. Checked whenever a line of the head is
 // highlighted: only an edit there can change it, and by then the document holds the new text
 // (a contentsChange handler may see the document half-replaced: setPlainText() reports the
-// clear before the insert, which read every file as an empty one, that is 2015).
-void Highlighter::checkDialect() {
+// clear before the insert, which read every file as an empty one, that is 2015). The dialect
+// is part of each line's block state, so when it changes QSyntaxHighlighter carries the new
+// colours down the whole file by itself; only the lines above need a second look.
+void Highlighter::checkDialect(const QTextBlock& current) {
   QString head;
   for (QTextBlock b = document()->begin(); b.isValid() && head.size() < kDialectWindow;
        b = b.next()) {
@@ -69,16 +71,27 @@ void Highlighter::checkDialect() {
     head += QLatin1Char('\n');
   }
   head.truncate(kDialectWindow);
-  if (head == m_head) return;
+  if (head == m_head || head.trimmed().isEmpty()) return;  // an empty file has no words
   m_head = head;
   QByteArray utf8 = head.toUtf8();
   bool d15 = readFileHeader(SourceFile("", std::string(utf8.constData(), utf8.size()))).dialect ==
              Dialect::Acumen2015;
   if (d15 == m_dialect2015) return;
   m_dialect2015 = d15;
-  // Lines above this one, and lines below that the incremental pass will not revisit, were
-  // coloured with the other dialect's words.
-  QMetaObject::invokeMethod(this, &Highlighter::rehighlight, Qt::QueuedConnection);
+  int above = current.blockNumber();
+  if (above == 0) return;
+  QMetaObject::invokeMethod(
+      this,
+      [this, above] {
+        for (QTextBlock b = document()->begin(); b.isValid() && b.blockNumber() < above;
+             b = b.next())
+          rehighlightBlock(b);
+      },
+      Qt::QueuedConnection);
+}
+
+bool Highlighter::endsInBlockComment(const QTextBlock& block) {
+  return block.userState() > 0 && (block.userState() & kInComment);
 }
 
 void Highlighter::highlightBlock(const QString& text) {
@@ -86,11 +99,12 @@ void Highlighter::highlightBlock(const QString& text) {
     setCurrentBlockState(0);
     return;
   }
-  if (currentBlock().position() < kDialectWindow) checkDialect();
+  if (currentBlock().position() < kDialectWindow) checkDialect(currentBlock());
   int number = currentBlock().blockNumber();
   bool format = !m_lazy || m_force || (number >= m_visibleFirst && number <= m_visibleLast);
   LexState in;
-  in.inBlockComment = previousBlockState() == 1;
+  const int previous = previousBlockState();  // -1 for the first line
+  in.inBlockComment = previous > 0 && (previous & kInComment);
   QByteArray utf8 = text.toUtf8();
   std::vector<Token> tokens;
   tokens.reserve(16);
@@ -98,7 +112,7 @@ void Highlighter::highlightBlock(const QString& text) {
   lo.dialect2015 = m_dialect2015;
   LexState out =
       lexLine(std::string_view(utf8.constData(), static_cast<size_t>(utf8.size())), in, tokens, lo);
-  setCurrentBlockState(out.inBlockComment ? 1 : 0);
+  setCurrentBlockState((out.inBlockComment ? kInComment : 0) | (m_dialect2015 ? kDialect2015 : 0));
   if (!format) {
     setCurrentBlockUserData(nullptr);
     return;

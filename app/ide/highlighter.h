@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QSyntaxHighlighter>
+#include <QTextBlock>
 #include <QTextCharFormat>
 
 namespace acumen::ide {
@@ -37,14 +38,18 @@ class Highlighter : public QSyntaxHighlighter {
   // True when the document is in the 2015 dialect (its own reserved words: model, then, ...).
   bool isDialect2015() const { return m_dialect2015; }
   const QTextCharFormat& format(Role role) const { return m_formats[role]; }
+  // Whether a block comment is still open at the end of this line (its block state).
+  static bool endsInBlockComment(const QTextBlock& block);
 
  protected:
   void highlightBlock(const QString& text) override;
 
  private:
   QTextCharFormat m_formats[Count];
+  // A line's block state: a comment open at its end, and the dialect it was coloured with.
+  static constexpr int kInComment = 1, kDialect2015 = 2;
   static constexpr int kDialectWindow = 8192;  // characters read to find the first definition
-  void checkDialect();
+  void checkDialect(const QTextBlock& current);
   QString m_head;  // the text readFileHeader() last judged
   bool m_dialect2015 = false;
   bool m_enabled = true;

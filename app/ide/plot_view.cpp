@@ -5,16 +5,26 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QImage>
 #include <QKeyEvent>
 #include <QLabel>
+#include <QMenu>
+#include <QMessageBox>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPdfWriter>
+#include <QScrollArea>
+#include <QSpinBox>
 #include <QSplitter>
+#include <QSvgGenerator>
 #include <QToolButton>
 #include <QTreeView>
 #include <QVBoxLayout>
@@ -28,20 +38,28 @@ namespace acumen::ide {
 namespace {
 
 constexpr int kColumnRole = Qt::UserRole + 1;
-constexpr int kAutoOffColumns = 24;  // 11.8: with this many columns plotting starts off
-constexpr int kSampleColumns = 6;    // ... so we plot only this many to begin with
-constexpr int kLeftMargin = 64;
+constexpr int kDefaultMax = 16;     // the default choice plots at most this many strips
+constexpr int kSampleColumns = 6;   // ... and, when nothing changes, the first few scalars
+constexpr int kMinLeftMargin = 48;  // room for the y tick labels (wider labels widen it)
 constexpr int kRightMargin = 12;
 constexpr int kBottomMargin = 22;
 constexpr int kTopMargin = 4;
+constexpr int kStripGap = 4;
+constexpr int kMinTicks = 3;  // labelled y ticks per strip, at least
 
 const QColor kOverlayColours[] = {QColor(0xd0, 0x20, 0x20), QColor(0x20, 0x50, 0xd0),
                                   QColor(0x10, 0x90, 0x30), QColor(0xc0, 0x70, 0x00),
                                   QColor(0x80, 0x20, 0xa0), QColor(0x00, 0x90, 0x90),
                                   QColor(0x60, 0x60, 0x60), QColor(0xd0, 0x40, 0x90)};
 
-// Tick positions at 1, 2 or 5 times a power of ten, about `target` of them across [a, b].
-QVector<double> ticks(double a, double b, int target) {
+// The number of multiples of `step` in [a, b].
+int tickCount(double a, double b, double step) {
+  return static_cast<int>(std::floor(b / step + 1e-9) - std::ceil(a / step - 1e-9)) + 1;
+}
+
+// Tick positions at 1, 2 or 5 times a power of ten: about `target` of them across [a, b], and
+// never fewer than `atLeast` (the step shrinks until that many fit). *stepOut gets the step.
+QVector<double> ticks(double a, double b, int target, int atLeast = 0, double* stepOut = nullptr) {
   QVector<double> out;
   if (!(b > a) || !std::isfinite(a) || !std::isfinite(b)) return out;
   double raw = (b - a) / std::max(1, target);
@@ -52,13 +70,27 @@ QVector<double> ticks(double a, double b, int target) {
       step = m * mag;
       break;
     }
-  for (double t = std::ceil(a / step) * step; t <= b + step * 1e-9; t += step)
+  // Smaller nice steps: 5 -> 2 -> 1 -> 0.5 ... times the power of ten.
+  for (int guard = 0; guard < 12 && tickCount(a, b, step) < atLeast; ++guard) {
+    double lead = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    step *= lead > 4.5 ? 0.4 : 0.5;
+  }
+  if (stepOut) *stepOut = step;
+  for (double t = std::ceil(a / step - 1e-9) * step; t <= b + step * 1e-9; t += step)
     out << (std::abs(t) < step * 1e-9 ? 0.0 : t);
   return out;
 }
 
-QString tickLabel(double v) {
-  return QString::number(v, 'g', 4);
+// A tick label with as many decimals as the step needs, so neighbours never read the same.
+QString tickLabel(double v, double step) {
+  if (v == 0) return QStringLiteral("0");
+  double big = std::max(std::abs(v), step);
+  if (big < 1e6 && step >= 1e-5) {
+    int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+    return QString::number(v, 'f', decimals);
+  }
+  int digits = static_cast<int>(std::floor(std::log10(big)) - std::floor(std::log10(step))) + 1;
+  return QString::number(v, 'g', std::clamp(digits, 1, 15));
 }
 
 }  // namespace
@@ -96,8 +128,19 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   QToolButton* zin = tool(QStringLiteral("+"), tr("Zoom in"), QStyle::SP_CustomBase);
   QToolButton* zout = tool(QStringLiteral("\u2212"), tr("Zoom out"), QStyle::SP_CustomBase);
   QToolButton* png =
-      tool(tr("Save PNG"), tr("Save the plot as a PNG image"), QStyle::SP_DialogSaveButton);
+      tool(tr("Save"), tr("Save the plot as a PNG image, an SVG drawing or a PDF document"),
+           QStyle::SP_DialogSaveButton);
+  png->setObjectName(QStringLiteral("exportButton"));
   png->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  png->setPopupMode(QToolButton::InstantPopup);
+  auto* exportMenu = new QMenu(png);
+  exportMenu->addAction(tr("PNG image..."), this,
+                        [this] { exportInteractive(QStringLiteral("png")); });
+  exportMenu->addAction(tr("SVG drawing..."), this,
+                        [this] { exportInteractive(QStringLiteral("svg")); });
+  exportMenu->addAction(tr("PDF document..."), this,
+                        [this] { exportInteractive(QStringLiteral("pdf")); });
+  png->setMenu(exportMenu);
 
   auto* bar = new QHBoxLayout;
   bar->setContentsMargins(2, 2, 2, 2);
@@ -110,7 +153,9 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   bar->addWidget(zout);
   bar->addStretch(1);
   bar->addWidget(png);
-  auto* hint = new QLabel(tr("Left drag: zoom  Right drag: pan  Wheel: zoom"));
+  auto* hint =
+      new QLabel(tr("Click a strip: zoom into it (again: all)  Left drag: zoom  Right drag: pan  "
+                    "Wheel: zoom"));
   hint->setStyleSheet(QStringLiteral("color: #808080"));
 
   auto* right = new QWidget;
@@ -119,7 +164,13 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   rl->setSpacing(2);
   rl->addLayout(bar);
   rl->addWidget(m_readout);
-  rl->addWidget(m_canvas, 1);
+  // Strips never shrink below a readable height: with many of them the canvas scrolls.
+  m_scroll = new QScrollArea;
+  m_scroll->setWidget(m_canvas);
+  m_scroll->setWidgetResizable(true);
+  m_scroll->setFrameShape(QFrame::NoFrame);
+  m_scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  rl->addWidget(m_scroll, 1);
   rl->addWidget(hint);
   auto* split = new QSplitter(Qt::Horizontal);
   split->addWidget(m_tree);
@@ -144,14 +195,6 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   connect(back, &QToolButton::clicked, m_canvas, &PlotCanvas::undo);
   connect(zin, &QToolButton::clicked, this, [this] { m_canvas->zoomBy(1 / 1.5); });
   connect(zout, &QToolButton::clicked, this, [this] { m_canvas->zoomBy(1.5); });
-  connect(png, &QToolButton::clicked, this, [this] {
-    emit m_canvas->hoverText(QString());
-    QString path =
-        QStringLiteral("plot_%1.png")
-            .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd_HHmmss")));
-    path = QFileDialog::getSaveFileName(this, tr("Save plot"), path, tr("PNG images (*.png)"));
-    if (!path.isEmpty()) savePng(path, QSize(640, 480));
-  });
   connect(m_canvas, &PlotCanvas::hoverText, m_readout, [this](const QString& t) {
     m_readout->setText(t.isEmpty() ? tr("Hover over the plot to read values") : t);
   });
@@ -159,50 +202,102 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
 
 void PlotView::runFinished() {
   refresh();
-  if (!m_autoSample) return;
-  m_autoSample = false;
   RunData::Reader r(m_runner->data());
-  const TraceAccess* t = r.get();
-  if (!t) return;
-  // Scalars of the model's objects in column order, those that change over the run first.
+  if (r && m_autoChecks) applyDefaultChoice(*r.get());  // a `_plot` may have changed
+  m_canvas->update();
+}
+
+// Per column, the smallest and largest value so far (only while the default choice stands).
+// True when a column is seen to change for the first time.
+bool PlotView::trackRanges(const TraceAccess& t, int fromRow, int toRow) {
+  m_ranges.resize(static_cast<size_t>(m_columns));
+  bool news = false;
+  for (auto it = m_columnItems.cbegin(); it != m_columnItems.cend(); ++it) {
+    int c = it.key();
+    Range& r = m_ranges[static_cast<size_t>(c)];
+    if (r.hi > r.lo) continue;  // known to change
+    for (int i = fromRow; i < toRow; ++i) {
+      double v = t.number(i, c);
+      if (v == v) r.lo = std::min(r.lo, v), r.hi = std::max(r.hi, v);
+    }
+    news = news || r.hi > r.lo;
+  }
+  return news;
+}
+
+// The default choice (issue 14 item 3): the state variables (the fields the model integrates),
+// then the other fields that change, at most kDefaultMax; simulator columns never. An object
+// with a `_plot` (DIALECT-2015 5.2) shows exactly the fields it names instead. When nothing
+// qualifies, the first few scalars, so the plot is never empty.
+void PlotView::applyDefaultChoice(const TraceAccess& t) {
   QList<int> cols = m_columnItems.keys();
   std::sort(cols.begin(), cols.end());
-  std::vector<int> varying, constant;
+  std::vector<int> state, changing, named, scalars;
+  int listedObjects = 0;
+  QHash<QString, int> listed;  // object name -> 1 when it has a _plot
   for (int c : cols) {
-    const ColumnInfo& info = t->column(c);
-    if (info.simulator || info.element >= 0) continue;
-    double lo = qInf(), hi = -qInf();
-    for (int i = 0; i < m_rows; ++i) {
-      double v = t->number(i, c);
-      if (v == v) lo = std::min(lo, v), hi = std::max(hi, v);
+    const ColumnInfo& info = t.column(c);
+    if (info.simulator) continue;
+    QStringList fields;
+    if (t.plotList(c, fields)) {
+      if (!listed.contains(info.objectName)) ++listedObjects;
+      listed.insert(info.objectName, 1);
+      if (fields.contains(info.fieldName)) named.push_back(c);
+      continue;
     }
-    (hi > lo ? varying : constant).push_back(c);
+    const Range& r = m_ranges[static_cast<size_t>(c)];
+    if (info.state)
+      state.push_back(c);
+    else if (r.hi > r.lo)
+      changing.push_back(c);
+    else if (info.element < 0 && scalars.size() < static_cast<size_t>(kSampleColumns))
+      scalars.push_back(c);
   }
-  if (varying.empty()) return;  // nothing better than the first ones
-  std::vector<int> chosen(varying.begin(),
-                          varying.begin() + std::min<size_t>(varying.size(), kSampleColumns));
-  for (size_t i = 0; chosen.size() < static_cast<size_t>(kSampleColumns) && i < constant.size();
-       ++i)
-    chosen.push_back(constant[i]);
+  // The state variables even when they stay put (a quadcopter's angles staying 0 tell the
+  // user something), then the other fields that change, at most kDefaultMax strips.
+  std::vector<int> chosen = named;
+  for (const std::vector<int>* group : {&state, &changing})
+    for (int c : *group)
+      if (chosen.size() < static_cast<size_t>(kDefaultMax)) chosen.push_back(c);
+  size_t wanted = named.size() + state.size() + changing.size();
+  bool fallback = chosen.empty();
+  if (fallback) chosen = scalars;
+  std::sort(chosen.begin(), chosen.end());
   m_updatingChecks = true;
   for (int c : cols) {
     QStandardItem* leaf = m_columnItems[c];
-    bool on = std::find(chosen.begin(), chosen.end(), c) != chosen.end();
+    bool on = std::binary_search(chosen.begin(), chosen.end(), c);
     if ((leaf->checkState() == Qt::Checked) != on) {
       leaf->setCheckState(on ? Qt::Checked : Qt::Unchecked);
       propagateUp(leaf);
     }
   }
   m_updatingChecks = false;
-  m_readout->setText(tr("%1 variables: showing %2 that change; tick others in the tree")
-                         .arg(m_columnItems.size())
-                         .arg(std::min<size_t>(varying.size(), kSampleColumns)));
-  syncSeries(*t);
-  m_canvas->update();
+  QString text;
+  if (fallback)
+    text = tr("%1 variables, none that changes yet: showing the first %2")
+               .arg(cols.size())
+               .arg(chosen.size());
+  else if (wanted > chosen.size())
+    text = tr("%1 variables: showing %2 of the %3 state variables and fields that change; tick "
+              "others in the tree")
+               .arg(cols.size())
+               .arg(chosen.size())
+               .arg(wanted);
+  else
+    text = tr("%1 variables: showing %2 state variables and %3 other fields that change%4")
+               .arg(cols.size())
+               .arg(state.size())
+               .arg(changing.size())
+               .arg(listedObjects ? tr(", and what _plot names") : QString());
+  m_readout->setText(text);
+  syncSeries(t);
 }
 
 void PlotView::clearAll() {
-  m_autoSample = false;
+  m_autoChecks = true;
+  m_columnsChosen = 0;
+  m_ranges.clear();
   m_updatingChecks = true;
   m_model->removeRows(0, m_model->rowCount());
   m_updatingChecks = false;
@@ -238,8 +333,17 @@ void PlotView::refresh() {
       for (int i = m_rows; i < rows; ++i) m_times.push_back(t->time(i));
       for (Series& s : m_series) fillSeries(*t, s, m_rows, rows);
     }
+    int before = m_rows;
+    bool newColumns = t && cols > m_columnsChosen;
     m_rows = rows;
+    // The choice changes only when columns arrive or one starts to change: streaming rows
+    // of an unchanged choice cost one pass over the columns still constant.
+    if (t && m_autoChecks && (trackRanges(*t, before, rows) || newColumns)) {
+      m_columnsChosen = cols;
+      applyDefaultChoice(*t);
+    }
   }
+  m_canvas->updateMinimumHeight();
   m_canvas->update();
 }
 
@@ -247,20 +351,6 @@ void PlotView::refresh() {
 // columns too, but unchecked.
 void PlotView::addColumns(const TraceAccess& t, int from, int to) {
   m_updatingChecks = true;
-  int plottable = 0;
-  for (int c = 0; c < to; ++c) {
-    const ColumnInfo& info = t.column(c);
-    plottable += info.numeric && !info.internal && !info.simulator;
-  }
-  bool autoCheck = plottable < kAutoOffColumns;
-  // With many columns (11.8 switched plotting off) start with a few scalars instead, so the
-  // plot is never empty after a run; the tree offers the rest.
-  int sample = 0;
-  if (!autoCheck && from == 0) m_autoSample = true;
-  if (!autoCheck && from == 0)
-    m_readout->setText(tr("%1 variables: showing the first %2 scalars; tick others in the tree")
-                           .arg(plottable)
-                           .arg(kSampleColumns));
   for (int c = from; c < to; ++c) {
     const ColumnInfo& info = t.column(c);
     if (!info.numeric || info.internal) continue;
@@ -294,17 +384,14 @@ void PlotView::addColumns(const TraceAccess& t, int from, int to) {
     leaf->setCheckable(true);
     leaf->setData(c, kColumnRole);
     leaf->setToolTip(info.name);
-    bool on = !info.simulator &&
-              (autoCheck || (from == 0 && info.element < 0 && sample < kSampleColumns));
-    sample += on && !autoCheck;
-    leaf->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+    leaf->setCheckState(Qt::Unchecked);  // the default choice or the user checks it
     parent->appendRow(leaf);
     m_columnItems.insert(c, leaf);
     propagateUp(leaf);
   }
   m_updatingChecks = false;
   if (from == 0) m_tree->expandToDepth(0);
-  syncSeries(t);
+  if (!m_autoChecks) syncSeries(t);
 }
 
 void PlotView::propagateDown(QStandardItem* item, Qt::CheckState state) {
@@ -329,7 +416,7 @@ void PlotView::propagateUp(QStandardItem* item) {
 
 void PlotView::onItemChanged(QStandardItem* item) {
   if (m_updatingChecks) return;
-  m_autoSample = false;  // the user chose
+  m_autoChecks = false;  // the user chose
   m_updatingChecks = true;
   Qt::CheckState st = item->checkState();
   if (item->rowCount() > 0) {
@@ -368,12 +455,17 @@ void PlotView::syncSeries(const TraceAccess& t) {
         Series s;
         s.column = c;
         s.name = t.column(c).name;
+        s.state = t.column(c).state;
         fillSeries(t, s, 0, m_rows);
         next.push_back(std::move(s));
       }
     }
   }
+  // State variables first, each group in column order.
+  std::stable_sort(next.begin(), next.end(),
+                   [](const Series& a, const Series& b) { return a.state && !b.state; });
   m_series = std::move(next);
+  m_canvas->updateMinimumHeight();
 }
 
 void PlotView::fillSeries(const TraceAccess& t, Series& s, int fromRow, int toRow) {
@@ -400,13 +492,88 @@ void PlotView::setTimeCursor(double t) {
 }
 
 bool PlotView::savePng(const QString& path, QSize size) {
+  return exportTo(path, size);
+}
+
+bool PlotView::exportTo(const QString& path, QSize size, QString* error) {
+  QString suffix = QFileInfo(path).suffix().toLower();
+  auto fail = [&](const QString& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (size.width() < 16 || size.height() < 16 || size.width() > 20000 || size.height() > 20000)
+    return fail(tr("the size must be between 16 and 20000 pixels"));
+  if (suffix == QLatin1String("svg")) {
+    QSvgGenerator gen;
+    gen.setFileName(path);
+    gen.setSize(size);
+    gen.setViewBox(QRect(QPoint(0, 0), size));
+    gen.setTitle(tr("Acumen plot"));
+    QPainter p;
+    if (!p.begin(&gen)) return fail(tr("cannot write %1").arg(path));
+    m_canvas->render(p, size);
+    p.end();
+    return QFileInfo(path).size() > 0 || fail(tr("cannot write %1").arg(path));
+  }
+  if (suffix == QLatin1String("pdf")) {
+    QPdfWriter pdf(path);
+    pdf.setResolution(72);  // one pixel of the plot is one point of the page
+    pdf.setPageSize(QPageSize(size, QPageSize::Point, QString(), QPageSize::ExactMatch));
+    pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
+    pdf.setTitle(tr("Acumen plot"));
+    pdf.setCreator(QStringLiteral("Acumen"));
+    QPainter p;
+    if (!p.begin(&pdf)) return fail(tr("cannot write %1").arg(path));
+    m_canvas->render(p, size);
+    p.end();
+    return QFileInfo(path).size() > 0 || fail(tr("cannot write %1").arg(path));
+  }
   QImage img(size, QImage::Format_ARGB32);
   img.fill(Qt::white);
   {
     QPainter p(&img);
+    p.setRenderHint(QPainter::TextAntialiasing);
     m_canvas->render(p, size);
   }
-  return img.save(path, "PNG");
+  return img.save(path, "PNG") || fail(tr("cannot write %1").arg(path));
+}
+
+// 11.8 "Save As": the size (640 x 480 by default, as in 2013), then a time-stamped file name.
+void PlotView::exportInteractive(const QString& suffix) {
+  emit m_canvas->hoverText(QString());
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Export plot as %1").arg(suffix.toUpper()));
+  auto* width = new QSpinBox;
+  auto* height = new QSpinBox;
+  for (QSpinBox* b : {width, height}) {
+    b->setRange(16, 20000);
+    b->setSuffix(suffix == QLatin1String("pdf") ? tr(" pt") : tr(" px"));
+  }
+  width->setObjectName(QStringLiteral("exportWidth"));
+  height->setObjectName(QStringLiteral("exportHeight"));
+  static QSize last(640, 480);
+  width->setValue(last.width());
+  height->setValue(last.height());
+  auto* form = new QFormLayout(&dialog);
+  form->addRow(tr("Width:"), width);
+  form->addRow(tr("Height:"), height);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  form->addRow(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  if (dialog.exec() != QDialog::Accepted) return;
+  last = QSize(width->value(), height->value());
+  QString path =
+      QStringLiteral("plot_%1.%2")
+          .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd_HHmmss")), suffix);
+  QString filter = suffix == QLatin1String("png")   ? tr("PNG images (*.png)")
+                   : suffix == QLatin1String("svg") ? tr("SVG drawings (*.svg)")
+                                                    : tr("PDF documents (*.pdf)");
+  path = QFileDialog::getSaveFileName(this, tr("Export plot"), path, filter);
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += QLatin1Char('.') + suffix;
+  QString why;
+  if (!exportTo(path, last, &why)) QMessageBox::warning(this, tr("Export plot"), why);
 }
 
 // --- PlotCanvas ----------------------------------------------------------------------------
@@ -421,6 +588,7 @@ PlotCanvas::PlotCanvas(PlotView* owner) : QWidget(owner), m_owner(owner) {
 void PlotCanvas::setOverlay(bool on) {
   m_overlay = on;
   m_view.y.clear();
+  updateMinimumHeight();
   update();
 }
 
@@ -435,8 +603,9 @@ void PlotCanvas::setTimeCursor(double t) {
 }
 
 void PlotCanvas::resetView() {
-  if (!m_view.autoX || !m_view.y.isEmpty()) pushView();
+  if (!m_view.autoX || !m_view.y.isEmpty() || m_view.focus != INT_MIN) pushView();
   m_view = View{};
+  updateMinimumHeight();
   update();
 }
 
@@ -448,6 +617,7 @@ void PlotCanvas::pushView() {
 void PlotCanvas::undo() {
   if (m_undo.isEmpty()) return;
   m_view = m_undo.takeLast();
+  updateMinimumHeight();
   update();
 }
 
@@ -501,22 +671,46 @@ void PlotCanvas::yRange(int series, double x0, double x1, double& y0, double& y1
   }
 }
 
-void PlotCanvas::layoutStrips(QSize size) {
+// Stacked strips each get a title band above their frame; the overlay frame has a legend.
+// With a strip zoomed into (a click), that one strip fills the area.
+void PlotCanvas::layoutStrips(QSize size, int leftMargin, int titleHeight) {
   m_strips.clear();
-  QRect area(kLeftMargin, kTopMargin, size.width() - kLeftMargin - kRightMargin,
+  QRect area(leftMargin, kTopMargin, size.width() - leftMargin - kRightMargin,
              size.height() - kTopMargin - kBottomMargin);
-  int n = static_cast<int>(m_owner->m_series.size());
+  const auto& series = m_owner->m_series;
+  int n = static_cast<int>(series.size());
   if (m_overlay || n == 0) {
     m_strips.push_back({area, -1, 0, 1});
     return;
   }
-  int gap = 4;
-  double h = (area.height() - gap * (n - 1)) / static_cast<double>(n);
-  for (int i = 0; i < n; ++i) {
-    int top = area.top() + static_cast<int>(i * (h + gap));
-    int bottom = area.top() + static_cast<int>(i * (h + gap) + h);
-    m_strips.push_back({QRect(area.left(), top, area.width(), std::max(1, bottom - top)), i, 0, 1});
+  std::vector<int> shown;
+  for (int i = 0; i < n; ++i)
+    if (m_view.focus == INT_MIN || series[i].column == m_view.focus) shown.push_back(i);
+  if (shown.empty())
+    for (int i = 0; i < n; ++i) shown.push_back(i);  // the zoomed strip was unticked
+  int k = static_cast<int>(shown.size());
+  double h = (area.height() - kStripGap * (k - 1)) / static_cast<double>(k);
+  for (int i = 0; i < k; ++i) {
+    int top = area.top() + static_cast<int>(i * (h + kStripGap)) + titleHeight;
+    int bottom = area.top() + static_cast<int>(i * (h + kStripGap) + h);
+    m_strips.push_back(
+        {QRect(area.left(), top, area.width(), std::max(1, bottom - top)), shown[i], 0, 1});
   }
+}
+
+void PlotCanvas::focusColumn(int column) {
+  pushView();
+  m_view.focus = column;
+  updateMinimumHeight();
+  update();
+}
+
+// Stacked strips never get shorter than kMinStripHeight: the scroll area around the canvas
+// scrolls instead (a zoomed-into strip or the overlay fill whatever height there is).
+void PlotCanvas::updateMinimumHeight() {
+  int n = static_cast<int>(m_owner->m_series.size());
+  bool one = m_overlay || n <= 1 || m_view.focus != INT_MIN;
+  setMinimumHeight(one ? 150 : kTopMargin + kBottomMargin + n * (kMinStripHeight + kStripGap));
 }
 
 double PlotCanvas::toTime(int px, const QRect& r, double x0, double x1) const {
@@ -536,7 +730,7 @@ void PlotCanvas::paintEvent(QPaintEvent*) {
 
 void PlotCanvas::render(QPainter& p, QSize size) {
   p.fillRect(QRect(QPoint(0, 0), size), QColor(0xe8, 0xe8, 0xe8));
-  layoutStrips(size);
+  m_drawn.clear();
   const auto& times = m_owner->m_times;
   const auto& series = m_owner->m_series;
   double x0, x1;
@@ -545,38 +739,69 @@ void PlotCanvas::render(QPainter& p, QSize size) {
   small.setPointSize(std::max(7, small.pointSize() - 1));
   p.setFont(small);
   QFontMetrics fm(small);
+  const int titleHeight = m_overlay ? 0 : fm.height() + 2;
 
   if (series.empty()) {
+    layoutStrips(size, kMinLeftMargin, titleHeight);
     p.setPen(QColor(0x70, 0x70, 0x70));
     p.drawText(QRect(QPoint(0, 0), size), Qt::AlignCenter,
                times.empty() ? tr("No results yet: press Run (Ctrl+R)")
                              : tr("No variable selected: tick some in the tree"));
     return;
   }
+  // The y ticks of every strip first: the widest label decides the left margin. Ticks lie
+  // half a label height inside the frame, so no label runs into the next strip's.
+  struct YTicks {
+    QVector<double> at;
+    QStringList labels;
+  };
+  QVector<YTicks> yticks;
+  int labelWidth = 0;
+  layoutStrips(size, kMinLeftMargin, titleHeight);
+  for (Strip& s : m_strips) {
+    yRange(s.series, x0, x1, s.y0, s.y1);
+    double perPixel = (s.y1 - s.y0) / std::max(1, s.rect.height());
+    double inset = (fm.height() / 2.0) * perPixel;
+    double step = 1;
+    YTicks yt;
+    yt.at = ticks(s.y0 + inset, s.y1 - inset, std::max(kMinTicks, s.rect.height() / 30), kMinTicks,
+                  &step);
+    for (double t : yt.at) {
+      yt.labels << tickLabel(t, step);
+      labelWidth = std::max(labelWidth, fm.horizontalAdvance(yt.labels.back()));
+    }
+    yticks << yt;
+  }
+  int leftMargin = std::max(kMinLeftMargin, labelWidth + 12);
+  if (leftMargin != kMinLeftMargin) {
+    QVector<Strip> keep = m_strips;
+    layoutStrips(size, leftMargin, titleHeight);
+    for (int i = 0; i < m_strips.size(); ++i) {
+      m_strips[i].y0 = keep[i].y0;
+      m_strips[i].y1 = keep[i].y1;
+    }
+  }
   size_t b = std::lower_bound(times.begin(), times.end(), x0) - times.begin();
   size_t e = std::upper_bound(times.begin(), times.end(), x1) - times.begin();
   if (b > 0) --b;  // one sample beyond each edge, so lines reach the border
   if (e < times.size()) ++e;
 
-  for (Strip& s : m_strips) {
-    yRange(s.series, x0, x1, s.y0, s.y1);
+  for (int si = 0; si < m_strips.size(); ++si) {
+    Strip& s = m_strips[si];
+    const YTicks& yt = yticks[si];
     const QRect& r = s.rect;
     p.fillRect(r, Qt::white);
     auto mapX = [&](double t) { return r.left() + (t - x0) / (x1 - x0) * r.width(); };
     auto mapY = [&](double v) { return r.bottom() - (v - s.y0) / (s.y1 - s.y0) * r.height(); };
-    // Grid and ticks.
+    // Grid and labelled ticks.
     p.setPen(QColor(0xf0, 0xf0, 0xf0));
-    int yTarget = std::max(3, r.height() / 30);
-    for (double t : ticks(s.y0, s.y1, yTarget))
-      p.drawLine(QPointF(r.left(), mapY(t)), QPointF(r.right(), mapY(t)));
+    for (double t : yt.at) p.drawLine(QPointF(r.left(), mapY(t)), QPointF(r.right(), mapY(t)));
     p.setPen(QColor(0x60, 0x60, 0x60));
-    for (double t : ticks(s.y0, s.y1, yTarget)) {
-      double y = mapY(t);
+    for (int k = 0; k < yt.at.size(); ++k) {
+      double y = mapY(yt.at[k]);
       p.drawLine(QPointF(r.left() - 4, y), QPointF(r.left(), y));
-      // Labels at the very edge would run into the next strip's.
-      if (y - r.top() < fm.height() / 2.0 - 3 || r.bottom() - y < fm.height() / 2.0 - 3) continue;
       p.drawText(QRectF(0, y - fm.height() / 2.0, r.left() - 6, fm.height()),
-                 Qt::AlignRight | Qt::AlignVCenter, tickLabel(t));
+                 Qt::AlignRight | Qt::AlignVCenter, yt.labels[k]);
     }
     if (s.y0 < 0 && s.y1 > 0) {  // the blue zero line of 2013
       p.setPen(QColor(0x40, 0x40, 0xff));
@@ -651,16 +876,22 @@ void PlotCanvas::render(QPainter& p, QSize size) {
       p.drawLine(QPointF(mapX(m_cursorTime), r.top()), QPointF(mapX(m_cursorTime), r.bottom()));
     }
     p.restore();
-    // Name of the strip (or a legend for the overlay).
+    // The strip's title in its band above the frame (a state variable says so), or a legend
+    // for the overlay.
     p.setPen(Qt::black);
+    DrawnStrip drawn;
+    drawn.rect = r;
+    drawn.tickLabels = yt.labels;
     if (s.series >= 0) {
-      QString name = series[s.series].name;
-      QRect box = fm.boundingRect(name).adjusted(-3, -1, 3, 1);
-      box.moveTopLeft(r.topLeft() + QPoint(4, 2));
-      if (box.height() < r.height()) {
-        p.fillRect(box, QColor(255, 255, 255, 200));
-        p.drawText(box, Qt::AlignCenter, name);
-      }
+      const PlotView::Series& ser = series[s.series];
+      drawn.title = ser.name;
+      QRect band(r.left(), r.top() - titleHeight, r.width(), titleHeight);
+      QString title = fm.elidedText(ser.name, Qt::ElideMiddle, band.width() - 90);
+      p.drawText(band.adjusted(2, 0, 0, 0), Qt::AlignLeft | Qt::AlignVCenter, title);
+      p.setPen(QColor(0x70, 0x70, 0x70));
+      QString note = ser.state ? tr("state variable") : QString();
+      if (m_view.focus != INT_MIN) note = tr("click: all strips");
+      p.drawText(band.adjusted(0, 0, -2, 0), Qt::AlignRight | Qt::AlignVCenter, note);
     } else {
       int y = r.top() + 4;
       for (size_t k = 0; k < series.size() && y + fm.height() < r.bottom(); ++k) {
@@ -669,7 +900,9 @@ void PlotCanvas::render(QPainter& p, QSize size) {
         p.drawText(QRect(r.left(), y, r.width() - 20, fm.height()), Qt::AlignRight, series[k].name);
         y += fm.height();
       }
+      drawn.title = tr("%n curve(s)", nullptr, static_cast<int>(series.size()));
     }
+    m_drawn << drawn;
     p.setPen(QColor(0xa0, 0xa0, 0xa0));
     p.setBrush(Qt::NoBrush);
     p.drawRect(r.adjusted(0, 0, -1, -1));
@@ -678,12 +911,14 @@ void PlotCanvas::render(QPainter& p, QSize size) {
   // Time axis under the last strip.
   const QRect& last = m_strips.back().rect;
   p.setPen(QColor(0x60, 0x60, 0x60));
-  for (double t : ticks(x0, x1, std::max(2, last.width() / 80))) {
+  double xstep = 1;
+  for (double t : ticks(x0, x1, std::max(2, last.width() / 80), 2, &xstep)) {
     double x = last.left() + (t - x0) / (x1 - x0) * last.width();
     p.drawLine(QPointF(x, last.bottom()), QPointF(x, last.bottom() + 4));
-    p.drawText(QRectF(x - 40, last.bottom() + 4, 80, fm.height()), Qt::AlignHCenter, tickLabel(t));
+    p.drawText(QRectF(x - 40, last.bottom() + 4, 80, fm.height()), Qt::AlignHCenter,
+               tickLabel(t, xstep));
   }
-  p.drawText(QRect(0, last.bottom() + 4, kLeftMargin - 6, fm.height()), Qt::AlignRight, tr("time"));
+  p.drawText(QRect(0, last.bottom() + 4, last.left() - 6, fm.height()), Qt::AlignRight, tr("time"));
 
   // Hover: vertical line at the nearest sample, outline and green dot on the strip under it.
   if (m_hover.x() >= 0 && !times.empty() && m_dragButton == Qt::NoButton) {
@@ -789,6 +1024,12 @@ void PlotCanvas::mouseReleaseEvent(QMouseEvent* e) {
   } else if (b == Qt::LeftButton) {
     QRect sel = QRect(m_dragStart, e->position().toPoint()).normalized();
     int si = stripAt(m_dragStart);
+    if (sel.width() <= 4 && sel.height() <= 4 && si >= 0 && m_strips[si].series >= 0) {
+      // A click zooms into that strip; a click on the zoomed strip shows all again.
+      int column = m_owner->m_series[m_strips[si].series].column;
+      focusColumn(m_view.focus == column ? INT_MIN : column);
+      return;
+    }
     if (sel.width() > 4 && si >= 0) {
       const Strip& s = m_strips[si];
       double x0, x1;

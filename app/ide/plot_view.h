@@ -1,9 +1,13 @@
 // The Plot tab (spec 11.8), drawn with QPainter: a variable tree with check boxes (objects ->
 // fields -> vector elements) beside a canvas of strips stacked on a shared time axis (as in
-// 2013) or overlaid in one frame. Axes have ticks; hover shows `name @ time = value`; left drag
+// 2013) or overlaid in one frame. By default it plots the state variables (the fields the model
+// integrates), then the other fields that change, or what a 2015 `_plot` names. Each strip has
+// its title above it and at least three labelled y ticks (the canvas scrolls rather than
+// squeezing strips); hover shows `name @ time = value`; a click zooms into one strip, left drag
 // zooms to a rectangle, right drag pans, the wheel zooms about the mouse; every view change
-// can be undone. The plotted columns are cached as doubles and reduced to a min/max envelope
-// per pixel column when drawn, so a million samples stay responsive (data is never decimated).
+// can be undone. Export as PNG, SVG or PDF at a chosen size. The plotted columns are cached as
+// doubles and reduced to a min/max envelope per pixel column when drawn, so a million samples
+// stay responsive (data is never decimated).
 #pragma once
 
 #include <QHash>
@@ -11,11 +15,15 @@
 #include <QStandardItemModel>
 #include <QVector>
 #include <QWidget>
+#include <climits>
+#include <cmath>
 #include <vector>
 
 class QCheckBox;
 class QComboBox;
 class QLabel;
+class QScrollArea;
+class QSpinBox;
 class QTreeView;
 
 namespace acumen::ide {
@@ -30,9 +38,7 @@ class PlotView : public QWidget {
   explicit PlotView(RunController* runner, QWidget* parent = nullptr);
 
   void reset();    // a new run: forget columns and cache
-  void refresh();  // pick up new rows and columns
-  // The run ended: if the plot still shows the automatic sample of a model with many
-  // variables, show the first scalars that change instead of constants.
+  void refresh();  // pick up new rows and columns; update the default choice while it stands
   void runFinished();
   void setTimeCursor(double t);
 
@@ -43,16 +49,29 @@ class PlotView : public QWidget {
   int seriesCount() const;  // checked, plotted columns
   QStringList seriesNames() const;
   bool savePng(const QString& path, QSize size);
+  // PNG, SVG (Qt's SVG generator) or PDF (QPdfWriter), by the file's suffix; `size` in pixels
+  // (points for PDF). False with *error set when the file cannot be written.
+  bool exportTo(const QString& path, QSize size, QString* error = nullptr);
+  // The Save button's menu entry: asks for the size, then the file name.
+  void exportInteractive(const QString& suffix);
   void setChecked(int column, bool on);
+  // True while the checks are the automatic default (the user has not changed one).
+  bool isDefaultChoice() const { return m_autoChecks; }
 
  private:
   friend class PlotCanvas;
   struct Series {
     int column = -1;
     QString name;
+    bool state = false;          // a state variable: drawn before the others
     std::vector<double> values;  // one per row; NaN where the object does not exist
   };
+  struct Range {  // of a column's values so far, to tell the fields that change
+    double lo = qInf(), hi = -qInf();
+  };
   void clearAll();
+  bool trackRanges(const TraceAccess& t, int fromRow, int toRow);
+  void applyDefaultChoice(const TraceAccess& t);
   void addColumns(const TraceAccess& t, int from, int to);
   void syncSeries(const TraceAccess& t);
   void fillSeries(const TraceAccess& t, Series& s, int fromRow, int toRow);
@@ -68,10 +87,13 @@ class PlotView : public QWidget {
   QCheckBox* m_overlay;
   QCheckBox* m_enabled;
   QComboBox* m_style;
+  QScrollArea* m_scroll;
   int m_columns = 0;
   int m_rows = 0;
   bool m_updatingChecks = false;
-  bool m_autoSample = false;  // the checks are the automatic sample, untouched by the user
+  bool m_autoChecks = true;     // the checks are the automatic default, untouched by the user
+  std::vector<Range> m_ranges;  // per column
+  int m_columnsChosen = 0;      // columns the default choice last looked at
   QHash<QString, QStandardItem*> m_objectItems;
   QHash<QString, QStandardItem*> m_fieldItems;
   QHash<int, QStandardItem*> m_columnItems;
@@ -87,7 +109,9 @@ class PlotCanvas : public QWidget {
     double x0 = 0, x1 = 1;
     bool autoX = true;
     QHash<int, QPair<double, double>> y;  // fixed y range per strip column (-1: overlay)
+    int focus = INT_MIN;                  // the column of the one strip zoomed into, if any
   };
+  static constexpr int kMinStripHeight = 84;  // title band + three labelled ticks
 
   explicit PlotCanvas(PlotView* owner);
   void setOverlay(bool on);
@@ -98,7 +122,18 @@ class PlotCanvas : public QWidget {
   void undo();
   void zoomBy(double factor);
   const View& view() const { return m_view; }
-  void render(QPainter& p, QSize size);  // also for Save as PNG
+  void render(QPainter& p, QSize size);  // also for export
+  // The one strip zoomed into by a click (its column), or INT_MIN when all are shown.
+  int focusedColumn() const { return m_view.focus; }
+  void focusColumn(int column);
+  void updateMinimumHeight();
+  // What the last render drew, for tests: each strip's title and y tick labels.
+  struct DrawnStrip {
+    QString title;
+    QRect rect;
+    QStringList tickLabels;
+  };
+  const QVector<DrawnStrip>& drawnStrips() const { return m_drawn; }
 
  signals:
   void hoverText(const QString& text);
@@ -118,7 +153,7 @@ class PlotCanvas : public QWidget {
     int series = -1;  // index into PlotView::m_series (-1: the overlay frame)
     double y0 = 0, y1 = 1;
   };
-  void layoutStrips(QSize size);
+  void layoutStrips(QSize size, int leftMargin, int titleHeight);
   void xRange(double& x0, double& x1) const;
   void yRange(int series, double x0, double x1, double& y0, double& y1) const;
   int stripAt(QPoint p) const;
@@ -131,6 +166,7 @@ class PlotCanvas : public QWidget {
   View m_view;
   QVector<View> m_undo;
   QVector<Strip> m_strips;
+  QVector<DrawnStrip> m_drawn;
   double m_cursorTime = qQNaN();
   QPoint m_hover{-1, -1};
   QPoint m_dragStart;

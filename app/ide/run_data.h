@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QString>
+#include <QStringList>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -23,6 +24,7 @@ struct ColumnInfo {
   bool numeric = false;    // first value is a number (11.9)
   bool simulator = false;  // a column of the simulator object
   bool internal = false;   // _3D, _3DView and other non-plottable columns
+  bool state = false;      // a state variable: the model integrates it (x with x' declared)
 };
 
 // Read access to the rows of a run. Implemented over the core trace (run_controller.cpp);
@@ -40,6 +42,9 @@ class TraceAccess {
   virtual QString text(int row, int column) const = 0;
   // Rows [first, last) in which the column's object exists.
   virtual void lifetime(int column, int& first, int& last) const = 0;
+  // The `_plot` of the column's object (DIALECT-2015 5.2) in its latest row: false when it has
+  // none; otherwise `fields` holds the names it lists (empty: none of its fields).
+  virtual bool plotList(int column, QStringList& fields) const = 0;
 
   // Frames for the 3D view (10.9): frame k is output row k.
   virtual bool hasScene() const = 0;

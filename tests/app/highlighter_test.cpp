@@ -103,9 +103,9 @@ class HighlighterTest : public QObject {
     QTextDocument doc;
     Highlighter h(&doc);
     load(doc, h, QStringLiteral("x = 1; /* start\nclass inside\nend */ y = 2\nclass"));
-    QCOMPARE(doc.findBlockByNumber(0).userState(), 1);
-    QCOMPARE(doc.findBlockByNumber(1).userState(), 1);
-    QCOMPARE(doc.findBlockByNumber(2).userState(), 0);
+    QVERIFY(Highlighter::endsInBlockComment(doc.findBlockByNumber(0)));
+    QVERIFY(Highlighter::endsInBlockComment(doc.findBlockByNumber(1)));
+    QVERIFY(!Highlighter::endsInBlockComment(doc.findBlockByNumber(2)));
     QVERIFY(same(formatAt(doc, 1, 0), h.format(Highlighter::Comment)));  // "class" in comment
     QVERIFY(same(formatAt(doc, 2, 0), h.format(Highlighter::Comment)));  // "end */"
     QVERIFY(same(formatAt(doc, 2, 11), h.format(Highlighter::Number)));  // 2 after the comment
@@ -118,8 +118,8 @@ class HighlighterTest : public QObject {
     QCOMPARE(doc.findBlockByNumber(0).text(), QStringLiteral("x = 1; /* start */"));
     // Re-highlighting the edited line carries the new state on to the following lines.
     h.rehighlightBlock(doc.findBlockByNumber(0));
-    QCOMPARE(doc.findBlockByNumber(0).userState(), 0);
-    QCOMPARE(doc.findBlockByNumber(1).userState(), 0);
+    QVERIFY(!Highlighter::endsInBlockComment(doc.findBlockByNumber(0)));
+    QVERIFY(!Highlighter::endsInBlockComment(doc.findBlockByNumber(1)));
     QVERIFY(same(formatAt(doc, 1, 0), h.format(Highlighter::Keyword)));
   }
 
@@ -130,7 +130,8 @@ class HighlighterTest : public QObject {
     // An unclosed string is underlined; `#` is an illegal character.
     QCOMPARE(formatAt(doc, 0, 5).underlineStyle(), QTextCharFormat::WaveUnderline);
     QCOMPARE(formatAt(doc, 1, 6).underlineStyle(), QTextCharFormat::WaveUnderline);
-    QCOMPARE(doc.findBlockByNumber(1).userState(), 0);  // strings never span lines
+    QVERIFY(
+        !Highlighter::endsInBlockComment(doc.findBlockByNumber(1)));  // strings never span lines
   }
 
   void nonAsciiTextKeepsColumns() {

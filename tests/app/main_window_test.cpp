@@ -122,8 +122,8 @@ class MainWindowTest : public QObject {
     QVERIFY(w.console()->item(0)->text().startsWith(QStringLiteral("Time to run simulation:")));
   }
 
-  // With many variables (11.8) the plot starts with a sample; after the run the sample is the
-  // first scalars that change, not the constants that come first in name order.
+  // With many variables the plot shows the state variables (x and y, integrated), then the
+  // fields that change (z), not the constants that come first in name order.
   void manyVariablesPlotTheOnesThatChange() {
     QString text = QStringLiteral("class Main(simulator)\n  private ");
     for (int i = 0; i < 20; ++i)
@@ -145,7 +145,8 @@ class MainWindowTest : public QObject {
     QVERIFY2(names.contains(QStringLiteral("(#0 : Main).x")), qPrintable(names.join(", ")));
     QVERIFY(names.contains(QStringLiteral("(#0 : Main).y")));
     QVERIFY(names.contains(QStringLiteral("(#0 : Main).z")));
-    QCOMPARE(names.size(), 6);  // the three that change, then the first constants
+    QCOMPARE(names, QStringList({QStringLiteral("(#0 : Main).x"), QStringLiteral("(#0 : Main).y"),
+                                 QStringLiteral("(#0 : Main).z")}));
     QVERIFY(w.plotView()->readout()->text().contains(QStringLiteral("that change")));
   }
 
@@ -430,8 +431,9 @@ class MainWindowTest : public QObject {
     QTRY_VERIFY(!w.editor()->document()->firstBlock().layout()->formats().isEmpty());
     QTextBlock deep = w.editor()->document()->findBlockByNumber(100000);
     QVERIFY(deep.isValid());
-    QCOMPARE(deep.previous().userState(), 1);  // "/* comment" is open at the end of that line
-    QCOMPARE(deep.userState(), 0);
+    QVERIFY(Highlighter::endsInBlockComment(
+        deep.previous()));  // "/* comment" is open at the end of that line
+    QVERIFY(!Highlighter::endsInBlockComment(deep));
     // Typing stays responsive: one keystroke re-highlights only what changed.
     t.restart();
     QTest::keyClicks(w.editor(), QStringLiteral("x"));
@@ -479,6 +481,10 @@ class MainWindowTest : public QObject {
       if (vars->item(i)->text().contains(QStringLiteral("Main"))) main = vars->item(i);
     QVERIFY(main);
     int before = w.plotView()->seriesCount();
+    int mainBefore = 0;  // the default choice plots some of Main's fields
+    for (const QString& n : w.plotView()->seriesNames())
+      mainBefore += n.startsWith(QStringLiteral("(#0 : Main)"));
+    QVERIFY(mainBefore > 0);
     main->setCheckState(Qt::Unchecked);
     std::function<int(QStandardItem*)> leaves = [&](QStandardItem* it) {
       if (it->rowCount() == 0) return 1;
@@ -487,9 +493,9 @@ class MainWindowTest : public QObject {
       return n;
     };
     QVERIFY(leaves(main) >= 5);  // x, x', y and the two elements of v
-    QCOMPARE(w.plotView()->seriesCount(), before - leaves(main));
+    QCOMPARE(w.plotView()->seriesCount(), before - mainBefore);
     main->setCheckState(Qt::Checked);
-    QCOMPARE(w.plotView()->seriesCount(), before);
+    QCOMPARE(w.plotView()->seriesCount(), before - mainBefore + leaves(main));
     w.reset();
     QCOMPARE(w.tableView()->model()->rowCount(), 0);
   }
