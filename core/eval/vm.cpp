@@ -695,10 +695,7 @@ constexpr size_t kSolveMax = 16;
 }
 
 void Machine::checkConstraints(const CStmt& s, const double* a, size_t n, size_t m) {
-  auto key = std::make_pair(&s, self_);
-  for (const auto& k : constraintsChecked_)
-    if (k == key) return;
-  constraintsChecked_.push_back(key);
+  if (!constraintsChecked_.insert({&s, self_}).second) return;
   const size_t nq = n - m, stride = kSolveMax + 1;
   auto rangeOf = [&](size_t k) {
     return m_->nodes[static_cast<size_t>(s.coeffs[n * n + n + k])].range;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <functional>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -440,7 +441,7 @@ class Machine {
   // evaluation, the initial values must satisfy the constraints and their gradients must be
   // independent. `a` is the matrix being solved (row stride kSolveMax + 1).
   void checkConstraints(const CStmt& s, const double* a, size_t n, size_t m);
-  std::vector<std::pair<const CStmt*, uint32_t>> constraintsChecked_;
+  std::set<std::pair<const CStmt*, uint32_t>> constraintsChecked_;
   Value eval(int32_t node);
   // Unboxed fast paths for nodes flagged kNodeNumeric / kNodeCond. They return false (having
   // had no side effect) when a leaf is not of the expected kind; the caller then evaluates

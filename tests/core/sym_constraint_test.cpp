@@ -130,8 +130,8 @@ TEST(SymConstraint, BaumgartePullsADriftBackUnderEuler) {
 }
 
 TEST(SymConstraint, TheConstrainedExamplesRunAndAnimate) {
-  for (const char* name :
-       {"lagrange_cartesian_pendulum", "lagrange_slider_crank", "lagrange_damped_pendulum"}) {
+  for (const char* name : {"lagrange_cartesian_pendulum", "lagrange_slider_crank",
+                           "lagrange_damped_pendulum", "lagrange_bead_hoop"}) {
     std::string text = example(name);
     ASSERT_FALSE(text.empty()) << name;
     sim::SimulationOptions opts;
@@ -161,6 +161,37 @@ TEST(SymConstraint, SliderCrankKeepsItsLoopClosedAndItsEnergy) {
   EXPECT_NEAR(E[1], 12.1, 1e-8);  // 9 (flywheel) + 0.45 + 0.15 (rod) + 2.5 (spring)
   EXPECT_LT(worstE, 1e-8 * E[1]);
   EXPECT_GT(a.back(), 6 * M_PI);  // the crank goes round several times
+}
+
+// A rheonomic constraint: the bead on the spinning hoop against its reduced equation
+// a'' = sin(a) (W^2 cos(a) - g/R), integrated beside it (#0.2).
+TEST(SymConstraint, BeadOnASpinningHoopMatchesItsReducedEquation) {
+  std::string text =
+      replaced(example("lagrange_bead_hoop"), "simulator.timeStep := 0.001;", kTight);
+  text = replaced(text, "create BeadOnHoop(0.1, 0.5, 6, 0.5) end",
+                  "create BeadOnHoop(0.1, 0.5, 6, 0.5); r := create Reduced(0.5, 6, 0.5) end");
+  text += R"(
+class Reduced(R, W, a0)
+  private a := a0; a' := 0; a'' := 0; g := 9.81 end
+  a'' = sin(a)*(W^2*cos(a) - g/R)
+end
+)";
+  auto r = run(text, "dopri45");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText() << r->diagText();
+  auto a = column(*r, "#0.1", "a"), ref = column(*r, "#0.2", "a");
+  auto x = column(*r, "#0.1", "x"), y = column(*r, "#0.1", "y"), z = column(*r, "#0.1", "z");
+  auto phi = column(*r, "#0.1", "phi");
+  double worst = 0, worstRes = 0, top = 0;
+  for (size_t i = 1; i < a.size(); ++i) {
+    worst = std::max(worst, std::fabs(a[i] - ref[i]));
+    worstRes = std::max({worstRes, std::fabs(x[i] * std::sin(phi[i]) - y[i] * std::cos(phi[i])),
+                         std::fabs(x[i] * x[i] + y[i] * y[i] + z[i] * z[i] - 0.25)});
+    top = std::max(top, a[i]);
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT(worstRes, 1e-8);
+  // W^2 = 36 > g/R = 19.62: the bead leaves the bottom and swings about acos(g/(R W^2)) = 0.996
+  EXPECT_GT(top, 1.3);
 }
 
 // ---- dissipation
