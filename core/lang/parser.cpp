@@ -2,8 +2,8 @@
 #include "core/lang/parser.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -271,19 +271,32 @@ struct SemanticsName {
 
 // DIALECT-2015 1.4, "Semantics selection".
 constexpr SemanticsName kSemanticsNames[] = {
-    {"2015 Reference", "reference-2015"}, {"reference2015", "reference-2015"},
-    {"reference", "reference-2015"},      {"2015 Optimized", "reference-2015"},
-    {"optimized2015", "reference-2015"},  {"optimized", "reference-2015"},
-    {"2014 Reference", "reference-2014"}, {"reference2014", "reference-2014"},
-    {"2014 Optimized", "reference-2014"}, {"optimized2014", "reference-2014"},
-    {"2013 Reference", "traditional"},    {"reference2013", "traditional"},
-    {"2013 Optimized", "traditional"},    {"optimized2013", "traditional"},
-    {"2012 Reference", "sequential-2012"}, {"reference2012", "sequential-2012"},
-    {"2012 Optimized", "sequential-2012"}, {"optimized2012", "sequential-2012"},
-    {"imperative2012", "sequential-2012"}, {"2012 Parallel", "sequential-2012"},
-    {"parallel2012", "sequential-2012"},  {"2013 PWL", ""},
-    {"2013 EVT", ""},                     {"enclosure-pwl", ""},
-    {"enclosure-evt", ""},                {"2015 Enclosure", ""},
+    {"2015 Reference", "reference-2015"},
+    {"reference2015", "reference-2015"},
+    {"reference", "reference-2015"},
+    {"2015 Optimized", "reference-2015"},
+    {"optimized2015", "reference-2015"},
+    {"optimized", "reference-2015"},
+    {"2014 Reference", "reference-2014"},
+    {"reference2014", "reference-2014"},
+    {"2014 Optimized", "reference-2014"},
+    {"optimized2014", "reference-2014"},
+    {"2013 Reference", "traditional"},
+    {"reference2013", "traditional"},
+    {"2013 Optimized", "traditional"},
+    {"optimized2013", "traditional"},
+    {"2012 Reference", "sequential-2012"},
+    {"reference2012", "sequential-2012"},
+    {"2012 Optimized", "sequential-2012"},
+    {"optimized2012", "sequential-2012"},
+    {"imperative2012", "sequential-2012"},
+    {"2012 Parallel", "sequential-2012"},
+    {"parallel2012", "sequential-2012"},
+    {"2013 PWL", ""},
+    {"2013 EVT", ""},
+    {"enclosure-pwl", ""},
+    {"enclosure-evt", ""},
+    {"2015 Enclosure", ""},
     {"enclosure2015", ""},
 };
 
@@ -319,8 +332,10 @@ std::string semanticsIdForDirective(std::string_view s, std::string* error) {
     return "";
   }
   if (best->id.empty()) {
-    if (error) *error = "semantics \"" + std::string(s) + "\" not available (the enclosure "
-                        "semantics are not part of this tool)";
+    if (error)
+      *error = "semantics \"" + std::string(s) +
+               "\" not available (the enclosure "
+               "semantics are not part of this tool)";
     return "";
   }
   return std::string(best->id);
