@@ -240,15 +240,8 @@ ParseResult parseFile(const SourceFile& file, Diagnostics& diags, const ParseOpt
   sortFrom(diags, first);
   r.errors = p.errors();
   r.warnings = p.warnings();
-  if (stack.size() == 1) {  // an included file's #semantics is ignored (1.4)
-    for (const Directive& d : r.program.directives) {
-      std::string why;
-      if (d.kind == Directive::Semantics && semanticsIdForDirective(d.text, &why).empty()) {
-        diags.error(DiagKind::UnknownSemantics, d.range, why);
-        ++r.errors;
-      }
-    }
-  }
+  // An unknown `#semantics` name is reported by the pipeline, and only when the directive
+  // chooses the semantics (FIX-19: an explicit choice overrides it; chooseSemantics).
   if (opts.followIncludes) followIncludes(file, r, diags, opts, stack);
   if (dialect == Dialect::Acumen2015 && !r.program.classes.empty()) {
     // HEAD appends `model Parameters() =` to every file it reads (1.4).
@@ -298,6 +291,7 @@ constexpr SemanticsName kSemanticsNames[] = {
     {"enclosure-evt", ""},
     {"2015 Enclosure", ""},
     {"enclosure2015", ""},
+    {"enclosure2014", ""},
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The front-end pipeline facade (pipeline.h).
 #include "core/sim/pipeline.h"
 
+#include "core/lang/parser.h"
 #include "core/lang/source_parser.h"
 #include "core/sim/sweep.h"
 
@@ -46,8 +47,26 @@ std::optional<CompiledModel> compile(const SourceFile& file, Diagnostics& diags,
   return model;
 }
 
-const sim::Semantics& chooseSemantics(const CompiledModel&, const sim::Semantics* requested) {
-  return requested ? *requested : sim::registry().defaultSemantics();
+const sim::Semantics* chooseSemantics(const CheckedProgram& checked,
+                                      const sim::Semantics* requested, Diagnostics& diags) {
+  FileHeader header = readFileHeader(*checked.file);
+  std::string why;
+  const Directive* directive = nullptr;
+  std::string id = defaultSemanticsId(header, &why, &directive);
+  if (requested) {
+    if (directive && id.empty())
+      diags.warning(DiagKind::UnknownSemantics, directive->range,
+                    why + " (ignored: the run uses " + requested->info().id + ")");
+    return requested;
+  }
+  SourceRange at = directive ? directive->range : SourceRange{};
+  if (id.empty()) {
+    diags.error(DiagKind::UnknownSemantics, at, why);
+    return nullptr;
+  }
+  const sim::Semantics* s = sim::registry().find(id);
+  if (!s) diags.error(DiagKind::UnknownSemantics, at, "semantics " + id + " is not available");
+  return s;
 }
 
 std::string LoadedModel::rendered() const {
@@ -59,9 +78,15 @@ LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& reque
   LoadedModel out;
   out.file = checked.file;
   std::optional<CompiledModel> model = compile(checked);
+  const sim::Semantics* semantics =
+      model ? chooseSemantics(checked, request.semantics, checked.diags) : nullptr;
+  if (semantics && semantics->referenceRules() &&
+      !checkReferenceRules(checked.program, checked.diags))
+    semantics = nullptr;
   out.diags = std::move(checked.diags);
   if (!model) return out;
   out.model = std::make_unique<const CompiledModel>(std::move(*model));
+  if (!semantics) return out;
   sim::SimulationOptions options = request.simulation;
   if (!request.initialValues.empty()) {
     std::vector<InitOverride> overrides;
@@ -69,8 +94,7 @@ LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& reque
       return out;
     options.initOverrides.insert(options.initOverrides.end(), overrides.begin(), overrides.end());
   }
-  out.simulation = std::make_unique<sim::Simulation>(
-      *out.model, chooseSemantics(*out.model, request.semantics), std::move(options));
+  out.simulation = std::make_unique<sim::Simulation>(*out.model, *semantics, std::move(options));
   return out;
 }
 

@@ -5,7 +5,8 @@
 //   check   SourceFile -> parse (parseSource: the file's dialect, `#include`)
 //                      -> symbolic pass (EXT, core/sym/expand.h) -> resolve (spec 4)
 //   compile check -> compileProgram -> CompiledModel
-//   load    compile -> the semantics chosen -> sim::Simulation (engine options applied)
+//   load    compile -> the semantics chosen (chooseSemantics) -> its static checks
+//           (Reference 2014/2015: checkReferenceRules) -> sim::Simulation (engine options)
 //
 // Each stage runs only on a complete product of the one before: after a lexical or syntax
 // error neither the symbolic pass nor the resolver runs (they would report follow-on
@@ -62,10 +63,13 @@ std::optional<CompiledModel> compile(const CheckedProgram& checked);
 std::optional<CompiledModel> compile(const SourceFile& file, Diagnostics& diags,
                                      const FrontEndOptions& options = {});
 
-// The semantics a run uses: the one asked for (the command line, the Semantics menu) when
-// not null, else the model's own choice (`#semantics`, when the dialect has it), else the
-// registry's default.
-const sim::Semantics& chooseSemantics(const CompiledModel& model, const sim::Semantics* requested);
+// The semantics a run uses (DIALECT-2015 1.4, FIX-19): the one asked for (the command line,
+// the Semantics menu) when not null; else the file's `#semantics` directive; else the default
+// of the file's dialect (`traditional` for 2013 files, `reference-2015` for 2015 files).
+// A directive naming a semantics this tool does not have is an error at the directive only
+// when it would choose (null is returned); an explicit choice overrides it with a warning.
+const sim::Semantics* chooseSemantics(const CheckedProgram& checked,
+                                      const sim::Semantics* requested, Diagnostics& diags);
 
 struct RunRequest {
   FrontEndOptions frontEnd;

@@ -98,6 +98,9 @@ class Semantics {
   // and whether stores show the 2015 `type` field.
   virtual bool legacySnapshots() const { return true; }
   virtual bool typeField() const { return false; }
+  // The static checks of Reference 2014/2015 (checkReferenceRules, resolve.h) apply before a
+  // run (DIALECT-2015 2.1, 5.1, 7.2); the pipeline makes them when this semantics is chosen.
+  virtual bool referenceRules() const { return false; }
 };
 
 class SemanticsRegistry {

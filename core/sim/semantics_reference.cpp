@@ -558,6 +558,7 @@ class Reference : public Semantics {
   }
   bool legacySnapshots() const override { return year_ == Year::R2014; }
   bool typeField() const override { return year_ == Year::R2015; }
+  bool referenceRules() const override { return true; }
 
  private:
   Year year_;

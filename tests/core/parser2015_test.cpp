@@ -13,6 +13,7 @@
 #include "core/lang/parser.h"
 #include "core/lang/pretty.h"
 #include "core/lang/resolve.h"
+#include "core/sim/pipeline.h"
 #include "core/sym/expand.h"
 #include "tests/core/golden_support.h"
 #include "tests/core/sim_helpers.h"
@@ -37,10 +38,9 @@ void expectSameAst(const std::string& text2015, const std::string& text2013) {
   ASSERT_TRUE(d2.all().empty()) << renderDiagnostics(f2, d2.all());
   EXPECT_EQ(a.program.dialect, Dialect::Acumen2015);
   EXPECT_EQ(b.program.dialect, Dialect::Acumen2013);
-  EXPECT_TRUE(equalProgram(a.program, b.program))
-      << "2015 as 2013:\n"
-      << printProgram(a.program) << "\nexpected:\n"
-      << printProgram(b.program);
+  EXPECT_TRUE(equalProgram(a.program, b.program)) << "2015 as 2013:\n"
+                                                  << printProgram(a.program) << "\nexpected:\n"
+                                                  << printProgram(b.program);
 }
 
 // One expression in a 2015 model, in the prefix form of dumpExpr.
@@ -56,8 +56,7 @@ std::string dump2015(const std::string& expr) {
 std::string dump3D(const std::string& shapes) {
   Diagnostics d;
   ParseResult r = parse("model Main(simulator) = always _3D = (" + shapes + ")\n", d);
-  EXPECT_TRUE(d.all().empty()) << shapes << ": "
-                               << (d.all().empty() ? "" : d.all()[0].message);
+  EXPECT_TRUE(d.all().empty()) << shapes << ": " << (d.all().empty() ? "" : d.all()[0].message);
   if (r.program.classes.empty() || r.program.classes[0].body.empty()) return "";
   return dumpExpr(*r.program.classes[0].body[0]->exprs[1]);
 }
@@ -123,7 +122,9 @@ TEST(Semantics, DirectiveNamesMapToOurIds) {
 }
 
 TEST(Semantics, FIX19DirectiveElseTheDialectsDefault) {
-  auto id = [](const std::string& t) { return defaultSemanticsId(readFileHeader(SourceFile("t", t))); };
+  auto id = [](const std::string& t) {
+    return defaultSemanticsId(readFileHeader(SourceFile("t", t)));
+  };
   EXPECT_EQ(id("class Main(s) end"), "traditional");
   EXPECT_EQ(id("model Main(s) ="), "reference-2015");
   EXPECT_EQ(id("#semantics \"2013 Reference\"\nmodel Main(s) ="), "traditional");
@@ -252,7 +253,8 @@ TEST(Desugar, ADiscreteAssignmentIsPlusThenEquals) {
 TEST(Desugar, ThreeDShapesGetTheDefaultsOfSection25) {
   auto entry = [](const std::string& shape) { return dump3D(shape); };
   // Sphere: ("Sphere", c, s, k, r, co, t)
-  EXPECT_EQ(entry("Sphere"), dump2013(R"(["Sphere", [0, 0, 0], 0.2, [1, 1, 1], [0, 0, 0], "Global", -1.0])"));
+  EXPECT_EQ(entry("Sphere"),
+            dump2013(R"(["Sphere", [0, 0, 0], 0.2, [1, 1, 1], [0, 0, 0], "Global", -1.0])"));
   EXPECT_EQ(entry("Sphere radius = 0.5"),
             dump2013(R"(["Sphere", [0, 0, 0], 0.5, [1, 1, 1], [0, 0, 0], "Global", -1.0])"));
   // Box: size, else (length, width, height), each 0.4 by default.
@@ -275,8 +277,10 @@ TEST(Desugar, ThreeDShapesGetTheDefaultsOfSection25) {
             dump2013(R"(["Triangle", [0, 0, 0], [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [1, 1, 1],
                         [0, 0, 0], "Global", -1.0, 1])"));
   // A 2-tuple beside + or - is widened to 3 elements; a lone one stays 2D.
-  EXPECT_EQ(entry("Box center = (1, 2) + (x, 0)"),
-            dump2013(R"(["Box", [1, 2, 0] + [x, 0, 0], [0.4, 0.4, 0.4], [1, 1, 1], [0, 0, 0], "Global", -1.0])"));
+  EXPECT_EQ(
+      entry("Box center = (1, 2) + (x, 0)"),
+      dump2013(
+          R"(["Box", [1, 2, 0] + [x, 0, 0], [0.4, 0.4, 0.4], [1, 1, 1], [0, 0, 0], "Global", -1.0])"));
   EXPECT_EQ(entry("Box center = (1, 2) transparency = 0.5"),
             dump2013(R"(["Box", [1, 2], [0.4, 0.4, 0.4], [1, 1, 1], [0, 0, 0], "Global", 0.5])"));
   // QUIRK-18: a repeated attribute: the first one counts.
@@ -298,7 +302,10 @@ TEST(Desugar, PlotListsAreStoredAsStrings) {
 
 TEST(Desugar, ClaimsAndHypothesesAreNewStatements) {
   Diagnostics d;
-  ParseResult r = parse("model Main(s) = initially x = 0 always claim x < 1, hypothesis \"h\" x < 2, hypothesis x < 3\n", d);
+  ParseResult r = parse(
+      "model Main(s) = initially x = 0 always claim x < 1, hypothesis \"h\" x < 2, hypothesis x < "
+      "3\n",
+      d);
   ASSERT_TRUE(d.all().empty());
   const auto& body = r.program.classes[0].body;
   ASSERT_EQ(body.size(), 3u);
@@ -334,8 +341,9 @@ TEST(Include, ModelsOfIncludedFilesComeFirstAndPointAtTheIncludeLine) {
   fs::create_directories(dir);
   std::ofstream(dir / "lib.acm") << "model Ball(h) =\ninitially x = h\n";
   std::ofstream(dir / "lib2013.acm") << "class Pair(a, b)\nend\n";  // a file of the other dialect
-  std::string main = "#include \"lib.acm\"\n#include \"lib2013.acm\"\nmodel Main(simulator) =\n"
-                     "initially b = create Ball(1), p = create Pair(1, 2), y = nope\n";
+  std::string main =
+      "#include \"lib.acm\"\n#include \"lib2013.acm\"\nmodel Main(simulator) =\n"
+      "initially b = create Ball(1), p = create Pair(1, 2), y = nope\n";
   std::ofstream(dir / "main.acm") << main;
   SourceFile f((dir / "main.acm").string(), main);
   Diagnostics d;
@@ -363,18 +371,16 @@ TEST(Dialect2015Golden, EveryFileMatchesItsExpectations) {
   ASSERT_GE(files.size(), 10u);
   for (const auto& p : files) {
     SourceFile f(p.string(), readFile(p));
-    Diagnostics d;
-    ParseResult r = parseProgram(f, d);
-    if (r.ok() && !d.hasErrors() && expandSymbolic(r.program, d)) {
-      ResolvedProgram rp;
-      resolve(r.program, d, rp);
-    }
-    if (p.filename().string().rfind("fail_ref_", 0) == 0) checkReferenceRules(r.program, d);
+    CheckedProgram checked = check(f);
+    Diagnostics& d = checked.diags;
+    if (checked.ok()) (void)chooseSemantics(checked, nullptr, d);  // FIX-19: the directive
+    if (p.filename().string().rfind("fail_ref_", 0) == 0) checkReferenceRules(checked.program, d);
     expectSameDiagnostics(p, readExpectations(f.text()), actual(f, d));
   }
 }
 
-// ---- runs ----------------------------------------------------------------------------------------
+// ---- runs
+// ----------------------------------------------------------------------------------------
 
 TEST(Run2015, TheBouncingBallRunsAsIts2013Translation) {
   const char* m2015 = R"(

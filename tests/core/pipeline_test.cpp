@@ -194,3 +194,59 @@ TEST(Pipeline, LoadOfABrokenModelGivesDiagnosticsAndNoSimulation) {
   EXPECT_EQ(loaded.diags.all()[0].kind, DiagKind::UndeclaredVariable) << loaded.rendered();
   EXPECT_EQ(loaded.rendered().rfind("bad.acm:1:", 0), 0u) << loaded.rendered();
 }
+
+// FIX-19 (DIALECT-2015 1.4): no explicit choice -> the #semantics directive -> the dialect's
+// default; an explicit choice overrides the directive.
+TEST(Pipeline, ChoosesTheSemanticsOfTheFile) {
+  auto idOf = [](const char* text, const char* requested = nullptr) {
+    RunRequest r;
+    r.semantics = requested ? sim::registry().find(requested) : nullptr;
+    LoadedModel m = load(SourceFile("f.acm", text), r);
+    return m ? m.simulation->semantics().info().id : "error: " + m.rendered();
+  };
+  const char* m2015 = "model Main(simulator) =\ninitially x = 0\nalways x = 1\n";
+  EXPECT_EQ(idOf(m2015), "reference-2015");
+  EXPECT_EQ(idOf("class Main(simulator)\n  private x := 0 end\nend\n"), "traditional");
+  std::string with2014 = std::string("#semantics \"2014 Reference\"\n") + m2015;
+  EXPECT_EQ(idOf(with2014.c_str()), "reference-2014");
+  EXPECT_EQ(idOf(with2014.c_str(), "traditional"), "traditional");
+}
+
+// An enclosure semantics in #semantics parses; it is an error only when it would choose.
+TEST(Pipeline, AnUnavailableSemanticsIsAnErrorOnlyWhenItChooses) {
+  SourceFile f("enc.acm",
+               "#semantics \"enclosure2014-contraction\"\n"
+               "model Main(simulator) =\ninitially x = 1, x' = 0\nalways x' = -x\n");
+  CheckedProgram checked = check(f);
+  EXPECT_TRUE(checked.ok()) << checked.rendered();
+  LoadedModel chosen = load(f);
+  EXPECT_FALSE(chosen);
+  ASSERT_TRUE(chosen.diags.hasErrors());
+  EXPECT_EQ(chosen.diags.all()[0].kind, DiagKind::UnknownSemantics);
+  EXPECT_NE(chosen.rendered().find("enc.acm:1:1: error: semantics \"enclosure2014-contraction\" "
+                                   "not available"),
+            std::string::npos)
+      << chosen.rendered();
+  RunRequest r;
+  r.semantics = sim::registry().find("reference-2015");
+  LoadedModel overridden = load(f, r);
+  ASSERT_TRUE(overridden) << overridden.rendered();
+  EXPECT_FALSE(overridden.diags.hasErrors());
+  EXPECT_NE(overridden.rendered().find("warning"), std::string::npos);
+  EXPECT_EQ(overridden.simulation->run(), sim::RunStatus::Finished);
+}
+
+// The static checks of Reference 2014/2015 run when one of them is chosen, not under
+// traditional (DIALECT-2015 5.1).
+TEST(Pipeline, ReferenceRulesApplyWhenAReferenceSemanticsIsChosen) {
+  SourceFile f("h.acm",
+               "model Main(simulator) =\ninitially x = 0\n"
+               "always if x > 0 then hypothesis x < 1 noelse\n");
+  LoadedModel byDefault = load(f);
+  EXPECT_FALSE(byDefault);
+  ASSERT_TRUE(byDefault.diags.hasErrors());
+  EXPECT_EQ(byDefault.diags.all()[0].kind, DiagKind::SemanticsRule) << byDefault.rendered();
+  RunRequest r;
+  r.semantics = sim::registry().find("traditional");
+  EXPECT_TRUE(load(f, r)) << load(f, r).rendered();
+}
