@@ -552,13 +552,26 @@ class Printer2015 {
         }
         if (s.names.size() > 1) out += ')';
         if (s.exprs.size() > 1) {
-          out += " forces ";
-          if (s.exprs.size() > 2) out += '(';
+          // Always in parentheses: a single force written `(a + b) / c` would otherwise read
+          // as a list of one followed by '/'.
+          out += " forces (";
           for (size_t i = 1; i < s.exprs.size(); ++i) {
             if (i > 1) out += ", ";
             expr(*s.exprs[i], kOr);
           }
-          if (s.exprs.size() > 2) out += ')';
+          out += ')';
+        }
+        if (s.dissipation) {
+          out += " dissipation ";
+          expr(*s.dissipation, kOr);
+        }
+        if (!s.constraints.empty()) {
+          out += " subject to (";  // always in parentheses, as the forces
+          for (size_t i = 0; i < s.constraints.size(); ++i) {
+            if (i) out += ", ";
+            expr(*s.constraints[i], kOr);
+          }
+          out += ')';
         }
         break;
       }
