@@ -398,10 +398,41 @@ class Compiler {
     }
     stmts(rc.body, c.body);
     stmts(rc.body2012, c.body2012);
+    for (const StmtPtr& h : rc.hypotheses) hypothesis(*h, c);
     for (int cont = 0; cont < 2; ++cont) {
       c.phaseBody[0][cont] = forPhase(c.body, cont == 1);
       c.phaseBody[1][cont] = forPhase(c.body2012, cont == 1);
     }
+  }
+
+  // A 2015 `hypothesis` (DIALECT-2015 5.1): its predicate, and the fields it reads (`x`, or
+  // `self.b.x` through another object), whose values the report shows.
+  void hypothesis(const Stmt& h, ClassInfo& c) {
+    HypothesisInfo hi;
+    hi.name = h.text;
+    hi.named = h.hasElse;
+    hi.range = h.range;
+    hi.node = expr(*h.exprs[0]);
+    dots(*h.exprs[0], hi);
+    c.hypotheses.push_back(std::move(hi));
+  }
+
+  std::string fieldPath(const Expr& e) const {
+    if (e.kind != ExprKind::Field) return "self";
+    return fieldPath(*e.args[0]) + "." + e.name.str();
+  }
+
+  void dots(const Expr& e, HypothesisInfo& hi) {
+    if (e.kind == ExprKind::Field) {
+      std::string text = isSelf(*e.args[0]) ? e.name.str() : fieldPath(e);
+      for (const std::string& t : hi.dotText)
+        if (t == text) return;
+      hi.dots.push_back(expr(e));
+      hi.dotText.push_back(std::move(text));
+      return;
+    }
+    for (const ExprPtr& a : e.args)
+      if (a) dots(*a, hi);
   }
 
   // Drops exactly the statements Machine::execStmt returns from at once in this phase.

@@ -10,7 +10,9 @@
 
 #include "core/lang/parser.h"
 #include "core/lang/resolve.h"
+#include "core/sim/hypotheses.h"
 #include "core/sim/pipeline.h"
+#include "core/sim/semantics_reference.h"
 #include "core/sym/expand.h"
 #include "tests/core/golden_support.h"
 
@@ -249,4 +251,24 @@ TEST(Pipeline, ReferenceRulesApplyWhenAReferenceSemanticsIsChosen) {
   RunRequest r;
   r.semantics = sim::registry().find("traditional");
   EXPECT_TRUE(load(f, r)) << load(f, r).rendered();
+}
+
+// DIALECT-2015 5.1: a hypothesis written in a 2015 file is compiled with the fields it reads,
+// and Reference 2015 reports it (x = t passes x < 0.5 until t = 0.5).
+TEST(Pipeline, HypothesesOfA2015FileAreCompiledAndReported) {
+  LoadedModel m = load(SourceFile("h.acm",
+                                  "model Main(simulator) =\ninitially x = 0, x' = 1\n"
+                                  "always x' = 1, simulator.endTime += 1,\n"
+                                  "  hypothesis \"low\" x < 0.5\n"));
+  ASSERT_TRUE(m) << m.rendered();
+  const ClassInfo& main = m.model->classes[static_cast<size_t>(m.model->mainClass)];
+  ASSERT_EQ(main.hypotheses.size(), 1u);
+  EXPECT_EQ(main.hypotheses[0].name, "low");
+  EXPECT_EQ(main.hypotheses[0].dotText, std::vector<std::string>{"x"});
+  EXPECT_EQ(m.simulation->run(), sim::RunStatus::Finished);
+  const sim::HypothesisLog* log = sim::hypothesisLog(m.simulation->state());
+  ASSERT_NE(log, nullptr);
+  std::string report = log->reportText();
+  EXPECT_NE(report.find("low"), std::string::npos) << report;
+  EXPECT_NE(report.find("Falsified"), std::string::npos) << report;
 }
