@@ -69,6 +69,18 @@ const sim::Semantics* chooseSemantics(const CheckedProgram& checked,
   return s;
 }
 
+const sim::Semantics& chooseSemantics(const CompiledModel& model, const sim::Semantics* requested) {
+  if (requested) return *requested;
+  const sim::Semantics* s = nullptr;
+  if (model.source) {
+    FileHeader header = readFileHeader(*model.source);
+    std::string id = defaultSemanticsId(header);
+    if (id.empty()) id = header.dialect == Dialect::Acumen2015 ? "reference-2015" : "traditional";
+    s = sim::registry().find(id);
+  }
+  return s ? *s : sim::registry().defaultSemantics();
+}
+
 std::string LoadedModel::rendered() const {
   return renderDiagnostics(*file, diags.all());
 }

@@ -70,6 +70,10 @@ std::optional<CompiledModel> compile(const SourceFile& file, Diagnostics& diags,
 // when it would choose (null is returned); an explicit choice overrides it with a warning.
 const sim::Semantics* chooseSemantics(const CheckedProgram& checked,
                                       const sim::Semantics* requested, Diagnostics& diags);
+// The same choice for a compiled model (its source file's header), for callers that have no
+// diagnostics to add to: a directive naming an unavailable semantics falls back to the
+// dialect's default (the error was reported when the model was loaded).
+const sim::Semantics& chooseSemantics(const CompiledModel& model, const sim::Semantics* requested);
 
 struct RunRequest {
   FrontEndOptions frontEnd;
