@@ -398,8 +398,8 @@ void MainWindow::createStatusBar() {
 QString MainWindow::locateExamples() {
   // The current folder's, then an installed copy (bin/../share/acumen), then the source tree's
   // (a program run from its build folder).
-  const QString installed = QCoreApplication::applicationDirPath() +
-                            QStringLiteral("/" ACUMEN_DATA_REL "/examples");
+  const QString installed =
+      QCoreApplication::applicationDirPath() + QStringLiteral("/" ACUMEN_DATA_REL "/examples");
   for (QString dir : {QDir::currentPath() + QStringLiteral("/examples"), installed,
                       QStringLiteral(ACUMEN_SOURCE_DIR "/examples")})
     if (QFileInfo(dir).isDir()) return QFileInfo(dir).absoluteFilePath();
