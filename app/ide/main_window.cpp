@@ -39,6 +39,7 @@
 #include "app/ide/model_checker.h"
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
+#include "app/ide/save_guard.h"
 #include "app/ide/scene_view.h"
 #include "app/ide/sweep_dialog.h"
 #include "app/ide/table_view.h"
@@ -96,7 +97,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           [this] { updateTitle(); });
   connect(m_editor->document(), &QTextDocument::contentsChanged, this, [this] {
     scheduleCheck();
-    if (isModified()) m_mirrorTimer->start();
+    // A tick every few seconds while typing goes on, not only after a pause.
+    if (isModified() && !m_mirrorTimer->isActive()) m_mirrorTimer->start();
   });
   connect(&m_checker->watcher, &QFutureWatcher<CheckResult>::finished, this, [this] {
     CheckResult r = m_checker->watcher.result();
@@ -576,6 +578,16 @@ bool MainWindow::saveAs() {
 }
 
 bool MainWindow::saveFile(const QString& path) {
+  if (QFileInfo(path).absoluteFilePath() == m_currentFile && m_diskStamp.changedOnDisk(path)) {
+    const ChangedOnDiskChoice choice = askChangedOnDisk(this, path);
+    if (choice == ChangedOnDiskChoice::SaveAs) return saveAs();
+    if (choice == ChangedOnDiskChoice::Cancel) {
+      m_console->logDiagnostic(
+          ConsoleWidget::Warning,
+          tr("Not saved: %1 was changed on disk by another program").arg(path));
+      return false;
+    }
+  }
   QSaveFile file(path);
   QString error;
   if (file.open(QIODevice::WriteOnly)) {
@@ -585,9 +597,10 @@ bool MainWindow::saveFile(const QString& path) {
     error = file.errorString();
   }
   if (!error.isEmpty()) {
+    error = explainSaveError(path, m_editor->toPlainText().toUtf8().size(), error);
     m_console->logDiagnostic(ConsoleWidget::Error, tr("Cannot save %1: %2").arg(path, error));
     if (!qEnvironmentVariableIsSet("ACUMEN_NO_DIALOGS"))
-      QMessageBox::warning(this, tr("Acumen"), tr("Cannot save %1:\n%2.").arg(path, error));
+      QMessageBox::warning(this, tr("Cannot save"), saveFailureText(path, error));
     return false;
   }
   setCurrentFile(path);
@@ -598,6 +611,7 @@ bool MainWindow::saveFile(const QString& path) {
 
 void MainWindow::setCurrentFile(const QString& path) {
   m_currentFile = path.isEmpty() ? QString() : QFileInfo(path).absoluteFilePath();
+  m_diskStamp = DiskStamp::of(m_currentFile);
   m_editor->document()->setModified(false);
   m_highlighter->setEnabled(isModelFile(m_currentFile));
   if (!m_currentFile.isEmpty() && !m_scripted) {
@@ -641,6 +655,7 @@ void MainWindow::offerRecovery() {
       if (f.open(QIODevice::ReadOnly)) {
         m_editor->setPlainText(QString::fromUtf8(f.readAll()));
         m_currentFile = o.originalPath;
+        m_diskStamp = DiskStamp();  // the recovered text replaces whatever the file holds
         m_editor->document()->setModified(true);
         updateTitle();
         m_console->log(tr("Recovered unsaved changes of %1.").arg(what));

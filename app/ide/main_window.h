@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "app/ide/autosave.h"
+#include "app/ide/save_guard.h"
 
 class QAction;
 class QActionGroup;
@@ -149,6 +150,7 @@ class MainWindow : public QMainWindow {
   RunController* m_runner = nullptr;
   std::unique_ptr<ModelChecker> m_checker;
   Autosave m_autosave;
+  DiskStamp m_diskStamp;  // the file on disk as last read or written (save_guard.h)
 
   QAction* m_newAct = nullptr;
   QAction* m_openAct = nullptr;
