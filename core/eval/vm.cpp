@@ -57,6 +57,25 @@ std::string Machine::fieldName(uint32_t obj, int32_t slot) const {
                                                      : std::string();
 }
 
+SourceRange Machine::derivativeEquation(uint32_t obj, int32_t slot) const {
+  if (obj >= store.objects.size() || slot < 0) return {};
+  const ClassInfo& c = m_->classes[static_cast<size_t>(store.objects[obj].cls)];
+  if (static_cast<size_t>(slot) >= c.fields.size()) return {};
+  const Name& x = c.fields[static_cast<size_t>(slot)];
+  int32_t deriv = kNoSlot;
+  for (size_t i = 0; i < c.fields.size(); ++i)
+    if (c.fields[i].id == x.id && c.fields[i].primes == x.primes + 1)
+      deriv = static_cast<int32_t>(i);
+  SourceRange found;
+  if (deriv == kNoSlot) return found;
+  forEachStmt(c.body, [&](const CStmt& s) {
+    if (found.empty() && s.op == StmtOp::AssignSelf && s.slot == deriv &&
+        s.assign != AssignKind::Discrete)
+      found = s.range;
+  });
+  return found;
+}
+
 void Machine::fail(const std::string& msg, SourceRange r) {
   RuntimeError e;
   e.message = msg;
@@ -656,9 +675,13 @@ void Machine::integrate(uint32_t obj, int32_t slot, const Value& e, SourceRange 
   }
   if (!finite) {
     RuntimeError err;
+    // Blame the equation that produced the value, not the declaration of the derivative.
+    const SourceRange eq = derivativeEquation(obj, slot);
     err.message = "NaN or infinity reached the state variable " + fieldName(obj, slot) + " of " +
-                  describeObject(obj) + " (derivative " + shortText(e, store) + ")";
-    err.range = r;
+                  describeObject(obj) +
+                  (eq.empty() ? " (derivative " + shortText(e, store) + ")"
+                              : ": this equation made its derivative " + shortText(e, store));
+    err.range = eq.empty() ? r : eq;
     err.object = obj;
     err.field = fieldName(obj, slot);
     throw Located{err};

@@ -218,6 +218,9 @@ class Machine {
   double time() const { return store.slot(Store::kSimulator, kSimTime).asDouble(); }
   std::string describeObject(uint32_t obj) const;  // "#0.1 : Ball"
   std::string fieldName(uint32_t obj, int32_t slot) const;
+  // Where the value of state variable `slot` of `obj` comes from, for NaN messages: the first
+  // continuous equation of its class assigning the derivative of `slot` (x' = ...), else empty.
+  SourceRange derivativeEquation(uint32_t obj, int32_t slot) const;
 
   void ensureScratch();  // size the per-slot tables to the store
 

@@ -209,6 +209,10 @@ class OdeSemantics final : public Semantics {
     const Advance a = spec_.locateEvents ? run.driver->advance(tEnd, h, true, false)
                                          : run.driver->advance(tEnd, 0, false, true);
     if (a == Advance::Error) return driverError(s, run);
+    // A fixed-step method (rk4) takes any step it computes: NaN or an infinity in the state is
+    // an error at the equation that produced it (the NaN policy of core/eval/README.md).
+    for (std::size_t i = 0; i < run.system.size(); ++i)
+      if (!std::isfinite(run.driver->y()[i])) return nonFinite(s, run, i);
     // The row's state: the stop point with its algebraic variables, time set exactly.
     if (!run.system.derivative(run.driver->t(), run.driver->y(), run.dydt.data()))
       return run.system.status();
@@ -249,6 +253,24 @@ class OdeSemantics final : public Semantics {
     return StepStatus::Ok;
   }
 
+  StepStatus nonFinite(State& s, OdeRun& run, std::size_t i) const {
+    const ContinuousVar& v = run.system.var(i);
+    const std::string name = s.machine.fieldName(v.object, v.slot) +
+                             (v.element >= 0 ? "(" + std::to_string(v.element) + ")" : "");
+    const SourceRange eq = s.machine.derivativeEquation(v.object, v.slot);
+    RuntimeError e;
+    e.message =
+        spec_.info.id + ": NaN or infinity reached the state variable " + name + " of " +
+        s.machine.describeObject(v.object) +
+        (eq.empty() ? std::string() : ": this equation made its derivative NaN or infinite");
+    e.range = eq;
+    e.object = v.object;
+    e.field = s.machine.fieldName(v.object, v.slot);
+    s.setTime(run.driver->t());
+    setError(s, e);
+    return StepStatus::Error;
+  }
+
   StepStatus driverError(State& s, OdeRun& run) const {
     if (run.driver->errorKind() == DriverError::System || !run.driver->error().size()) {
       if (run.system.status() != StepStatus::Ok) return run.system.status();
@@ -266,6 +288,7 @@ class OdeSemantics final : public Semantics {
       const ContinuousVar& v = run.system.var(in.errorVariable());
       e.object = v.object;
       e.field = s.machine.fieldName(v.object, v.slot);
+      e.range = s.machine.derivativeEquation(v.object, v.slot);  // not 1:1
       t = in.t();
     } else {
       t = in.t();

@@ -317,3 +317,29 @@ TEST(Robust, MemoryExhaustionIsReportedNotAnAbort) {
 }
 
 }  // namespace
+
+namespace {
+
+// --- NaN -------------------------------------------------------------------------------------
+
+TEST(Robust, NaNInAStateVariableBlamesTheEquationThatMadeIt) {
+  // Before: the error pointed at the declaration `x' := 0` (traditional), at 1:1 (dopri45),
+  // or rk4 ran to the end with NaN and exit 0. Not bdf yet: it stalls at the NaN (10^7 tiny
+  // steps) instead of giving up.
+  std::string p = write("nan.acm",
+                        "class Main(simulator)\n  private x := 1; x' := 0 end\n"
+                        "  x' = sqrt(1 - simulator.time * 10);\n  simulator.endTime := 1\nend\n");
+  for (const char* sem : {"traditional", "forward-euler", "rk4", "dopri45"}) {
+    Result r = cli("run " + p + " --semantics " + sem);
+    EXPECT_EQ(r.code, 1) << sem << "\n" << r.err;
+    EXPECT_NE(r.err.find("nan.acm:3:3: error:"), std::string::npos) << sem << "\n" << r.err;
+    EXPECT_NE(r.err.find("object #0 : Main, field x"), std::string::npos) << sem << "\n" << r.err;
+  }
+  Result t = cli("run " + p);
+  EXPECT_NE(t.err.find("NaN or infinity reached the state variable x of #0 : Main: this "
+                       "equation made its derivative NaN (at time 0.1"),
+            std::string::npos)
+      << t.err;
+}
+
+}  // namespace
