@@ -17,6 +17,7 @@
 #include <unordered_set>
 
 #include "app/ide/engine_session.h"
+#include "app/ide/event_log.h"
 
 namespace acumen::ide {
 namespace {
@@ -127,6 +128,8 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
   }
 
   scene::Bounds sceneBounds() const override { return m_bounds; }
+  const EventLog* events() const override { return m_events; }
+  void setEvents(const EventLog* e) { m_events = e; }
 
   const sim::Trace& trace() const { return m_trace; }
 
@@ -202,21 +205,33 @@ class TraceColumns final : public TraceAccess, public sim::RowListener {
   scene::Bounds m_nextBounds, m_bounds;  // m_bounds is read under the lock
   bool m_sceneFailed = false;
   Diagnostic m_sceneDiag;
+  const EventLog* m_events = nullptr;
 };
 
-class CoreSession final : public EngineSession {
+class CoreSession final : public EngineSession, public sim::EventListener {
  public:
   CoreSession(LoadedModel loaded, QString objDirectory)
       // The compiled model lives on the heap (unique_ptr): the reference survives the move.
       : m_columns(*loaded.model, std::move(objDirectory)),
+        m_events(*loaded.model, *loaded.file),
         m_loaded(std::move(loaded)),
         m_file(*m_loaded.file),
         m_sim(*m_loaded.simulation) {
     m_sim.addListener(&m_columns);
+    m_sim.setEventListener(this);
+    m_columns.setEvents(&m_events);
+  }
+
+  // Worker thread, during a discrete step: the views read the log under the same lock.
+  void onEvent(const sim::DiscreteEvent& e) override {
+    const Value& h = e.machine->store.slot(Store::kSimulator, kSimTimeStep);
+    std::lock_guard<std::mutex> g(*m_lock);
+    m_events.add(e, h.isNumber() ? h.asDouble() : 0.0);
   }
 
   bool advance(std::mutex& tracing, const std::atomic<bool>& cancel) override {
     m_columns.setLock(&tracing);
+    m_lock = &tracing;
     m_sim.setCancelFlag(&cancel);
     sim::RunStatus st = sim::RunStatus::Running;
     if (!m_started) {
@@ -243,6 +258,8 @@ class CoreSession final : public EngineSession {
 
  private:
   TraceColumns m_columns;  // outlives the simulation that feeds it
+  EventLog m_events;
+  std::mutex* m_lock = nullptr;
   LoadedModel m_loaded;
   const SourceFile& m_file;
   sim::Simulation& m_sim;

@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDir>
+#include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QElapsedTimer>
 #include <QFileDialog>
@@ -32,6 +33,7 @@
 
 #include "app/ide/code_editor.h"
 #include "app/ide/console_widget.h"
+#include "app/ide/event_inspector.h"
 #include "app/ide/file_browser.h"
 #include "app/ide/find_bar.h"
 #include "app/ide/help_window.h"
@@ -122,6 +124,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_plot->refresh();
     m_table->refresh();
     m_scene->refresh();
+    m_events->refresh();
   });
   connect(m_runner, &RunController::finished, this, &MainWindow::onRunFinished);
   connect(m_runner, &RunController::message, m_console, &ConsoleWidget::log);
@@ -199,6 +202,24 @@ void MainWindow::createWidgets() {
   m_results->addTab(m_plot, tr("Plot"));
   m_results->addTab(m_table, tr("Table"));
   m_results->addTab(m_scene, tr("_3D"));
+
+  // The event inspector: a dock under the results (View > Events), filled while the run goes.
+  m_events = new EventInspector(m_runner);
+  m_eventsDock = new QDockWidget(tr("Events"), this);
+  m_eventsDock->setObjectName(QStringLiteral("eventsDock"));
+  m_eventsDock->setWidget(m_events);
+  addDockWidget(Qt::BottomDockWidgetArea, m_eventsDock);
+  connect(m_events, &EventInspector::eventActivated, this,
+          [this](double time, unsigned begin, unsigned end) {
+            // The guard's source (byte offsets into the text that ran) and the time cursor.
+            if (end > begin && m_editor->toPlainText() == m_lastRunText) {
+              Utf8Index index(m_lastRunText);
+              m_editor->selectRange(index.toChar(begin), index.toChar(end));
+            }
+            m_scene->pause();
+            m_scene->seekTime(time);
+            m_plot->setTimeCursor(time);
+          });
 
   m_rightSplitter = new QSplitter(Qt::Vertical);
   m_rightSplitter->addWidget(m_results);
@@ -333,6 +354,7 @@ void MainWindow::createMenus() {
       [this] { m_editor->resetZoom(); });
   view->addAction(m_lineNumbersAct);
   view->addAction(m_splitSceneAct);
+  view->addAction(m_eventsDock->toggleViewAction());
 
   QMenu* model = menuBar()->addMenu(tr("&Model"));
   model->addAction(m_runAct);
@@ -801,6 +823,7 @@ void MainWindow::reset() {
   m_plot->refresh();
   m_table->refresh();
   m_scene->refresh();
+  m_events->refresh();
 }
 
 SweepDialog* MainWindow::openSweep() {
@@ -844,6 +867,7 @@ void MainWindow::startRun(bool stepOnly, const QStringList& initialValues) {
   m_plot->reset();
   m_table->refresh();
   m_scene->reset();
+  m_events->refresh();
 }
 
 void MainWindow::onRunFinished() {
@@ -865,6 +889,7 @@ void MainWindow::onRunFinished() {
   m_plot->runFinished();
   m_table->refresh();
   m_scene->runFinished();
+  m_events->refresh();
   // 10.9: a completed run with _3D data switches to the 3D tab and plays it.
   if (out.ran && out.completed && !m_stopRequested && m_scene->hasFrames() && !m_runDone) {
     if (m_results->indexOf(m_scene) >= 0) m_results->setCurrentWidget(m_scene);

@@ -11,6 +11,7 @@
 #include "app/ide/save_guard.h"
 
 class QAction;
+class QDockWidget;
 class QActionGroup;
 class QLabel;
 class QMenu;
@@ -23,6 +24,7 @@ class QToolButton;
 namespace acumen::ide {
 
 class CodeEditor;
+class EventInspector;
 class ConsoleWidget;
 class FileBrowser;
 class FindBar;
@@ -59,6 +61,7 @@ class MainWindow : public QMainWindow {
   PlotView* plotView() const { return m_plot; }
   TableView* tableView() const { return m_table; }
   SceneView* sceneView() const { return m_scene; }
+  EventInspector* eventInspector() const { return m_events; }
   QTabWidget* resultTabs() const { return m_results; }
   RunController* runner() const { return m_runner; }
   QMenu* semanticsMenu() const { return m_semanticsMenu; }
@@ -134,6 +137,8 @@ class MainWindow : public QMainWindow {
   PlotView* m_plot = nullptr;
   TableView* m_table = nullptr;
   SceneView* m_scene = nullptr;
+  EventInspector* m_events = nullptr;
+  QDockWidget* m_eventsDock = nullptr;
   QTabWidget* m_leftTabs = nullptr;
   QTabWidget* m_results = nullptr;
   QSplitter* m_mainSplitter = nullptr;

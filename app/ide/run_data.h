@@ -15,6 +15,8 @@
 
 namespace acumen::ide {
 
+class EventLog;
+
 // One table column (spec 11.9): an (object, field) pair, or one element of a vector field.
 struct ColumnInfo {
   QString name;            // "(#0.1 : Ball).x'" or "(#0.1 : Ball).p[2]"
@@ -51,6 +53,8 @@ class TraceAccess {
   virtual bool sceneAt(int row, scene::Scene& out, std::string* error) const = 0;
   // The union of the shapes of every frame so far, for the camera that frames the run.
   virtual scene::Bounds sceneBounds() const = 0;
+  // The run's discrete events (event_log.h), or null when the run does not record them.
+  virtual const EventLog* events() const { return nullptr; }
 };
 
 class RunData {

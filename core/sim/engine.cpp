@@ -34,6 +34,22 @@ static StepStatus guarded(State& s, const std::function<void()>& f) {
   return StepStatus::Ok;
 }
 
+// The step's changes, before they are applied (the 2012 semantics wrote them already: its
+// "before" is the value written, as the FIX-13 message has it).
+static void reportEvent(State& s) {
+  const Machine& M = s.machine;
+  DiscreteEvent e;
+  e.time = s.time();
+  e.stepAtInstant = s.discreteStepsAtInstant;
+  e.created = M.created;
+  e.terminated = M.terminated.size();
+  e.machine = &M;
+  e.assignments.reserve(M.pending.size());
+  for (const PendingWrite& w : M.pending)
+    e.assignments.push_back({w.obj, w.slot, &M.store.slots[w.abs], &w.value, w.range});
+  s.events->onEvent(e);
+}
+
 StepStatus discreteStep(const CompiledModel& m, State& s) {
   Machine& M = s.machine;
   StepStatus st = guarded(s, [&] {
@@ -92,6 +108,7 @@ StepStatus discreteStep(const CompiledModel& m, State& s) {
     setError(s, e);
     return StepStatus::Error;
   }
+  if (s.events) reportEvent(s);
   if (!M.config.immediateDiscrete)
     for (PendingWrite& w : M.pending) M.store.slots[w.abs] = std::move(w.value);
   for (auto& [obj, parent] : M.reparent)

@@ -27,6 +27,7 @@
 
 #include "core/eval/program.h"
 #include "core/eval/vm.h"
+#include "core/sim/events.h"
 #include "core/support/diagnostics.h"
 
 namespace acumen::sim {
@@ -69,6 +70,7 @@ struct State {
   double errorTime = 0;
   std::unique_ptr<SemanticsData> data;  // owned by the semantics that runs this state
   bool runEnded = false;  // set by a semantics that ends exactly at endTime (rk4, dopri45, bdf)
+  EventListener* events = nullptr;  // discrete events are reported here when set (events.h)
 
   Store& store() { return machine.store; }
   const Store& store() const { return machine.store; }

@@ -44,6 +44,10 @@ Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
 
 Simulation::~Simulation() = default;
 
+void Simulation::setEventListener(EventListener* l) {
+  state_->events = l;
+}
+
 void Simulation::setCancelFlag(const std::atomic<bool>* flag) {
   cancel_ = flag;
   state_->machine.cancel = flag;

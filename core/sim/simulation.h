@@ -45,6 +45,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   void addListener(RowListener* l) { listeners_.push_back(l); }
+  // Discrete events (events.h) go to `l` (null: nobody listens, the default).
+  void setEventListener(EventListener* l);
   // Called after every step with the state it produced (snapshots.h records from it).
   void setStepObserver(std::function<void(const State&)> f) { stepObserver_ = std::move(f); }
   // Checked at every step and every 1024 object visits; may be set from another thread.

@@ -1,0 +1,189 @@
+// The Events panel (issue 14 item 5) as the user sees it: the rows of the bouncing ball's
+// impacts (time, object, guard with its line, h' before and after), the Zeno/chattering
+// warning, the filter by object and class, a click selecting the guard in the editor and
+// moving the time cursor, and a million events staying responsive.
+#include <QComboBox>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QLabel>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "app/ide/code_editor.h"
+#include "app/ide/event_inspector.h"
+#include "app/ide/main_window.h"
+#include "app/ide/plot_view.h"
+#include "app/ide/run_controller.h"
+#include "app/ide/scene_view.h"
+
+using namespace acumen::ide;
+
+namespace {
+
+bool runAndWait(MainWindow& w, int timeoutMs = 240000) {
+  QSignalSpy done(w.runner(), &RunController::finished);
+  w.runOrPause();
+  if (w.runner()->state() == RunController::State::Idle && done.isEmpty()) return false;
+  return done.wait(timeoutMs) || !done.isEmpty();
+}
+
+QString cell(EventTableModel* m, int row, int col) {
+  return m->data(m->index(row, col), Qt::DisplayRole).toString();
+}
+
+QString writeModel(QTemporaryDir& dir, const QString& text) {
+  QString path = dir.filePath(QStringLiteral("model.acm"));
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return {};
+  f.write(text.toUtf8());
+  return path;
+}
+
+}  // namespace
+
+class EventInspectorTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void init() { QSettings().clear(); }
+
+  void bouncingBallImpactsAreListed() {
+    MainWindow w;
+    w.resize(1400, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.loadFile(QStringLiteral(ACUMEN_TEST_DATA "/bouncing_ball.acm")));
+    QVERIFY(w.selectSemantics(QStringLiteral("traditional")));
+    QVERIFY(runAndWait(w));
+    EventInspector* ins = w.eventInspector();
+    EventTableModel* m = ins->model();
+    QVERIFY(m->rowCount() > 5);
+    // The first event: Main sets simulator.endTime (no guard) at time 0; the row names the
+    // object written.
+    QCOMPARE(cell(m, 0, EventTableModel::Object), QStringLiteral("#0.0 : Simulator"));
+    QCOMPARE(cell(m, 0, EventTableModel::Guard), QStringLiteral("(no guard)"));
+    QCOMPARE(cell(m, 0, EventTableModel::Assignments),
+             QStringLiteral("endTime = 10.0 \u2192 5.0"));
+    // The ball's events only.
+    QComboBox* f = ins->filter();
+    f->setCurrentIndex(f->findText(QStringLiteral("#0.1 : Ball")));
+    // The first impact: a fall of 2 m takes sqrt(2 * 2 / 9.81) = 0.639 s; with the step 0.01
+    // the guard h < 0 first holds at 0.64.
+    QVERIFY2(std::abs(cell(m, 0, EventTableModel::Time).toDouble() - 0.64) < 0.011,
+             qPrintable(cell(m, 0, EventTableModel::Time)));
+    QCOMPARE(cell(m, 0, EventTableModel::Object), QStringLiteral("#0.1 : Ball"));
+    QCOMPARE(cell(m, 0, EventTableModel::Guard), QStringLiteral("line 8: if h < 0 && h' < 0"));
+    // h' before the impact is about -sqrt(2 g h0) = -6.26, after it 0.7 times that, positive.
+    QString a = cell(m, 0, EventTableModel::Assignments);
+    QVERIFY2(a.startsWith(QStringLiteral("h' = -6.")), qPrintable(a));
+    QStringList parts = a.mid(5).split(QStringLiteral(" \u2192 "));
+    QCOMPARE(parts.size(), 2);
+    QVERIFY(std::abs(parts[1].toDouble() + 0.7 * parts[0].toDouble()) < 1e-9);
+    // The ball ends up chattering on the floor: the inspector says so.
+    QVERIFY(ins->warnings()->isVisible());
+    QVERIFY2(ins->warnings()->text().contains(QStringLiteral("Chattering")) ||
+                 ins->warnings()->text().contains(QStringLiteral("Zeno")),
+             qPrintable(ins->warnings()->text()));
+    QVERIFY(ins->summary()->text().contains(QString::number(m->rowCount())));
+
+    // A click on the third event selects the guard in the editor and moves the time cursor.
+    QSignalSpy activated(ins, &EventInspector::eventActivated);
+    QRect r = ins->table()->visualRect(m->index(2, EventTableModel::Guard));
+    QTest::mouseClick(ins->table()->viewport(), Qt::LeftButton, {}, r.center());
+    QVERIFY(!activated.isEmpty());
+    double t = cell(m, 2, EventTableModel::Time).toDouble();
+    QCOMPARE(w.editor()->textCursor().selectedText(), QStringLiteral("h < 0 && h' < 0"));
+    QVERIFY(std::abs(w.sceneView()->currentTime() - t) < 0.011);
+    QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
+    w.grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/event_inspector.png"));
+
+    // Filters: by class, by object, and back to all.
+    int byClass = f->findText(QStringLiteral("class Ball"));
+    int byObject = f->findText(QStringLiteral("#0.1 : Ball"));
+    QVERIFY(byClass > 0 && byObject > 0);
+    int ball = m->rowCount();
+    f->setCurrentIndex(byClass);
+    QCOMPARE(m->rowCount(), ball);
+    f->setCurrentIndex(0);
+    QCOMPARE(m->rowCount(), ball + 1);  // and Main's
+  }
+
+  // Two objects of two classes: the filter shows one of them only.
+  void filterByObjectAndClass() {
+    QTemporaryDir dir;
+    QString path =
+        writeModel(dir, QStringLiteral("class Tick(p)\n  private n := 0; t := 0; t' := 1 end\n"
+                                       "  t' = 1;\n  if t > p  n := n + 1; t := 0 end\nend\n"
+                                       "class Tock(p)\n  private m := 0; s := 0; s' := 1 end\n"
+                                       "  s' = 1;\n  if s > p  m := m + 1; s := 0 end\nend\n"
+                                       "class Main(simulator)\n  private a := create Tick(0.1); "
+                                       "b := create Tock(0.25); c := create Tick(0.5) end\n"
+                                       "  simulator.endTime := 2\nend\n"));
+    MainWindow w;
+    w.show();
+    QVERIFY(w.loadFile(path));
+    QVERIFY(w.selectSemantics(QStringLiteral("traditional")));
+    QVERIFY(runAndWait(w));
+    EventInspector* ins = w.eventInspector();
+    EventTableModel* m = ins->model();
+    int all = m->rowCount();
+    QComboBox* f = ins->filter();
+    f->setCurrentIndex(f->findText(QStringLiteral("class Tock")));
+    int tock = m->rowCount();
+    QVERIFY(tock > 3 && tock < all);
+    for (int i = 0; i < tock; ++i)
+      QVERIFY(cell(m, i, EventTableModel::Object).endsWith(QStringLiteral(": Tock")));
+    f->setCurrentIndex(f->findText(QStringLiteral("class Simulator")));
+    int main = m->rowCount();
+    f->setCurrentIndex(f->findText(QStringLiteral("class Tick")));
+    QCOMPARE(m->rowCount(), all - tock - main);
+    f->setCurrentIndex(f->findText(QStringLiteral("#0.3 : Tick")));
+    int c = m->rowCount();
+    QVERIFY(c > 1 && c < all - tock - main);
+    QCOMPARE(cell(m, 0, EventTableModel::Assignments),
+             QStringLiteral("n = 0.0 \u2192 1.0; t = ") +
+                 cell(m, 0, EventTableModel::Assignments).section(QStringLiteral("; t = "), 1));
+  }
+
+  // 10^6 events: the list stays responsive (a virtual model: scrolling to the end and
+  // selecting the last row cost no more than a few rows).
+  void aMillionEventsStayResponsive() {
+    QTemporaryDir dir;
+    QString path =
+        writeModel(dir, QStringLiteral("class Main(simulator)\n  private n := 0; t := 0; t' := 1; "
+                                       "last := -1 end\n  t' = 1;\n"
+                                       "  if t > last  last := t; n := n + 1 end;\n"
+                                       "  simulator.timeStep := 0.0001;\n"
+                                       "  simulator.endTime := 100\nend\n"));
+    MainWindow w;
+    w.resize(1200, 900);
+    w.show();
+    QVERIFY(w.loadFile(path));
+    QVERIFY(w.selectSemantics(QStringLiteral("traditional")));
+    QVERIFY(runAndWait(w));
+    EventInspector* ins = w.eventInspector();
+    EventTableModel* m = ins->model();
+    // One event per step (last and n under one guard), and the simulator's settings at 0.
+    QCOMPARE(m->rowCount(), 1000001);
+    QCOMPARE(cell(m, 2, EventTableModel::Assignments),
+             QStringLiteral("last = 0.0 \u2192 1.0E-4; n = 1.0 \u2192 2.0"));
+    QElapsedTimer t;
+    t.start();
+    ins->table()->scrollToBottom();
+    ins->table()->selectRow(m->rowCount() - 1);
+    QCoreApplication::processEvents();
+    ins->table()->viewport()->repaint();
+    qint64 ms = t.elapsed();
+    qInfo("scroll to the last of %d events and select it: %lld ms", m->rowCount(), ms);
+    QVERIFY2(ms < 500, qPrintable(QString::number(ms)));
+    QVERIFY(std::abs(cell(m, m->rowCount() - 1, EventTableModel::Time).toDouble() - 100) < 0.01);
+    t.restart();
+    ins->filter()->setCurrentIndex(ins->filter()->findText(QStringLiteral("#0 : Main")));
+    qInfo("filtering %d events: %lld ms", m->rowCount(), t.elapsed());
+    QVERIFY(t.elapsed() < 3000);
+  }
+};
+
+QTEST_MAIN(EventInspectorTest)
+#include "event_inspector_test.moc"
