@@ -573,18 +573,6 @@ class Printer2015 {
           }
           out += ')';
         }
-        if (s.dissipation) {
-          out += " dissipation ";
-          expr(*s.dissipation, kOr);
-        }
-        if (!s.constraints.empty()) {
-          out += " subject to (";  // always: "subject to (" opens the list (parser_impl.h)
-          for (size_t i = 0; i < s.constraints.size(); ++i) {
-            if (i) out += ", ";
-            expr(*s.constraints[i], kOr);
-          }
-          out += ')';
-        }
         break;
       }
       case StmtKind::SolveLinear:  // made by the symbolic pass, never parsed
