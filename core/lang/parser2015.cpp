@@ -217,8 +217,7 @@ void Parser::parseModel(ClassDecl& c) {
   while (!at(Tok::KwModel) && !at(Tok::EndOfFile)) {
     try {
       if (at(Tok::Ident) && file_.slice(tok().range) == "class") mixedDialect(Program{});
-      fail(c.body.empty() && !c.hasPrivate ? "'initially', 'always' or 'model'"
-                                           : "',' or 'model'");
+      fail(c.body.empty() && !c.hasPrivate ? "'initially', 'always' or 'model'" : "',' or 'model'");
     } catch (ParseAbort&) {
       if (at(Tok::Ident) && file_.slice(tok().range) == "class") {
         skipToModel();
@@ -640,7 +639,8 @@ ExprPtr Parser::parseUnary2015() {
   }
   if (operand->kind == ExprKind::FloatLit) {
     operand->dval = -operand->dval;
-    operand->text = operand->text.rfind('-', 0) == 0 ? operand->text.substr(1) : "-" + operand->text;
+    operand->text =
+        operand->text.rfind('-', 0) == 0 ? operand->text.substr(1) : "-" + operand->text;
     operand->range = r;
     return operand;
   }
@@ -815,8 +815,7 @@ ExprPtr Parser::parseIdentAtom() {
       take();
       parseArgs(ignored, Tok::RBracket);
       warning(DiagKind::Other, {lb.range.begin, prevEnd_},
-              "'" + n.str() +
-                  "[...]' is a derivative of order 0, i.e. just " + n.str() +
+              "'" + n.str() + "[...]' is a derivative of order 0, i.e. just " + n.str() +
                   " (QUIRK-17); index with parentheses: " + n.str() + "(i)");
     } else {
       Diagnostic d = expectedDiag("operator");
@@ -928,9 +927,7 @@ void Parser::checkPlotNames(const ClassDecl& c) {
 ExprPtr Parser::parseAttrValue() {
   ExprPtr e = parseExpr();
   if (e->kind == ExprKind::Binary && (e->op == BinOp::Add || e->op == BinOp::Sub)) {
-    auto isPair = [](const Expr& x) {
-      return x.kind == ExprKind::Vector && x.args.size() == 2;
-    };
+    auto isPair = [](const Expr& x) { return x.kind == ExprKind::Vector && x.args.size() == 2; };
     if (isPair(*e->args[0])) {
       for (ExprPtr& side : e->args) {
         if (isPair(*side)) side->args.push_back(intLit(0, side->range));
@@ -968,14 +965,14 @@ struct ShapeName {
 };
 
 constexpr ShapeName kShapes[] = {
-    {"Box", Shape3D::Box},   {"Cylinder", Shape3D::Cylinder}, {"Cone", Shape3D::Cone},
-    {"Sphere", Shape3D::Sphere}, {"Text", Shape3D::Text},     {"Obj", Shape3D::Obj},
+    {"Box", Shape3D::Box},           {"Cylinder", Shape3D::Cylinder}, {"Cone", Shape3D::Cone},
+    {"Sphere", Shape3D::Sphere},     {"Text", Shape3D::Text},         {"Obj", Shape3D::Obj},
     {"Triangle", Shape3D::Triangle},
 };
 
-constexpr std::string_view kAttributes[] = {"center", "size",   "color",  "rotation",
-                                            "transparency", "coordinates", "radius", "length",
-                                            "width",  "height", "content", "points"};
+constexpr std::string_view kAttributes[] = {"center",       "size",        "color",   "rotation",
+                                            "transparency", "coordinates", "radius",  "length",
+                                            "width",        "height",      "content", "points"};
 
 }  // namespace
 
@@ -1110,8 +1107,8 @@ ExprPtr Parser::parseShape() {
       ExprPtr d = floatLit(0.4, "0.4", dr);
       if (s) checkVector("size", *s, {2, 3});
       if (s && (s->kind == ExprKind::StringLit || s->kind == ExprKind::BoolLit))
-        fail3(s->range, "_3D object Box size parameter can't be " +
-                            std::string(file_.slice(s->range)));
+        fail3(s->range,
+              "_3D object Box size parameter can't be " + std::string(file_.slice(s->range)));
       ExprPtr sd;
       {
         std::vector<ExprPtr> v;

@@ -40,8 +40,8 @@ static std::string kindOf(mode_t m) {
   return "not a regular file";
 }
 
-bool SourceFile::load(const std::string& path, SourceFile& out, std::string* error,
-                      size_t maxBytes, Failure* failure) {
+bool SourceFile::load(const std::string& path, SourceFile& out, std::string* error, size_t maxBytes,
+                      Failure* failure) {
   auto fail = [&](Failure f, const std::string& msg) {
     if (error) *error = msg;
     if (failure) *failure = f;
@@ -63,9 +63,9 @@ bool SourceFile::load(const std::string& path, SourceFile& out, std::string* err
     return fail(Failure::Refused,
                 "refusing '" + path + "': " + kindOf(st.st_mode) + ", not a model file");
   auto tooLarge = [&] {
-    return fail(Failure::Refused, "refusing '" + path + "': larger than " +
-                                      std::to_string(maxBytes >> 20) + " MiB (" +
-                                      std::to_string(maxBytes) + " bytes), the limit of a model file");
+    return fail(Failure::Refused,
+                "refusing '" + path + "': larger than " + std::to_string(maxBytes >> 20) +
+                    " MiB (" + std::to_string(maxBytes) + " bytes), the limit of a model file");
   };
   if (static_cast<unsigned long long>(st.st_size) > maxBytes) return tooLarge();
   std::string text;

@@ -63,8 +63,7 @@ class EventInspectorTest : public QObject {
     // object written.
     QCOMPARE(cell(m, 0, EventTableModel::Object), QStringLiteral("#0.0 : Simulator"));
     QCOMPARE(cell(m, 0, EventTableModel::Guard), QStringLiteral("(no guard)"));
-    QCOMPARE(cell(m, 0, EventTableModel::Assignments),
-             QStringLiteral("endTime = 10.0 \u2192 5.0"));
+    QCOMPARE(cell(m, 0, EventTableModel::Assignments), QStringLiteral("endTime = 10.0 \u2192 5.0"));
     // The ball's events only.
     QComboBox* f = ins->filter();
     f->setCurrentIndex(f->findText(QStringLiteral("#0.1 : Ball")));

@@ -21,9 +21,9 @@
 
 #include "core/lang/lexer.h"
 #include "core/lang/parser.h"
-#include "core/sim/pipeline.h"
 #include "core/lang/pretty.h"
 #include "core/lang/resolve.h"
+#include "core/sim/pipeline.h"
 #include "core/support/diagnostics.h"
 #include "tests/core/golden_support.h"
 

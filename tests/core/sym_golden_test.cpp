@@ -1,6 +1,7 @@
 // Golden files of the symbolic pass (tests/data/sym/, conventions of tests/data/README.md):
-// each file goes through the front end (parse, expand, resolve); its diagnostics must equal the expect-error comments, a
-// fail_ file must have at least one error, and every EXT kind of Appendix B must appear.
+// each file goes through the front end (parse, expand, resolve); its diagnostics must equal the
+// expect-error comments, a fail_ file must have at least one error, and every EXT kind of Appendix
+// B must appear.
 #include <gtest/gtest.h>
 
 #include <algorithm>
