@@ -57,9 +57,7 @@ int runPretty(const std::vector<std::string>& args) {
                    : dialect == "2013" ? Dialect::Acumen2013
                                        : Dialect::Acumen2015;
   Diagnostics problems;
-  std::string text = target == parsed.program.dialect && target == Dialect::Acumen2013
-                         ? printProgram(parsed.program)
-                         : printProgramAs(parsed.program, target, problems);
+  std::string text = printProgramAs(parsed.program, target, problems);
   if (!problems.all().empty()) {
     std::cerr << renderDiagnostics(src, problems.all());
     return 1;  // nothing half-translated on standard output

@@ -35,7 +35,6 @@
 #include <QtCharts/QChart>
 #include <QtCharts/QChartView>
 #include <QtCharts/QLineSeries>
-#include <QtCharts/QScatterSeries>
 #include <QtCharts/QValueAxis>
 #include <QtConcurrent/QtConcurrent>
 #include <algorithm>
@@ -77,7 +76,7 @@ bool passed(const sim::RunResult& r) {
 }
 
 QColor statusColour(const sim::RunResult& r) {
-  return passed(r) ? QColor(0x2e, 0x7d, 0x32) : QColor(0xc6, 0x28, 0x28);
+  return passed(r) ? plot::kPassColour : plot::kFailColour;
 }
 
 // "1 run", "5 runs" (no translations are loaded, so %n would show "run(s)").
@@ -522,7 +521,7 @@ void SweepDialog::updateFan() {
     if (!r.seriesError.empty()) problems << tr("run %1: %2").arg(r.index).arg(q(r.seriesError));
     if (r.series.empty()) continue;
     auto* s = new QLineSeries;
-    QColor c = passed(r) ? QColor(0x15, 0x65, 0xc0) : QColor(0xc6, 0x28, 0x28);
+    QColor c = passed(r) ? plot::kLineColour : plot::kFailColour;
     c.setAlpha(m_done.size() > 20 ? 90 : 200);
     QPen pen(c);
     pen.setWidthF(1.2);

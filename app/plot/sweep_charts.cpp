@@ -17,10 +17,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-const QColor kPass(0x2e, 0x7d, 0x32);
-const QColor kFail(0xc6, 0x28, 0x28);
-const QColor kLine(0x15, 0x65, 0xc0);
-
 // A number of a row ("nan", "inf" are written as strings); anything else is not plotted.
 double number(const nlohmann::ordered_json& j) {
   if (j.is_number()) return j.get<double>();
@@ -92,8 +88,8 @@ void drawSummary(QChart* chart, const SweepChartData& data, int measure) {
   const QString yTitle = map        ? data.params[1]
                          : passFail ? QStringLiteral("passed (1) / failed (0)")
                                     : data.measures[measure];
-  QScatterSeries* good = markers(QStringLiteral("passed"), kPass);
-  QScatterSeries* bad = markers(QStringLiteral("failed"), kFail);
+  QScatterSeries* good = markers(QStringLiteral("passed"), kPassColour);
+  QScatterSeries* bad = markers(QStringLiteral("failed"), kFailColour);
   std::vector<std::pair<double, double>> line;
   for (const SweepChartData::Run& r : data.runs) {
     double x = byParam ? r.params.value(0, kNaN) : r.index;
@@ -106,7 +102,7 @@ void drawSummary(QChart* chart, const SweepChartData& data, int measure) {
     std::sort(line.begin(), line.end());
     auto* l = new QLineSeries;
     l->setName(yTitle);
-    l->setColor(kLine);
+    l->setColor(kLineColour);
     for (auto [x, y] : line) l->append(x, y);
     chart->addSeries(l);
   }

@@ -5,6 +5,7 @@
 // knows nothing of the engine, so the CLI helper can draw from the rows a sweep wrote.
 #pragma once
 
+#include <QColor>
 #include <QString>
 #include <QStringList>
 #include <QVector>
@@ -12,6 +13,11 @@
 class QChart;
 
 namespace acumen::plot {
+
+// The colours of a run in every sweep view (table, summary chart, fan chart).
+inline const QColor kPassColour{0x2e, 0x7d, 0x32};  // a passing run's marker and status
+inline const QColor kFailColour{0xc6, 0x28, 0x28};  // a failing run
+inline const QColor kLineColour{0x15, 0x65, 0xc0};  // curves of passing runs
 
 struct SweepChartData {
   QStringList params;    // the parameters varied, in --set order

@@ -87,20 +87,10 @@ class Printer {
   void bare(const Expr& e) {
     switch (e.kind) {
       case ExprKind::IntLit:
-        if (e.ival == INT_MIN) {
-          out += "(-2147483647 - 1)";  // not writable as one literal (spec 2.4)
-        } else {
-          out += std::to_string(e.ival);
-        }
-        break;
       case ExprKind::FloatLit:
-        out += formatDouble(e);
-        break;
       case ExprKind::StringLit:
-        out += '"' + e.text + '"';
-        break;
       case ExprKind::BoolLit:
-        out += e.bval ? "true" : "false";
+        out += literalSpelling(e);
         break;
       case ExprKind::Var:
         out += e.name.str();
@@ -559,8 +549,19 @@ void dump(const Expr& e, std::string& out) {
 
 }  // namespace
 
-std::string floatSpelling(const Expr& e) {
-  return formatDouble(e);
+std::string literalSpelling(const Expr& e) {
+  switch (e.kind) {
+    case ExprKind::IntLit:  // INT_MIN is not writable as one literal (spec 2.4)
+      return e.ival == INT_MIN ? "(-2147483647 - 1)" : std::to_string(e.ival);
+    case ExprKind::FloatLit:
+      return formatDouble(e);
+    case ExprKind::StringLit:
+      return '"' + e.text + '"';
+    case ExprKind::BoolLit:
+      return e.bval ? "true" : "false";
+    default:
+      return "";
+  }
 }
 
 std::string dumpExpr(const Expr& expr) {

@@ -24,9 +24,9 @@ std::string printExpr(const Expr& expr);
 // (the text is still returned, with a stand-in there).
 std::string printProgramAs(const Program& program, Dialect dialect, Diagnostics& problems);
 
-// A float literal as the printers write it (its source spelling, else the shortest round-trip
-// form with a decimal point, QUIRK-1).
-std::string floatSpelling(const Expr& e);
+// A literal (IntLit, FloatLit, StringLit, BoolLit) as both dialects' printers write it: a float
+// in its source spelling, else the shortest round-trip form with a decimal point (QUIRK-1).
+std::string literalSpelling(const Expr& e);
 
 // A fully parenthesised prefix form for tests and debugging, e.g. "(+ a (* b c))",
 // "(neg x)", "(range 0 n)", "(call f a b)", "(field o x')".

@@ -5,7 +5,6 @@
 // Binding levels (loose -> tight) of the 2015 grammar, 1.8: let, ||, &&, == <>, relations,
 // << >>, ranges, + - .+ .-, * / .* ./ % cross dot, ^ .^, +/-, unary minus, call/index, access.
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <set>
 
@@ -202,16 +201,10 @@ class Printer2015 {
   void bare(const Expr& e) {
     switch (e.kind) {
       case ExprKind::IntLit:
-        out += e.ival == INT_MIN ? "(-2147483647 - 1)" : std::to_string(e.ival);
-        break;
       case ExprKind::FloatLit:
-        out += floatSpelling(e);
-        break;
       case ExprKind::StringLit:
-        out += '"' + e.text + '"';
-        break;
       case ExprKind::BoolLit:
-        out += e.bval ? "true" : "false";
+        out += literalSpelling(e);  // the same spellings in both dialects
         break;
       case ExprKind::Var:
         name(e.name, e.range);

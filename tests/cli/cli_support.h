@@ -32,6 +32,19 @@ inline std::string slurp(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// Writes `text` to dir/name (the folder made if needed) and returns the path.
+inline fs::path writeFile(const fs::path& dir, const std::string& name, const std::string& text) {
+  fs::create_directories(dir);
+  fs::path p = dir / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+// A path as one shell word (for the command lines runCli builds).
+inline std::string quoted(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
 inline Result runCli(const fs::path& dir, const std::string& args) {
   fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   std::string cmd = std::string("'") + ACUMEN_CLI + "' " + args + " >'" + out.string() + "' 2>'" +

@@ -27,13 +27,11 @@ Result cli(const std::string& args) {
 }
 
 std::string q(const fs::path& p) {
-  return "'" + p.string() + "'";
+  return cli_test::quoted(p);
 }
 
 fs::path write(const std::string& name, const std::string& text) {
-  fs::path p = kTmp / name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
+  return cli_test::writeFile(kTmp, name, text);
 }
 
 // The final store without the `_3D` fields when `drop3D` (a 2013 entry has five elements, the

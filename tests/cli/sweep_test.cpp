@@ -29,14 +29,11 @@ Result run(const std::string& args) {
 }
 
 fs::path write(const std::string& name, const std::string& text) {
-  fs::create_directories(kTmp);
-  fs::path p = kTmp / name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
+  return cli_test::writeFile(kTmp, name, text);
 }
 
 std::string q(const fs::path& p) {
-  return "'" + p.string() + "'";
+  return cli_test::quoted(p);
 }
 
 const std::string kBall = R"(class Ball(h0)
