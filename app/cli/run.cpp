@@ -3,6 +3,7 @@
 // JSON. Errors in the model exit 1 as file:line:col: error: ... (at time t, object ..., field
 // ...); the rows produced so far stay in the trace file. SIGINT and SIGTERM stop the run
 // cleanly: the trace keeps every complete row.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "app/cli/compare.h"
 #include "app/engine_environment.h"
 #include "core/scene/frames.h"
 #include "core/sim/hypotheses.h"
@@ -34,7 +36,17 @@ constexpr const char* kRunHelp =
     "Simulates an Acumen model (spec 8) and reports its output rows (spec 8.11).\n"
     "\n"
     "Options:\n"
-    "  --semantics ID        the semantics (see 'acumen-cli semantics'); default traditional\n"
+    "  --semantics ID        the semantics (see 'acumen-cli semantics'); default: the file's\n"
+    "                        #semantics line, else traditional (2013 files) or reference-2015\n"
+    "  --compare ID,ID...    run the model under each of two or more semantics, one after the\n"
+    "                        other; with --trace, one file with a column group per semantics\n"
+    "                        (CSV: 'ID:time' and 'ID:(#0.1 : Ball).x' ...; the rows aligned at\n"
+    "                        the union of the output times: a row takes each run's next row\n"
+    "                        within 1e-9 relative of its time, the other runs' cells stay\n"
+    "                        empty; JSON: each run's rows in turn with \"semantics\": ID).\n"
+    "                        A run that fails ends its columns at the error (the message names\n"
+    "                        the semantics and the time), the others go on; exit 1 if any\n"
+    "                        failed. Not with --semantics, --final-json or --snapshots\n"
     "  --end-time T          override simulator.endTime (the model's assignments to it are "
     "ignored)\n"
     "  --time-step H         override simulator.timeStep (likewise)\n"
@@ -153,8 +165,122 @@ bool parseCount(const std::string& s, double max, uint64_t& out) {
   return true;
 }
 
+// The semantics of --compare ID,ID...: known, distinct, at least two.
+bool compareList(const std::string& spec, std::vector<const sim::Semantics*>& out,
+                 std::string& error) {
+  size_t start = 0;
+  for (;;) {
+    size_t comma = spec.find(',', start);
+    std::string id = spec.substr(start, comma == std::string::npos ? comma : comma - start);
+    const sim::Semantics* s = sim::registry().find(id);
+    if (!s) {
+      error = "unknown semantics '" + id + "' (see 'acumen-cli semantics')";
+      return false;
+    }
+    if (std::find(out.begin(), out.end(), s) != out.end()) {
+      error = "semantics '" + id + "' named twice";
+      return false;
+    }
+    out.push_back(s);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() < 2) error = "needs two or more semantics, separated by commas";
+  return out.size() >= 2;
+}
+
+// --compare: the model under each semantics in turn, each through the one pipeline (load) with
+// the same request but its semantics. Each run streams its own trace to a part file beside the
+// output; the parts are joined at the end (compare.h) and removed. A run that cannot start or
+// fails is reported with its semantics and time, and the next run goes on.
+int runCompare(const std::string& file, const std::vector<const sim::Semantics*>& list,
+               const RunRequest& base, const std::string& tracePath, const std::string& format) {
+  auto source = std::make_shared<SourceFile>();
+  if (int rc = loadModelFile(file, *source)) return rc;
+  std::vector<ComparePart> parts;
+  bool failed = false, warned = false;
+  int signalled = 0;
+  std::string lastErrors;
+  gInterrupted.store(false);
+  gSignal = 0;
+  auto previousInt = std::signal(SIGINT, onSignal);
+  auto previousTerm = std::signal(SIGTERM, onSignal);
+  for (const sim::Semantics* semantics : list) {
+    const std::string id(semantics->info().id);
+    ComparePart part{id, tracePath.empty() ? std::string() : tracePath + "." + id + ".part"};
+    RunRequest request = base;
+    request.semantics = semantics;
+    LoadedModel loaded = load(source, request);
+    if (!loaded.requestError.empty()) return usageError("run: --set " + loaded.requestError);
+    if (!loaded) {
+      // Errors of the front end are the same for every semantics: shown once.
+      std::string rendered = loaded.rendered();
+      std::cerr << "acumen-cli: " << id << ": the model cannot run under this semantics"
+                << (rendered == lastErrors ? " (the same errors)\n" : ":\n" + rendered);
+      lastErrors = rendered;
+      failed = true;
+      parts.push_back(part);
+      continue;
+    }
+    if (!warned && !loaded.diags.all().empty()) std::cerr << loaded.rendered();
+    warned = true;
+    sim::Simulation& simulation = *loaded.simulation;
+    TraceSink trace;
+    if (!part.path.empty()) {
+      trace = format == "json" ? makeTrace<sim::JsonLinesTraceWriter>(part.path)
+                               : makeTrace<sim::CsvTraceWriter>(part.path);
+      if (!trace.ok()) {
+        std::cerr << "acumen-cli: error: " << trace.error() << "\n";
+        return 2;
+      }
+      simulation.addListener(trace.listener.get());
+    }
+    simulation.setCancelFlag(&gInterrupted);
+    sim::RunStatus status = simulation.run();
+    parts.push_back(part);
+    if (trace.listener && !trace.ok()) {
+      std::cerr << "acumen-cli: error: " << trace.error() << " (the trace is incomplete)\n";
+      failed = true;
+      break;
+    }
+    if (status == sim::RunStatus::Cancelled) {
+      signalled = gSignal ? static_cast<int>(gSignal) : SIGINT;
+      std::cerr << "acumen-cli: " << id << ": "
+                << (signalled == SIGTERM ? "terminated" : "interrupted") << " at time "
+                << formatDouble(simulation.time()) << " after " << simulation.rowCount()
+                << " rows\n";
+      break;
+    }
+    if (status == sim::RunStatus::Error) {
+      std::cerr << "acumen-cli: " << id << ": the run stopped at time "
+                << formatDouble(simulation.state().errorTime) << " after " << simulation.rowCount()
+                << " rows (its columns end there; the other runs go on):\n"
+                << renderDiagnostic(*source, *simulation.error());
+      failed = true;
+      continue;
+    }
+    std::cerr << "acumen-cli: " << id << ": " << simulation.rowCount() << " rows to time "
+              << formatDouble(simulation.time()) << "\n";
+  }
+  std::signal(SIGINT, previousInt);
+  std::signal(SIGTERM, previousTerm);
+  if (!tracePath.empty()) {
+    std::string error;
+    bool ok = format == "json" ? joinJsonTraces(parts, tracePath, error)
+                               : joinCsvTraces(parts, tracePath, error);
+    for (const ComparePart& p : parts)
+      if (!p.path.empty()) std::remove(p.path.c_str());
+    if (!ok) {
+      std::cerr << "acumen-cli: error: " << error << "\n";
+      return 1;
+    }
+  }
+  if (signalled) return 128 + signalled;
+  return failed ? 1 : 0;
+}
+
 int runRun(const std::vector<std::string>& args) {
-  std::string file, semanticsId, tracePath, format = "csv", check3d = "warn";
+  std::string file, semanticsId, compareSpec, tracePath, format = "csv", check3d = "warn";
   bool finalJson = false, snapshots = false;
   std::vector<std::string> initialValues;
   sim::SimulationOptions opts;
@@ -179,6 +305,8 @@ int runRun(const std::vector<std::string>& args) {
       return 0;
     } else if (a == "--semantics" || a == "-i") {
       if (!value(semanticsId)) return usageError("run: " + a + " needs a semantics id");
+    } else if (a == "--compare") {
+      if (!value(compareSpec)) return usageError("run: --compare needs ID,ID...");
     } else if (a == "--set") {
       if (!value(v)) return usageError("run: --set needs NAME=VALUE");
       initialValues.push_back(v);
@@ -248,6 +376,19 @@ int runRun(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) return usageError("run: no model file");
+  if (!compareSpec.empty()) {
+    if (!semanticsId.empty() || finalJson)
+      return usageError(
+          "run: --compare is not combined with --semantics, --final-json or "
+          "--snapshots");
+    std::vector<const sim::Semantics*> list;
+    std::string error;
+    if (!compareList(compareSpec, list, error)) return usageError("run: --compare: " + error);
+    RunRequest request;
+    request.simulation = opts;
+    request.initialValues = initialValues;
+    return runCompare(file, list, request, tracePath, format);
+  }
   // No --semantics: the model's own choice or the default (chooseSemantics, pipeline.h).
   const sim::Semantics* requested =
       semanticsId.empty() ? nullptr : sim::registry().find(semanticsId);
@@ -360,7 +501,9 @@ int runRun(const std::vector<std::string>& args) {
 }
 
 const RegisterCommand reg{
-    {"run", "run FILE [--semantics ID] [--end-time T] [--trace FILE] ...  simulate a model",
+    {"run",
+     "run FILE [--semantics ID | --compare ID,ID...] [--end-time T] [--trace FILE] ...  "
+     "simulate a model",
      runRun}};
 
 }  // namespace
