@@ -41,6 +41,16 @@ class BdfIntegrator final : public OdeIntegrator {
     const int flag = CVode(mem_, tStop, yv_, &tReturned, CV_ONE_STEP);
     updateStats();
     if (flag < 0) return cvodeFailure(flag);
+    // Next to a NaN (sqrt(1 - 10 t) past t = 0.1) CVODE retries every step smaller until the
+    // steps no longer advance time, then takes them forever (10^7 steps, over a minute). So
+    // 50 successive steps that stay at one time are a failure: the NaN's, if one was met.
+    if (flag != CV_TSTOP_RETURN && !(tReturned > t_)) {
+      if (++stalledSteps_ > 50)
+        return nonFiniteVariable_ != kNoVariable ? nonFiniteFailure() : stalled(tReturned);
+    } else {
+      stalledSteps_ = 0;
+      nonFiniteVariable_ = kNoVariable;
+    }
     double hLast = 0;
     CVodeGetLastStep(mem_, &hLast);
     const double* y = N_VGetArrayPointer(yv_);
@@ -69,6 +79,8 @@ class BdfIntegrator final : public OdeIntegrator {
     std::string bad = checkTolerances(options_.relTol, options_.absTol);
     if (!bad.empty()) return fail(bad);
     statsBase_ = stats_;
+    stalledSteps_ = 0;
+    nonFiniteVariable_ = kNoVariable;
     if (n_ == 0) return true;
     double* y = N_VGetArrayPointer(yv_);
     for (std::size_t i = 0; i < n_; ++i) y[i] = y_[i];
@@ -105,9 +117,19 @@ class BdfIntegrator final : public OdeIntegrator {
   }
 
  private:
+  // A NaN or infinity in the derivative is a recoverable failure (a positive return): CVODE
+  // retries with a smaller step; step() and cvodeFailure give up with the NaN message.
   static int rhs(double t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<BdfIntegrator*>(data);
-    return self->evalF(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : -1;
+    double* dydt = N_VGetArrayPointer(ydot);
+    if (!self->evalF(t, N_VGetArrayPointer(y), dydt)) return -1;
+    for (std::size_t i = 0; i < self->n_; ++i) {
+      if (!std::isfinite(dydt[i])) {
+        self->nonFiniteVariable_ = i;
+        return 1;
+      }
+    }
+    return 0;
   }
 
   static void onError(int code, const char* module, const char* function, char* message,
@@ -145,6 +167,7 @@ class BdfIntegrator final : public OdeIntegrator {
 
   bool cvodeFailure(int flag) {
     if (systemFailed_) return false;  // the model's own error, already recorded
+    if (nonFiniteVariable_ != kNoVariable) return nonFiniteFailure();
     double tCur = t_;
     if (mem_) CVodeGetCurrentTime(mem_, &tCur);
     std::ostringstream out;
@@ -170,6 +193,27 @@ class BdfIntegrator final : public OdeIntegrator {
     return fail(out.str());
   }
 
+  // The message of dopri45 for the same case; the caller blames the variable's equation.
+  bool nonFiniteFailure() {
+    errorVariable_ = nonFiniteVariable_;
+    double tCur = t_;
+    if (mem_) CVodeGetCurrentTime(mem_, &tCur);
+    std::ostringstream out;
+    out.precision(17);
+    out << "the derivative is not finite near t = " << tCur << " for every step size tried; "
+        << "the variable concerned is " << system_->variableName(errorVariable_);
+    return fail(out.str());
+  }
+
+  bool stalled(double tCur) {
+    errorVariable_ = worstComponent();
+    std::ostringstream out;
+    out.precision(17);
+    out << "step size underflow at t = " << tCur << " (the steps no longer advance time); "
+        << "the variable forcing it is " << system_->variableName(errorVariable_);
+    return fail(out.str());
+  }
+
   void release() {
     if (mem_) CVodeFree(&mem_);
     if (solver_) SUNLinSolFree(solver_);
@@ -190,6 +234,9 @@ class BdfIntegrator final : public OdeIntegrator {
   SUNLinearSolver solver_ = nullptr;
   OdeStats statsBase_;
   std::string cvodeMessage_;
+  std::size_t nonFiniteVariable_ = kNoVariable;  // the last non-finite component met since
+                                                 // time last advanced
+  int stalledSteps_ = 0;                         // successive steps that stayed at one time
 };
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "tests/cli/cli_support.h"
+#include "tests/sanitizers.h"
 
 namespace fs = std::filesystem;
 
@@ -22,18 +23,7 @@ namespace {
 
 using cli_test::Result;
 
-// The debug preset builds acumen-cli and this test with AddressSanitizer.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using acumen_test::kSanitized;
 
 const fs::path kTmp = cli_test::tmpDir("robust");
 
@@ -324,17 +314,20 @@ namespace {
 
 TEST(Robust, NaNInAStateVariableBlamesTheEquationThatMadeIt) {
   // Before: the error pointed at the declaration `x' := 0` (traditional), at 1:1 (dopri45),
-  // or rk4 ran to the end with NaN and exit 0. Not bdf yet: it stalls at the NaN (10^7 tiny
-  // steps) instead of giving up.
+  // or rk4 ran to the end with NaN and exit 0; bdf crept towards the NaN with 10^7 steps that
+  // no longer advanced time (over a minute).
   std::string p = write("nan.acm",
                         "class Main(simulator)\n  private x := 1; x' := 0 end\n"
                         "  x' = sqrt(1 - simulator.time * 10);\n  simulator.endTime := 1\nend\n");
-  for (const char* sem : {"traditional", "forward-euler", "rk4", "dopri45"}) {
+  for (const char* sem : {"traditional", "forward-euler", "rk4", "dopri45", "bdf"}) {
     Result r = cli("run " + p + " --semantics " + sem);
     EXPECT_EQ(r.code, 1) << sem << "\n" << r.err;
     EXPECT_NE(r.err.find("nan.acm:3:3: error:"), std::string::npos) << sem << "\n" << r.err;
     EXPECT_NE(r.err.find("object #0 : Main, field x"), std::string::npos) << sem << "\n" << r.err;
   }
+  Result b = cli("run " + p + " --semantics bdf");
+  EXPECT_NE(b.err.find("bdf: the derivative is not finite near t = 0.1"), std::string::npos)
+      << b.err;
   Result t = cli("run " + p);
   EXPECT_NE(t.err.find("NaN or infinity reached the state variable x of #0 : Main: this "
                        "equation made its derivative NaN (at time 0.1"),
