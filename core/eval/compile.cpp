@@ -466,12 +466,14 @@ class Compiler {
   }
 
   void finishClass(ClassInfo& c) {
-    c.slotByName.assign(m_.names.size(), kNoSlot);
+    std::vector<std::pair<int32_t, int32_t>> nameSlot;
+    nameSlot.reserve(c.fields.size() + 3);
     for (size_t i = 0; i < c.fields.size(); ++i)
-      c.slotByName[static_cast<size_t>(intern(c.fields[i]))] = static_cast<int32_t>(i);
-    c.slotByName[static_cast<size_t>(intern({"className", 0}))] = kSlotClassName;
-    c.slotByName[static_cast<size_t>(intern({"parent", 0}))] = kSlotParent;
-    c.slotByName[static_cast<size_t>(intern({"children", 0}))] = kSlotChildren;
+      nameSlot.emplace_back(intern(c.fields[i]), static_cast<int32_t>(i));
+    nameSlot.emplace_back(intern({"className", 0}), kSlotClassName);
+    nameSlot.emplace_back(intern({"parent", 0}), kSlotParent);
+    nameSlot.emplace_back(intern({"children", 0}), kSlotChildren);
+    c.slotByName.build(nameSlot);
     c.hasDerivative.assign(c.fields.size(), false);
     std::set<Name> names(c.fields.begin(), c.fields.end());
     for (size_t i = 0; i < c.fields.size(); ++i)
@@ -578,9 +580,6 @@ CompiledModel compileProgram(const ResolvedProgram& program,
   m.source = std::move(src);
   m.rules = program.dialect == Dialect::Acumen2015 ? OpRules::Acumen2015 : OpRules::Acumen2013;
   Compiler(program, m).run();
-  // Names interned while compiling later classes: widen every table.
-  for (ClassInfo& c : m.classes)
-    if (c.slotByName.size() < m.names.size()) c.slotByName.resize(m.names.size(), kNoSlot);
   markFastPaths(m);
   return m;
 }

@@ -103,6 +103,39 @@ void forEachStmt(const std::vector<CStmt>& body, F&& f) {
 // Where a field's value lives: a slot of the object, or one of the implicit fields.
 enum : int32_t { kNoSlot = -1, kSlotClassName = -2, kSlotParent = -3, kSlotChildren = -4 };
 
+// Name id -> slot of one class: open addressing over the class's own names (its fields and
+// the three implicit ones), so the table follows the class's size, not the model's (a table of
+// every name per class made 20 000 one-field classes take 1.6 GB). Any id, even one the class
+// does not know or a negative one, looks up kNoSlot.
+class SlotTable {
+ public:
+  void build(const std::vector<std::pair<int32_t, int32_t>>& nameSlot) {
+    size_t cap = 8;
+    while (cap < 2 * nameSlot.size()) cap *= 2;
+    keys_.assign(cap, -1);
+    slots_.assign(cap, kNoSlot);
+    mask_ = static_cast<uint32_t>(cap - 1);
+    for (const auto& [name, slot] : nameSlot) {
+      uint32_t h = static_cast<uint32_t>(name) & mask_;
+      while (keys_[h] != -1 && keys_[h] != name) h = (h + 1) & mask_;
+      keys_[h] = name;
+      slots_[h] = slot;
+    }
+  }
+  int32_t operator[](size_t name) const {
+    if (keys_.empty() || name > static_cast<size_t>(INT32_MAX)) return kNoSlot;
+    for (uint32_t h = static_cast<uint32_t>(name) & mask_;; h = (h + 1) & mask_) {
+      if (keys_[h] == static_cast<int32_t>(name)) return slots_[h];
+      if (keys_[h] == -1) return kNoSlot;
+    }
+  }
+  size_t capacity() const { return keys_.size(); }  // entries (at most 2 x names, at least 8)
+
+ private:
+  std::vector<int32_t> keys_, slots_;  // -1: an empty entry
+  uint32_t mask_ = 0;
+};
+
 struct RowField {
   int32_t name;  // interned name id
   int32_t slot;  // a slot, or kSlotClassName
@@ -136,7 +169,7 @@ struct ClassInfo {
   std::vector<CStmt> phaseBody[2][2];
   std::vector<Integration> integrations;   // appended after body, in order (4.4)
   std::vector<HypothesisInfo> hypotheses;  // Reference 2014/2015 only; traditional ignores them
-  std::vector<int32_t> slotByName;         // interned name id -> slot or kNoSlot / kSlot*
+  SlotTable slotByName;                    // interned name id -> slot or kNoSlot / kSlot*
   std::vector<RowField> rowFields;         // fields of an output row, in name order (8.11, 11.9)
   std::vector<bool> hasDerivative;         // per slot: is it integrated (x with x' declared)
   uint32_t localCount = 0;                 // locals needed by this class's code

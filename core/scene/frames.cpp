@@ -15,8 +15,8 @@ void findAssignments(const std::vector<CStmt>& body, int32_t slot, Out& out) {
 
 int32_t slotOf(const CompiledModel& m, const ClassInfo& c, const char* field) {
   const int32_t id = m.nameId(Name{field, 0});
-  if (id < 0 || static_cast<size_t>(id) >= c.slotByName.size()) return kNoSlot;
-  return c.slotByName[id];
+  if (id < 0) return kNoSlot;
+  return c.slotByName[static_cast<size_t>(id)];
 }
 
 template <class Out>

@@ -105,9 +105,7 @@ class ExprEval {
     if (!o.alive) throw EvalError("object " + o.idText + " was terminated");
     const ClassInfo& ci = m_->classes[static_cast<size_t>(o.cls)];
     int32_t id = nameId(e);
-    int32_t slot = id >= 0 && static_cast<size_t>(id) < ci.slotByName.size()
-                       ? ci.slotByName[static_cast<size_t>(id)]
-                       : kNoSlot;
+    int32_t slot = id >= 0 ? ci.slotByName[static_cast<size_t>(id)] : kNoSlot;
     switch (slot) {
       case kNoSlot:
         throw NameError(o.idText + " : " + ci.name + " has no field " + e.name.str() +
@@ -131,8 +129,7 @@ class ExprEval {
     if (st_) {
       const ClassInfo& main = m_->classes[static_cast<size_t>(m_->mainClass)];
       int32_t id = nameId(e);
-      if (id >= 0 && static_cast<size_t>(id) < main.slotByName.size() &&
-          main.slotByName[static_cast<size_t>(id)] != kNoSlot)
+      if (id >= 0 && main.slotByName[static_cast<size_t>(id)] != kNoSlot)
         return read(Store::kMain, e);
     }
     if (e.name.primes == 0)
@@ -159,8 +156,7 @@ class ExprEval {
     if (st_) {  // indexing a field of Main (4.2)
       const ClassInfo& main = m_->classes[static_cast<size_t>(m_->mainClass)];
       int32_t id = nameId(e);
-      if (id >= 0 && static_cast<size_t>(id) < main.slotByName.size() &&
-          main.slotByName[static_cast<size_t>(id)] >= 0) {
+      if (id >= 0 && main.slotByName[static_cast<size_t>(id)] >= 0) {
         Value v = read(Store::kMain, e);
         for (const ExprPtr& a : e.args) v = indexValue(v, eval(*a));
         return v;

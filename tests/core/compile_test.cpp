@@ -36,3 +36,34 @@ TEST(Compile, SlotsIntegrationAndRowFields) {
   EXPECT_EQ(row, (std::vector<std::string>{"className", "endTime", "expects", "observes",
                                            "resultType", "time"}));
 }
+
+TEST(Compile, EachClassesSlotTableIsSizedByItsOwnFields) {
+  // 20 000 classes of one field each (600 kB): every class kept a name -> slot table as large
+  // as all the names of the model (40 s and 1.6 GB). Now each table holds the class's own
+  // names, and a name of another class looks up kNoSlot.
+  constexpr int kClasses = 20000;
+  std::string text;
+  for (int i = 0; i < kClasses; ++i)
+    text += "class C" + std::to_string(i) + "() private f" + std::to_string(i) +
+            " := " + std::to_string(i) + " end end\n";
+  text += "class Main(simulator) private c := create C0() end end\n";
+  auto r = compileOnly(text);
+  ASSERT_TRUE(r->model) << r->diagText().substr(0, 2000);
+  const CompiledModel& m = *r->model;
+  ASSERT_GE(m.names.size(), static_cast<size_t>(kClasses));
+  const int32_t f0 = m.nameId(Name{"f0", 0}), last = m.nameId(Name{"f19999", 0});
+  ASSERT_GE(f0, 0);
+  ASSERT_GE(last, 0);
+  for (const ClassInfo& c : m.classes) {
+    EXPECT_LE(c.slotByName.capacity(), std::max<size_t>(8, 2 * (c.fields.size() + 3)) * 2)
+        << c.name;
+    EXPECT_EQ(c.slotByName[static_cast<size_t>(m.nameId(Name{"className", 0}))], kSlotClassName);
+  }
+  const ClassInfo& c0 = m.classes[static_cast<size_t>(m.classIndex("C0"))];
+  const ClassInfo& cLast = m.classes[static_cast<size_t>(m.classIndex("C19999"))];
+  EXPECT_EQ(c0.slotByName[static_cast<size_t>(f0)], 0);
+  EXPECT_EQ(c0.slotByName[static_cast<size_t>(last)], kNoSlot);
+  EXPECT_EQ(cLast.slotByName[static_cast<size_t>(last)], 0);
+  EXPECT_EQ(cLast.slotByName[static_cast<size_t>(f0)], kNoSlot);
+  EXPECT_EQ(c0.slotByName[m.names.size() + 5], kNoSlot);
+}
