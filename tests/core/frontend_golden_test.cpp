@@ -26,6 +26,7 @@
 #include "core/sim/pipeline.h"
 #include "core/support/diagnostics.h"
 #include "tests/core/golden_support.h"
+#include "tests/sanitizers.h"
 
 using namespace acumen;
 namespace fs = std::filesystem;
@@ -316,6 +317,7 @@ TEST(BadInput, TwoHundredThousandTermExpression) {
 }
 
 TEST(BadInput, TenMegabyteFileIsParsedInReasonableTime) {
+  ACUMEN_SKIP_TIMED_UNDER_SANITIZERS();
   std::string unit =
       "class C%(a, b)\n"
       "  private x := a; x' := b; x'' := 0; y := [1, 2.5, -3]; s := \"idle\" end\n"

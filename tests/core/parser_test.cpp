@@ -4,6 +4,7 @@
 #include <pthread.h>
 
 #include "core/lang/pretty.h"
+#include "tests/sanitizers.h"
 
 using namespace acumen;
 
@@ -517,6 +518,8 @@ void* runDeep(void* arg) {
 
 TEST(ParserLimits, FullDepthFitsInOneMegabyteOfStack) {
   // The IDE parses on worker threads: the deepest accepted tree must not need a big stack.
+  // AddressSanitizer (debug preset) puts redzones around every frame's locals, so there the
+  // same depth gets a proportionally larger stack; the release build checks the 1 MB.
   std::string s = "class Main(simulator) private x := 0 end x = ";
   for (int i = 0; i < 497; ++i) s += "f([";
   s += "1";
@@ -525,7 +528,7 @@ TEST(ParserLimits, FullDepthFitsInOneMegabyteOfStack) {
   DeepJob job{s};
   pthread_attr_t attr;
   pthread_attr_init(&attr);
-  pthread_attr_setstacksize(&attr, 1 << 20);
+  pthread_attr_setstacksize(&attr, acumen_test::kSanitized ? 8 << 20 : 1 << 20);
   pthread_t t;
   ASSERT_EQ(pthread_create(&t, &attr, runDeep, &job), 0);
   pthread_join(t, nullptr);

@@ -2,6 +2,7 @@
 #include <thread>
 
 #include "tests/core/sim_helpers.h"
+#include "tests/sanitizers.h"
 
 using namespace acumen;
 using namespace acumen::testing;
@@ -78,6 +79,7 @@ TEST(Simulation, StepToNextRowAndProgress) {
 }
 
 TEST(Simulation, CancelInsideANeverSettlingDiscretePhase) {
+  ACUMEN_SKIP_TIMED_UNDER_SANITIZERS();
   sim::SimulationOptions o;
   o.limits.maxDiscreteSteps = 1'000'000'000;
   auto r =
@@ -98,6 +100,7 @@ TEST(Simulation, CancelInsideANeverSettlingDiscretePhase) {
 }
 
 TEST(Simulation, CancelInsideALongForLoop) {
+  ACUMEN_SKIP_TIMED_UNDER_SANITIZERS();
   auto r = start(
       "class Main(simulator)\n  private s := 0 end\n  for i = 0:3000  for j = 0:3000  s = j  end  "
       "end\nend\n");
