@@ -193,14 +193,15 @@ class BdfIntegrator final : public OdeIntegrator {
     return fail(out.str());
   }
 
-  // The message of dopri45 for the same case; the caller blames the variable's equation.
+  // dopri45's message for the same case (with "at t", as every bdf failure names the time);
+  // the caller blames the variable's equation.
   bool nonFiniteFailure() {
     errorVariable_ = nonFiniteVariable_;
     double tCur = t_;
     if (mem_) CVodeGetCurrentTime(mem_, &tCur);
     std::ostringstream out;
     out.precision(17);
-    out << "the derivative is not finite near t = " << tCur << " for every step size tried; "
+    out << "the derivative is not finite at t = " << tCur << " for every step size tried; "
         << "the variable concerned is " << system_->variableName(errorVariable_);
     return fail(out.str());
   }
