@@ -174,6 +174,19 @@ std::string textOf(const Value& v) {
   return std::to_string(n);
 }
 
+// The first kMaxTextCharacters code points of UTF-8 text, then "…" if anything was cut.
+void capText(std::string& text) {
+  size_t chars = 0;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) continue;  // a continuation byte
+    if (++chars > kMaxTextCharacters) {
+      text.resize(i);
+      text += "\u2026";
+      return;
+    }
+  }
+}
+
 bool fileReadable(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return f.good();
@@ -249,6 +262,7 @@ bool readEntry(const Value& e, uint32_t objectKey, uint32_t index, const SceneCo
                         (extra ? describeValue(*extra) : std::string("missing")),
                     diag);
       s.text = extra->isString() ? extra->str() : textOf(*extra);
+      capText(s.text);
       break;
     case ShapeKind::OBJ:
       if (!extra || !extra->isString())

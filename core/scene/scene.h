@@ -33,6 +33,11 @@ struct ShapeId {
   uint64_t key() const { return (static_cast<uint64_t>(object) << 32) | index; }
 };
 
+// A Text is drawn with at most this many characters (code points), the longer rest replaced by
+// "…": OpenSceneGraph builds geometry for each glyph, so 10^4 characters took 5 s and 500 MB
+// to render and 10^6 did not finish, and no screen shows more than a few hundred.
+inline constexpr size_t kMaxTextCharacters = 1000;
+
 struct Shape {
   ShapeId id;
   ShapeKind kind = ShapeKind::Sphere;
@@ -43,7 +48,8 @@ struct Shape {
   Vec3 colour{1, 1, 1};  // each component clamped to [0, 1] (10.6)
   Vec3 angles{0, 0, 0};  // [ax, ay, az] radians, as written; see shapeRotation()
   bool transparent = false;
-  // Text: the shown text (QUIRK-12 applied). OBJ: the resolved path of the file to load.
+  // Text: the shown text (QUIRK-12 applied; at most kMaxTextCharacters, see below). OBJ: the
+  // resolved path of the file to load.
   std::string text;
 
   friend bool operator==(const Shape&, const Shape&) = default;

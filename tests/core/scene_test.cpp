@@ -118,6 +118,22 @@ TEST_F(SceneForms, TextContentRulesAndQuirk12) {
   EXPECT_EQ(out[3].text, "-3");  // toward zero
 }
 
+TEST_F(SceneForms, ALongTextIsDrawnAsItsFirstThousandCharacters) {
+  // A 10^6-character Text made `render` build geometry for every glyph (> 120 s).
+  std::string million(1'000'000, 'a'), accents;
+  for (int k = 0; k < 600; ++k) accents += "\xC3\xA9\xE2\x82\xAC";  // 1200 characters: é€
+  const std::string exact(kMaxTextCharacters, 'b');
+  ASSERT_TRUE(ok(vec({entry("Text", num(0.3), Value::string(million), true),
+                      entry("Text", num(0.3), Value::string(accents), true),
+                      entry("Text", num(0.3), Value::string(exact), true)})));
+  EXPECT_EQ(out[0].text, std::string(kMaxTextCharacters, 'a') + "\u2026");
+  // Cut between characters, never inside one: 500 pairs of 2 + 3 bytes.
+  std::string firstThousand;
+  for (int k = 0; k < 500; ++k) firstThousand += "\xC3\xA9\xE2\x82\xAC";
+  EXPECT_EQ(out[1].text, firstThousand + "\u2026");
+  EXPECT_EQ(out[2].text, exact);  // not longer than the limit: unchanged
+}
+
 TEST_F(SceneForms, ObjPathIsUnderThe3DFolder) {
   ctx.objDirectory = "/models/_3D";
   ASSERT_TRUE(ok(entry("OBJ", num(2), str("car.obj"), true)));
