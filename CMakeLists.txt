@@ -12,6 +12,9 @@ endif()
 option(ACUMEN_BUILD_IDE "Build the Qt6 IDE" ON)
 option(ACUMEN_BUILD_TESTS "Build the tests" ON)
 option(ACUMEN_BUILD_BENCH "Build the benchmarks" ON)
+# The OpenSceneGraph layer (render/, `acumen-cli render`); the IDE and the benchmarks need it.
+# The sanitizer build (debug preset) leaves it out: OSMesa under ASan is slow and leaks.
+option(ACUMEN_BUILD_RENDER "Build render/ and acumen-cli-render (OpenSceneGraph, OSMesa)" ON)
 option(ACUMEN_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the debug preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -31,7 +34,11 @@ if(ACUMEN_BUILD_FUZZ)
 endif()
 
 add_subdirectory(core)
-add_subdirectory(render)
+if(ACUMEN_BUILD_RENDER)
+  add_subdirectory(render)
+elseif(ACUMEN_BUILD_IDE OR ACUMEN_BUILD_BENCH)
+  message(FATAL_ERROR "ACUMEN_BUILD_IDE and ACUMEN_BUILD_BENCH need ACUMEN_BUILD_RENDER")
+endif()
 add_subdirectory(app)
 if(ACUMEN_BUILD_TESTS)
   enable_testing()

@@ -13,7 +13,9 @@
 include(GNUInstallDirs)
 
 install(TARGETS acumen-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS acumen-cli-render RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/acumen)
+if(TARGET acumen-cli-render)
+  install(TARGETS acumen-cli-render RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/acumen)
+endif()
 if(TARGET acumen)
   install(TARGETS acumen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

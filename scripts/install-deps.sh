@@ -11,7 +11,7 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev
   xvfb xauth imagemagick fonts-dejavu-core ffmpeg
   dpkg-dev desktop-file-utils shared-mime-info libxml2-utils man-db
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

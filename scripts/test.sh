@@ -7,12 +7,15 @@ bash scripts/build.sh
 xvfb-run -a -s "-screen 0 1600x1200x24" ctest --preset default "$@"
 # The package: install into a scratch prefix, run the installed programs, build and check the .deb.
 bash scripts/test-install.sh build
-# Sanitizers and fuzzing (opt-in until the whole debug suite has been seen to pass once on a quiet
-# machine; see tests/fuzz/README.md): the debug preset (clang, ASan + UBSan, libFuzzer coverage)
-# builds the engine, the CLI and the fuzz targets; it runs the core and CLI tests, replays every
-# stored fuzz input and fuzzes each target for 20 s.
-if [ "${ACUMEN_SANITIZERS:-0}" = 1 ]; then
+# Sanitizers and fuzzing (tests/fuzz/README.md: what it builds and what it costs): the debug
+# preset (clang, ASan + UBSan, -O1 -gline-tables-only, lld, libFuzzer coverage) builds the
+# engine, the CLI, the core and CLI tests and the fuzz targets (no IDE, no render layer); it
+# runs those tests (timed ones skip themselves under ASan), replays every stored fuzz input and
+# fuzzes each target (ACUMEN_FUZZ_SECONDS = 30 s per target, the stored inputs included).
+# Every sanitizer report fails the run.
+# ACUMEN_SANITIZERS=0 skips the stage (a quick local run).
+if [ "${ACUMEN_SANITIZERS:-1}" = 1 ]; then
   cmake --preset debug >/dev/null
   cmake --build --preset debug -j "$(nproc)"
-  xvfb-run -a -s "-screen 0 1600x1200x24" ctest --preset debug
+  ctest --preset debug
 fi

@@ -11,12 +11,15 @@ endfunction()
 acumen_tests_in(core core acumen::core)
 # The sanitizer build (debug preset) runs the core and CLI tests only, so it skips these.
 option(ACUMEN_BUILD_RENDER_TESTS "Build the render/ tests" ON)
-if(ACUMEN_BUILD_RENDER_TESTS)
+if(ACUMEN_BUILD_RENDER AND ACUMEN_BUILD_RENDER_TESTS)
   acumen_tests_in(render render acumen::render)
 endif()
 
 # Command-line tests run the real acumen-cli binary.
 file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
+if(NOT ACUMEN_BUILD_RENDER)
+  list(FILTER CLI_TEST_SOURCES EXCLUDE REGEX "/render_test\\.cpp$")
+endif()
 foreach(src ${CLI_TEST_SOURCES})
   get_filename_component(stem ${src} NAME_WE)
   acumen_add_gtest(NAME cli_${stem} SOURCES ${src} LIBS acumen::core LABELS cli)

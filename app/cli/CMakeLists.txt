@@ -17,8 +17,10 @@ file(RELATIVE_PATH ACUMEN_RENDER_HELPER_REL
      "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBEXECDIR}/acumen")
 target_compile_definitions(acumen-cli PRIVATE ACUMEN_RENDER_HELPER_REL="${ACUMEN_RENDER_HELPER_REL}")
 
-add_executable(acumen-cli-render main.cpp render.cpp)
-acumen_set_warnings(acumen-cli-render)
-target_link_libraries(acumen-cli-render PRIVATE acumen::render acumen::core)
-# Building acumen-cli builds its renderer too, so `acumen-cli render` works in the build tree.
-add_dependencies(acumen-cli acumen-cli-render)
+if(ACUMEN_BUILD_RENDER)
+  add_executable(acumen-cli-render main.cpp render.cpp)
+  acumen_set_warnings(acumen-cli-render)
+  target_link_libraries(acumen-cli-render PRIVATE acumen::render acumen::core)
+  # Building acumen-cli builds its renderer too, so `acumen-cli render` works in the build tree.
+  add_dependencies(acumen-cli acumen-cli-render)
+endif()

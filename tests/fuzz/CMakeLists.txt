@@ -1,9 +1,12 @@
 # libFuzzer targets (tests/fuzz/README.md). Built when ACUMEN_BUILD_FUZZ is on, which needs
 # clang: the `debug` preset turns it on and compiles the whole project with ASan + UBSan and
 # -fsanitize=fuzzer-no-link (coverage for the fuzzer), see the top-level CMakeLists.txt.
-# CTest replays every stored input (corpus/ and crashes/) and fuzzes each target for
-# ACUMEN_FUZZ_SECONDS seconds into a scratch corpus in the build folder.
-set(ACUMEN_FUZZ_SECONDS 20 CACHE STRING "seconds of fuzzing per target in CTest")
+# One CTest test per target: libFuzzer first runs every stored input (corpus/, crashes/ and
+# the seeds; a crash or sanitizer report in any fails the test), then fuzzes into a scratch
+# corpus in the build folder until ACUMEN_FUZZ_SECONDS have passed in all (the stored-input
+# pass always completes, even when it takes longer). One pass over the stored inputs, not two:
+# under ASan it is most of the cost.
+set(ACUMEN_FUZZ_SECONDS 30 CACHE STRING "seconds per fuzz target in CTest, stored inputs included")
 set(ACUMEN_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # The models of the project are seeds of the two model targets (read only; new inputs go to
 # the scratch corpus). Not tests/data/sym: its expansion-budget case takes 5 s even in a
@@ -21,15 +24,12 @@ foreach(target frontend pipeline scene)
   if(NOT target STREQUAL "scene")
     list(APPEND stored ${ACUMEN_MODEL_SEEDS})
   endif()
-  # Every stored input once (a crash or sanitizer report fails the test).
-  add_test(NAME fuzz_${target}_replay
-           COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
-                   $<TARGET_FILE:fuzz_${target}> -runs=0 -rss_limit_mb=2048 -timeout=30 ${stored})
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${target})
   file(MAKE_DIRECTORY ${scratch} ${scratch}-artifacts)
-  add_test(NAME fuzz_${target}_run
-           COMMAND $<TARGET_FILE:fuzz_${target}> -max_total_time=${ACUMEN_FUZZ_SECONDS}
-                   -rss_limit_mb=2048 -timeout=10 -max_len=16384 -print_final_stats=1
+  add_test(NAME fuzz_${target}
+           COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                   $<TARGET_FILE:fuzz_${target}> -max_total_time=${ACUMEN_FUZZ_SECONDS}
+                   -rss_limit_mb=2048 -timeout=30 -max_len=16384 -print_final_stats=1
                    -artifact_prefix=${scratch}-artifacts/ ${scratch} ${stored})
-  set_tests_properties(fuzz_${target}_replay fuzz_${target}_run PROPERTIES LABELS fuzz TIMEOUT 600)
+  set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz TIMEOUT 600)
 endforeach()
