@@ -783,13 +783,18 @@ ExprPtr Parser::parseParenAtom() {
   take();
   SourceRange r{open.range.begin, prevEnd_};
   if (items.size() == 1) {
-    if (at(Tok::Prime)) {
-      Diagnostic d = expectedDiag("operator");
-      d.message += " (the derivative notation (e)' of Acumen 2016 is not supported; use ddt(e))";
-      report(std::move(d));
-      throw ParseAbort{};
-    }
-    return std::move(items[0]);
+    if (!at(Tok::Prime)) return std::move(items[0]);
+    // (e)' ... : Parser.difExpr. Every prime is one derivative: of time, or, when a bracket
+    // follows, partial with respect to each bracketed expression.
+    ExprPtr e = std::move(items[0]);
+    int primes = 0;
+    while (accept(Tok::Prime)) ++primes;
+    if (!at(Tok::LBracket)) return derivatives2016(std::move(e), primes, nullptr, r);
+    take();
+    std::vector<ExprPtr> wrt;
+    if (at(Tok::RBracket)) fail("expression");
+    parseArgs(wrt, Tok::RBracket);
+    return derivatives2016(std::move(e), primes, &wrt, r);
   }
   if (allWrapped) {
     for (ExprPtr& e : items) {
@@ -802,29 +807,31 @@ ExprPtr Parser::parseParenAtom() {
   return vec(std::move(items), r);
 }
 
-// Ident { "'" } "[" [ Expr { "," Expr } ] "]" { "'" }    a partial derivative (QUIRK-17; section 6)
-// | VarName [ Args ]                                     a name, a call, or indexing
+// Ident { "'" } "[" Expr { "," Expr } "]" { "'" }    a partial derivative (QUIRK-17; section 6)
+// | VarName [ Args ]                                 a name, a call, or indexing
 ExprPtr Parser::parseIdentAtom() {
   uint32_t begin = tok().range.begin;
   Name n = parseVarName();
   if (at(Tok::LBracket)) {
+    // Parser.difVar and Parser.lagrange: L'[q] is dif(L, q) with L unprimed, L''[q] twice,
+    // L'[q, r] the vector of both, and primes after the bracket are time derivatives.
+    Token lb = take();
+    std::vector<ExprPtr> wrt;
+    if (at(Tok::RBracket)) fail("expression");
+    parseArgs(wrt, Tok::RBracket);
+    SourceRange r{begin, prevEnd_};
+    auto base = std::make_unique<Expr>(ExprKind::Var, SourceRange{begin, lb.range.begin});
+    base->name = Name{n.id, 0};
     if (n.primes == 0) {
       // QUIRK-17: v[1] is just v (a derivative of order 0). Warn, it is never what was meant.
-      Token lb = tok();
-      std::vector<ExprPtr> ignored;
-      take();
-      parseArgs(ignored, Tok::RBracket);
       warning(DiagKind::Other, {lb.range.begin, prevEnd_},
               "'" + n.str() + "[...]' is a derivative of order 0, i.e. just " + n.str() +
                   " (QUIRK-17); index with parentheses: " + n.str() + "(i)");
-    } else {
-      Diagnostic d = expectedDiag("operator");
-      d.message +=
-          " (the partial derivative notation L'[q] of Acumen 2016 is not supported; use "
-          "partial(L, q))";
-      report(std::move(d));
-      throw ParseAbort{};
     }
+    ExprPtr e = derivatives2016(std::move(base), n.primes, &wrt, r);
+    int more = 0;
+    while (accept(Tok::Prime)) ++more;
+    return derivatives2016(std::move(e), more, nullptr, {begin, prevEnd_});
   }
   if (at(Tok::LParen)) {
     DepthGuard depth(*this);
@@ -839,6 +846,28 @@ ExprPtr Parser::parseIdentAtom() {
   auto e = std::make_unique<Expr>(ExprKind::Var, SourceRange{begin, prevEnd_});
   e->name = std::move(n);
   return e;
+}
+
+// The 2016 derivative notation (6.1) as the symbolic operators of L 14.3, marked so that no
+// field can turn them into indexing: `primes` time derivatives ddt(ddt(e)) when `wrt` is null,
+// else `primes` partials with respect to each element of `wrt` (a vector when there are several).
+ExprPtr Parser::derivatives2016(ExprPtr e, int primes, std::vector<ExprPtr>* wrt, SourceRange r) {
+  auto repeated = [&](ExprPtr x, const Expr* v) {
+    for (int k = 0; k < primes; ++k) {
+      auto d = std::make_unique<Expr>(ExprKind::Call, r);
+      d->name = Name{v ? "partial" : "ddt", 0};
+      d->text = kDerivativeNotation;
+      d->args.push_back(std::move(x));
+      if (v) d->args.push_back(v->clone());
+      x = std::move(d);
+    }
+    return x;
+  };
+  if (!wrt) return repeated(std::move(e), nullptr);
+  if (wrt->size() == 1) return repeated(std::move(e), wrt->front().get());
+  std::vector<ExprPtr> elems;
+  for (const ExprPtr& v : *wrt) elems.push_back(repeated(e->clone(), v.get()));
+  return vec(std::move(elems), r);
 }
 
 // ( "zeros" | "ones" ) "(" IntLit { "," IntLit } ")"  -> nested vectors of the integers 0 / 1

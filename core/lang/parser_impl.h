@@ -176,6 +176,7 @@ class Parser {
   ExprPtr parseAtom2015();
   ExprPtr parseParenAtom();
   ExprPtr parseIdentAtom();
+  ExprPtr derivatives2016(ExprPtr e, int primes, std::vector<ExprPtr>* wrt, SourceRange r);
   ExprPtr parseZerosOnes();
   ExprPtr indexExpr(ExprPtr base, SourceRange r);
   size_t matchingParen(size_t open) const;

@@ -215,6 +215,15 @@ class Printer2015 {
           out += '(';
           list(e.args, 1);
           out += ')';
+        } else if (e.text == kDerivativeNotation) {  // (e)' and (e)'[v] (6.1)
+          out += '(';
+          expr(*e.args[0], kLet);
+          out += ")'";
+          if (e.args.size() == 2) {
+            out += '[';
+            expr(*e.args[1], kLet);
+            out += ']';
+          }
         } else if (isCrossOrDot(e)) {  // infix keywords (1.2)
           expr(*e.args[0], kMultiplicative);
           out += ' ' + e.name.id + ' ';

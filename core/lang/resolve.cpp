@@ -239,6 +239,17 @@ class Resolver {
         diags_.add(std::move(d));
         return;
       }
+      if (existing >= 0 && addingPrivates && prog_.dialect == Dialect::Acumen2015) {
+        // HEAD adds the initial values to the object in order, so the last one counts (the
+        // 2015 corpus has `initially r = 0, ..., r = 0`). Keep that, with a warning.
+        Diagnostic d{Severity::Warning,
+                     DiagKind::DuplicateDeclaration,
+                     r,
+                     n.str() + " declared twice in 'initially'; the last initial value counts",
+                     {{rc.fieldRanges[static_cast<size_t>(existing)], "first declared here"}}};
+        diags_.add(std::move(d));
+        return;
+      }
       if (existing >= 0) {
         diags_.error(DiagKind::DuplicateDeclaration, r, n.str() + " declared twice");
         return;

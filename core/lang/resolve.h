@@ -24,6 +24,9 @@ namespace acumen {
 
 inline constexpr const char* kIndexCall = "()";
 inline constexpr const char* kDynamicCreate = "dynamic";
+// `text` of a `partial`/`ddt` Call written in the 2016 derivative notation (DIALECT-2015 6.1:
+// `(e)'`, `L'[q]`): always the symbolic operator, even where a field of that name is in scope.
+inline constexpr const char* kDerivativeNotation = "'";
 
 struct ResolvedInit {
   int slot;  // field slot written by this initialiser

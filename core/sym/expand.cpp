@@ -2,6 +2,8 @@
 // DAG -> AST. One Graph per class, so every expansion in a class shares its nodes.
 #include "core/sym/expand.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -9,6 +11,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/lang/resolve.h"
 #include "core/sym/diff.h"
 #include "core/sym/emit.h"
 #include "core/sym/expr.h"
@@ -33,6 +36,30 @@ bool isPartialCall(const Expr& e) {
 bool isDdtCall(const Expr& e) {
   return e.kind == ExprKind::Call && e.name.primes == 0 && e.args.size() == 1 &&
          (e.name.id == "ddt" || e.name.id == "dif");
+}
+// Written in the 2016 notation (e)', L'[q] (DIALECT-2015 6.1): never indexing.
+bool isNotation2016(const Expr& e) {
+  return e.kind == ExprKind::Call && e.text == kDerivativeNotation;
+}
+
+// An equation whose left side is not a name, a field or an indexed name (DIALECT-2015 6.2 step
+// 5): `m*x'' + k*x = 0`, `L'[t']' - L'[t] = torque`, `A * trans(v) + = b`. The symbolic pass
+// solves the undirected equations of one statement list together.
+bool isUndirected(const Stmt& st) {
+  if (st.kind != StmtKind::Assign || st.exprs.size() != 2) return false;
+  if (st.assign != AssignKind::Continuous && st.assign != AssignKind::Discrete) return false;
+  const Expr& t = *st.exprs[0];
+  switch (t.kind) {
+    case ExprKind::Var:
+    case ExprKind::Field:
+      return false;
+    case ExprKind::Call:
+      if (isNotation2016(t)) return true;
+      return !(t.name.id == kIndexCall && !t.args.empty() &&
+               (t.args[0]->kind == ExprKind::Var || t.args[0]->kind == ExprKind::Field));
+    default:
+      return true;
+  }
 }
 
 std::optional<std::vector<double>> colour(const std::string& id) {
@@ -86,13 +113,28 @@ class ClassExpander {
   // ---- operators
   bool partialOf(const Expr& call, SymVal& out);
   bool ddtOf(const Expr& call, SymVal& out);
-  bool ddtValue(const SymVal& v, SourceRange range, SymVal& out);
+  bool ddtValue(const SymVal& v, SourceRange range, SymVal& out, bool strict = false);
   bool coordinateOf(const Expr& arg, Name& out);
+  bool coordinatesOf(const Expr& call, std::vector<Name>& out, bool& vector);
   void reportDiffFailure(const DiffFailure& f, SourceRange range);
   bool checkBudget(SourceRange range);
 
   // ---- rewriting the class body
   void rewriteStmts(std::vector<StmtPtr>& body);
+  // ---- the 2016 equations (DIALECT-2015 6.2, 6.5)
+  std::optional<std::vector<ExprPtr>> staticElements(const Expr& coll);
+  void unrollStatic(std::vector<StmtPtr>& body);
+  std::set<Name> directedIn(const std::vector<StmtPtr>& body) const;
+  void variablesOf(NodeId root, std::vector<Name>& out, std::set<NodeId>& seen) const;
+  void solveUndirected(std::vector<StmtPtr>& body, bool discrete);
+  bool solveGroup(const std::vector<StmtPtr>& body, const std::vector<size_t>& at, bool discrete,
+                  std::vector<StmtPtr>& out);
+  std::vector<Name> unknownsOf(const std::vector<StmtPtr>& body,
+                               const std::vector<NodeId>& residuals, bool discrete) const;
+  bool checkSolvable(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
+                     const std::vector<SourceRange>& rRange, SourceRange where);
+  bool solveLinearSymbolic(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
+                           const std::vector<SourceRange>& rRange, std::vector<NodeId>& sol);
   void rewriteStmt(StmtPtr& st);
   void rewriteExpr(ExprPtr& e);
   bool replaceCall(ExprPtr& e);
@@ -144,6 +186,9 @@ class ClassExpander {
 
   // Rewriting state: locals at the current point of the class body.
   std::vector<Name> siteLocals_;
+  // The directed variables of each enclosing statement list (innermost last).
+  std::vector<std::set<Name>> directedStack_;
+  bool staticEval_ = false;  // evaluating a foreach collection: length() of known vectors folds
 };
 
 // ------------------------------------------------------------------ facts
@@ -159,6 +204,7 @@ bool hasSymbolic(const Expr& e) {
 bool hasSymbolic(const std::vector<StmtPtr>& body) {
   for (const StmtPtr& st : body) {
     if (st->kind == StmtKind::Implicit || st->kind == StmtKind::Lagrange) return true;
+    if (isUndirected(*st)) return true;
     for (const ExprPtr& e : st->exprs) {
       if (e && hasSymbolic(*e)) return true;
     }
@@ -408,6 +454,72 @@ NodeId dotNodes(Graph& g, const SymVal& u, const SymVal& v) {
   return s;
 }
 
+// Matrices as the evaluator reads them (core/eval/builtins.cpp toMatrix / fromMatrix, HEAD's
+// SymbolicCommon): a vector of vectors is a matrix of rows, a flat vector one row; a result of
+// one row is a flat vector.
+bool isMatrixVal(const SymVal& v) {
+  if (!v.isVec || v.elems.empty()) return false;
+  for (const SymVal& r : v.elems) {
+    if (!allScalar(r)) return false;
+  }
+  return true;
+}
+
+std::optional<std::vector<std::vector<NodeId>>> rowsOf(const SymVal& v) {
+  std::vector<std::vector<NodeId>> m;
+  if (isMatrixVal(v)) {
+    for (const SymVal& r : v.elems) {
+      m.emplace_back();
+      for (const SymVal& x : r.elems) m.back().push_back(x.node);
+    }
+  } else if (allScalar(v) && !v.elems.empty()) {
+    m.emplace_back();
+    for (const SymVal& x : v.elems) m.back().push_back(x.node);
+  } else {
+    return std::nullopt;
+  }
+  for (const auto& r : m) {
+    if (r.size() != m[0].size()) return std::nullopt;
+  }
+  return m;
+}
+
+SymVal fromRows(const std::vector<std::vector<NodeId>>& m) {
+  auto row = [](const std::vector<NodeId>& r) {
+    std::vector<SymVal> out;
+    for (NodeId x : r) out.push_back(SymVal::scalar(x));
+    return SymVal::vec(std::move(out));
+  };
+  if (m.size() == 1) return row(m[0]);
+  std::vector<SymVal> rows;
+  for (const auto& r : m) rows.push_back(row(r));
+  return SymVal::vec(std::move(rows));
+}
+
+std::optional<SymVal> matrixProduct(Graph& g, const SymVal& a, const SymVal& b) {
+  auto x = rowsOf(a), y = rowsOf(b);
+  if (!x || !y || (*x)[0].size() != y->size()) return std::nullopt;
+  std::vector<std::vector<NodeId>> r(x->size(), std::vector<NodeId>((*y)[0].size()));
+  for (size_t i = 0; i < x->size(); ++i) {
+    for (size_t j = 0; j < (*y)[0].size(); ++j) {
+      NodeId s = g.mul((*x)[i][0], (*y)[0][j]);
+      for (size_t l = 1; l < y->size(); ++l) s = g.add(s, g.mul((*x)[i][l], (*y)[l][j]));
+      r[i][j] = s;
+    }
+  }
+  return fromRows(r);
+}
+
+std::optional<SymVal> transposed(const SymVal& v) {
+  auto m = rowsOf(v);
+  if (!m) return std::nullopt;
+  std::vector<std::vector<NodeId>> t((*m)[0].size(), std::vector<NodeId>(m->size()));
+  for (size_t i = 0; i < m->size(); ++i) {
+    for (size_t j = 0; j < (*m)[i].size(); ++j) t[j][i] = (*m)[i][j];
+  }
+  return fromRows(t);
+}
+
 bool ClassExpander::convertBinary(const Expr& e, SymVal& out) {
   SymVal a, b;
   if (!convert(*e.args[0], a) || !convert(*e.args[1], b)) return false;
@@ -445,6 +557,13 @@ bool ClassExpander::convertBinary(const Expr& e, SymVal& out) {
   }
   // `^` on a vector, `*` and `/` of two vectors: not element-wise in 2013 (an error there, a
   // matrix product later), so left to the evaluator.
+  if (e.op == BinOp::Mul && a.isVec && b.isVec && (isMatrixVal(a) || isMatrixVal(b))) {
+    std::optional<SymVal> p = matrixProduct(g_, a, b);
+    if (p) {
+      out = std::move(*p);
+      return true;
+    }
+  }
   bool plainPowOnVector = e.op == BinOp::Pow && (a.isVec || b.isVec);
   if (op == Op::Count || (a.isVec && b.isVec && !vecVec) || plainPowOnVector) {
     out = makeExt(e, {std::move(a), std::move(b)});
@@ -509,12 +628,24 @@ bool ClassExpander::convertIndexing(const Expr& e, SymVal& out) {
 }
 
 bool ClassExpander::convertCall(const Expr& e, SymVal& out) {
-  if (isLocal(e.name) || fields_.count(e.name)) return convertIndexing(e, out);
+  bool notation = isNotation2016(e);
+  if (!notation && (isLocal(e.name) || fields_.count(e.name))) return convertIndexing(e, out);
   if (isPartialCall(e)) return partialOf(e, out);
   if (isDdtCall(e)) return ddtOf(e, out);
   std::vector<SymVal> args;
   if (!convertChildren(e, args)) return false;
   const std::string& f = e.name.primes == 0 ? e.name.id : std::string();
+  if (f == "length" && args.size() == 1 && args[0].isVec && staticEval_) {
+    out = SymVal::scalar(g_.constant(static_cast<double>(args[0].elems.size()), true));
+    return true;
+  }
+  if (f == "trans" && args.size() == 1 && args[0].isVec) {
+    std::optional<SymVal> t = transposed(args[0]);
+    if (t) {
+      out = std::move(*t);
+      return true;
+    }
+  }
   Op op = functionOp(f, static_cast<int>(args.size()));
   if (op != Op::Count && op != Op::Signum) {
     if (args.size() == 1) {
@@ -678,24 +809,80 @@ bool ClassExpander::coordinateOf(const Expr& arg, Name& out) {
   return true;
 }
 
-bool ClassExpander::partialOf(const Expr& call, SymVal& out) {
-  Name v;
-  if (!coordinateOf(*call.args[1], v)) return false;
-  std::optional<Name> saved = exclude_;
-  exclude_ = v;
-  SymVal e;
-  bool ok = convert(*call.args[0], e);
-  exclude_ = saved;
-  if (!ok || !checkBudget(call.range)) return false;
-  DiffFailure fail;
-  if (!partial(g_, e, g_.symbol(v), out, &fail)) {
-    if (checkBudget(call.range)) reportDiffFailure(fail, call.range);
-    return false;
+// The variables of L'[v] (DIALECT-2015 6.1): `v` may be any expression that the pass reduces
+// to a field of self (`q(i)` with q = (x, y) and i unrolled, `(q(i))'`), or to a vector of
+// such fields, which gives the vector of the partials.
+bool ClassExpander::coordinatesOf(const Expr& call, std::vector<Name>& out, bool& vector) {
+  const Expr& arg = *call.args[1];
+  vector = false;
+  bool plain = (arg.kind == ExprKind::Var && !isLocal(arg.name) &&
+                !(definitions_.count(arg.name) && arg.name != exclude_)) ||
+               arg.kind == ExprKind::Field;
+  if (!isNotation2016(call) || plain) {
+    Name n;
+    if (!coordinateOf(arg, n)) return false;
+    out.push_back(n);
+    return true;
   }
+  SymVal v;
+  if (!convert(arg, v) || !checkBudget(arg.range)) return false;
+  auto leaf = [&](const SymVal& x, Name& n) {
+    if (x.isVec || g_.node(x.node).op != Op::Sym || g_.symbolInfo(x.node).index >= 0) return false;
+    n = g_.symbolInfo(x.node).name;
+    return fields_.count(n) > 0;
+  };
+  Name n;
+  if (leaf(v, n)) {
+    out.push_back(n);
+    return true;
+  }
+  bool ok = v.isVec && !v.elems.empty();
+  for (const SymVal& x : v.elems) {
+    ok = ok && leaf(x, n);
+    if (ok) out.push_back(n);
+  }
+  if (ok) {
+    vector = true;
+    return true;
+  }
+  EmitOptions eo;
+  eo.range = arg.range;
+  eo.share = false;
+  std::string written = printExpr(arg), value = printExpr(*emitExpr(g_, v, eo));
+  diags_.error(DiagKind::CannotDifferentiate, arg.range,
+               written + " is not a variable for partial differentiation (" +
+                   (value == written ? "" : "it is " + value + "; ") + "write a field of " +
+                   cls_.name + ", e.g. x or x')");
+  return false;
+}
+
+bool ClassExpander::partialOf(const Expr& call, SymVal& out) {
+  std::vector<Name> vs;
+  bool vector = false;
+  if (!coordinatesOf(call, vs, vector)) return false;
+  std::vector<SymVal> parts;
+  for (const Name& v : vs) {
+    std::optional<Name> saved = exclude_;
+    exclude_ = v;
+    SymVal e;
+    bool ok = convert(*call.args[0], e);
+    exclude_ = saved;
+    if (!ok || !checkBudget(call.range)) return false;
+    DiffFailure fail;
+    SymVal d;
+    if (!partial(g_, e, g_.symbol(v), d, &fail)) {
+      if (checkBudget(call.range)) reportDiffFailure(fail, call.range);
+      return false;
+    }
+    parts.push_back(std::move(d));
+  }
+  out = vector ? SymVal::vec(std::move(parts)) : std::move(parts[0]);
   return checkBudget(call.range);
 }
 
-bool ClassExpander::ddtValue(const SymVal& v, SourceRange range, SymVal& out) {
+// `strict` (the 2016 notation, SD.td): every variable has a time derivative, so an undeclared
+// one is an error rather than a constant.
+bool ClassExpander::ddtValue(const SymVal& v, SourceRange range, SymVal& out, bool strict) {
   std::vector<NodeId> roots;
   flatten(v, roots);
   for (NodeId n : topoOrder(g_, roots)) {
@@ -717,6 +904,12 @@ bool ClassExpander::ddtValue(const SymVal& v, SourceRange range, SymVal& out) {
       r = g_.symbol(next, sym.index);
       return true;
     }
+    if (strict) {
+      diags_.error(DiagKind::TimeDerivativeUnknown, range,
+                   "time derivative of " + sym.name.str() + " unknown: " + next.str() +
+                       " is not declared (declare it in 'initially')");
+      return false;
+    }
     if (contAssigned_.count(sym.name)) {
       diags_.error(DiagKind::TimeDerivativeUnknown, range,
                    "time derivative of " + sym.name.str() + " unknown: " + next.str() +
@@ -737,7 +930,7 @@ bool ClassExpander::ddtValue(const SymVal& v, SourceRange range, SymVal& out) {
 bool ClassExpander::ddtOf(const Expr& call, SymVal& out) {
   SymVal e;
   if (!convert(*call.args[0], e) || !checkBudget(call.range)) return false;
-  return ddtValue(e, call.range, out);
+  return ddtValue(e, call.range, out, isNotation2016(call));
 }
 
 // ------------------------------------------------------------------ rewriting
@@ -788,7 +981,7 @@ void ClassExpander::rewriteExpr(ExprPtr& e) {
   if (!e) return;
   bool named = std::find(siteLocals_.begin(), siteLocals_.end(), e->name) != siteLocals_.end() ||
                fields_.count(e->name);
-  if ((isPartialCall(*e) || isDdtCall(*e)) && !named) {
+  if ((isPartialCall(*e) || isDdtCall(*e)) && (!named || isNotation2016(*e))) {
     replaceCall(e);
     return;
   }
@@ -815,7 +1008,414 @@ void ClassExpander::rewriteExpr(ExprPtr& e) {
 }
 
 void ClassExpander::rewriteStmts(std::vector<StmtPtr>& body) {
+  unrollStatic(body);
+  directedStack_.push_back(directedIn(body));
+  solveUndirected(body, false);
+  solveUndirected(body, true);
   for (StmtPtr& st : body) rewriteStmt(st);
+  directedStack_.pop_back();
+}
+
+// ------------------------------------------------------------------ the 2016 equations
+
+bool hasNotation2016(const Expr& e) {
+  if (isNotation2016(e)) return true;
+  for (const ExprPtr& a : e.args) {
+    if (a && hasNotation2016(*a)) return true;
+  }
+  return false;
+}
+
+// Does a statement list hold what only an unrolled foreach can give (6.2 step 4): undirected
+// equations, or derivatives in the 2016 notation (whose variable may name the loop index)?
+bool needsUnrolling(const std::vector<StmtPtr>& body) {
+  for (const StmtPtr& st : body) {
+    if (isUndirected(*st)) return true;
+    for (const ExprPtr& e : st->exprs) {
+      if (e && hasNotation2016(*e)) return true;
+    }
+    if (needsUnrolling(st->body) || needsUnrolling(st->elseBody)) return true;
+    for (const SwitchCase& c : st->cases) {
+      if (needsUnrolling(c.body)) return true;
+    }
+  }
+  return false;
+}
+
+bool hasUndirected(const std::vector<StmtPtr>& body) {
+  for (const StmtPtr& st : body) {
+    if (isUndirected(*st) || hasUndirected(st->body) || hasUndirected(st->elseBody)) return true;
+    for (const SwitchCase& c : st->cases) {
+      if (hasUndirected(c.body)) return true;
+    }
+  }
+  return false;
+}
+
+// `e` with every free occurrence of the variable `n` replaced by a copy of `value`.
+void substituteVar(ExprPtr& e, const Name& n, const Expr& value) {
+  if (!e) return;
+  if (e->kind == ExprKind::Var && e->name == n) {
+    SourceRange r = e->range;
+    e = value.clone();
+    e->range = r;
+    return;
+  }
+  if (e->kind == ExprKind::Let) {
+    for (size_t i = 0; i + 1 < e->args.size(); ++i) substituteVar(e->args[i], n, value);
+    if (std::find(e->names.begin(), e->names.end(), n) == e->names.end())
+      substituteVar(e->args.back(), n, value);
+    return;
+  }
+  if (e->kind == ExprKind::Sum) {
+    substituteVar(e->args[1], n, value);
+    if (e->name == n) return;
+    substituteVar(e->args[0], n, value);
+    if (e->args.size() > 2) substituteVar(e->args[2], n, value);
+    return;
+  }
+  for (ExprPtr& a : e->args) substituteVar(a, n, value);
+}
+
+void substituteVar(std::vector<StmtPtr>& body, const Name& n, const Expr& value) {
+  for (StmtPtr& st : body) {
+    for (ExprPtr& e : st->exprs) substituteVar(e, n, value);
+    if (st->kind == StmtKind::For && st->name == n) continue;
+    substituteVar(st->body, n, value);
+    substituteVar(st->elseBody, n, value);
+    for (SwitchCase& c : st->cases) {
+      substituteVar(c.claim, n, value);
+      substituteVar(c.body, n, value);
+    }
+  }
+}
+
+// The elements of a foreach collection known when the model is loaded: a range with constant
+// bounds (`0 : length(q) - 1` with q defined as a vector of known length) or a vector literal.
+std::optional<std::vector<ExprPtr>> ClassExpander::staticElements(const Expr& coll) {
+  auto constInt = [&](const Expr& x) -> std::optional<int64_t> {
+    beginSite();
+    staticEval_ = true;
+    SymVal v;
+    bool ok = convert(x, v);
+    staticEval_ = false;
+    if (!ok || v.isVec || !g_.isConst(v.node) || !g_.node(v.node).isInt) return std::nullopt;
+    return static_cast<int64_t>(g_.node(v.node).value);
+  };
+  std::vector<ExprPtr> out;
+  if (coll.kind == ExprKind::Range) {
+    auto lo = constInt(*coll.args[0]);
+    auto hi = constInt(*coll.args.back());
+    std::optional<int64_t> step = coll.args.size() == 3 ? constInt(*coll.args[1]) : 1;
+    if (!lo || !hi || !step || *step == 0) return std::nullopt;
+    int64_t count = *step > 0 ? (*hi >= *lo ? (*hi - *lo) / *step + 1 : 0)
+                              : (*lo >= *hi ? (*lo - *hi) / -*step + 1 : 0);
+    if (count > 1000) return std::nullopt;
+    for (int64_t k = 0; k < count; ++k) {
+      auto lit = std::make_unique<Expr>(ExprKind::IntLit, coll.range);
+      lit->ival = static_cast<int32_t>(*lo + k * *step);
+      out.push_back(std::move(lit));
+    }
+    return out;
+  }
+  if (coll.kind == ExprKind::Vector) {
+    for (const ExprPtr& a : coll.args) out.push_back(a->clone());
+    return out;
+  }
+  return std::nullopt;
+}
+
+// 6.2 step 4: a foreach over a static collection whose body needs it is replaced by one copy of
+// its body per element, the loop variable replaced by the element.
+void ClassExpander::unrollStatic(std::vector<StmtPtr>& body) {
+  for (size_t i = 0; i < body.size(); ++i) {
+    Stmt& st = *body[i];
+    if (st.kind != StmtKind::For || !needsUnrolling(st.body)) continue;
+    std::optional<std::vector<ExprPtr>> elems = staticElements(*st.exprs[0]);
+    if (!elems) {
+      if (!hasUndirected(st.body)) continue;
+      diags_.error(DiagKind::UnknownsEquationsMismatch, st.exprs[0]->range,
+                   "the collection of a foreach that holds implicit equations must be known "
+                   "when the model is loaded (a range with constant bounds, e.g. 0 : "
+                   "length(q) - 1 with q defined as a vector, or a vector written out)");
+      body.erase(body.begin() + static_cast<std::ptrdiff_t>(i));
+      --i;
+      continue;
+    }
+    std::vector<StmtPtr> copies;
+    for (const ExprPtr& v : *elems) {
+      for (const StmtPtr& s : st.body) {
+        std::vector<StmtPtr> one;
+        one.push_back(s->clone());
+        substituteVar(one, st.name, *v);
+        copies.push_back(std::move(one[0]));
+      }
+    }
+    body.erase(body.begin() + static_cast<std::ptrdiff_t>(i));
+    body.insert(body.begin() + static_cast<std::ptrdiff_t>(i),
+                std::make_move_iterator(copies.begin()), std::make_move_iterator(copies.end()));
+    --i;  // the copies may hold foreach loops of their own
+  }
+}
+
+// The variables a statement list defines by directed equations, with their lower derivatives
+// (BTA.getDirectedVars); an `if` contributes those both of its branches define.
+std::set<Name> ClassExpander::directedIn(const std::vector<StmtPtr>& body) const {
+  std::set<Name> out;
+  for (const StmtPtr& st : body) {
+    if (st->kind == StmtKind::Assign && st->assign == AssignKind::Continuous &&
+        st->exprs.size() == 2) {
+      if (std::optional<Name> n = targetName(*st->exprs[0])) {
+        for (int p = 0; p <= n->primes; ++p) out.insert(Name{n->id, p});
+      }
+    } else if (st->kind == StmtKind::If) {
+      std::set<Name> a = directedIn(st->body), b = directedIn(st->elseBody);
+      for (const Name& n : a) {
+        if (b.count(n)) out.insert(n);
+      }
+    }
+  }
+  return out;
+}
+
+// The fields a residual reads, in order of first use; fields of other objects do not count
+// (Specialization.findVars: o.f is no variable).
+void ClassExpander::variablesOf(NodeId root, std::vector<Name>& out, std::set<NodeId>& seen) const {
+  std::vector<NodeId> stack{root};
+  std::vector<NodeId> order;
+  while (!stack.empty()) {
+    NodeId n = stack.back();
+    stack.pop_back();
+    if (!seen.insert(n).second) continue;
+    const Node& nd = g_.node(n);
+    if (nd.op == Op::Sym) {
+      const Name& f = g_.symbolInfo(n).name;
+      if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+      continue;
+    }
+    if (nd.op == Op::Ext) {
+      if (g_.extEntry(n).otherObjectField) continue;
+      std::vector<NodeId> kids;
+      for (const SymVal& c : g_.extEntry(n).children) flatten(c, kids);
+      for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
+      continue;
+    }
+    int arity = opInfo(nd.op).arity;
+    if (arity == 2) stack.push_back(nd.b);
+    if (arity >= 1) stack.push_back(nd.a);
+  }
+}
+
+// 6.5: the undirected equations of one statement list (continuous, or the discrete assignments
+// to something that is not a name) solved together for their unknowns, symbolically, and
+// replaced by directed equations u = e (assignments u + = e) at the place of the first. So
+// every semantics runs them as equations it already knows.
+void ClassExpander::solveUndirected(std::vector<StmtPtr>& body, bool discrete) {
+  std::vector<size_t> at;
+  for (size_t i = 0; i < body.size(); ++i) {
+    if (isUndirected(*body[i]) && (body[i]->assign == AssignKind::Discrete) == discrete)
+      at.push_back(i);
+  }
+  if (at.empty()) return;
+  std::vector<StmtPtr> out;
+  bool solved = solveGroup(body, at, discrete, out);
+  // On an error the equations go too, so that no later stage reports them again.
+  for (size_t k = at.size(); k-- > 1;)
+    body.erase(body.begin() + static_cast<std::ptrdiff_t>(at[k]));
+  body.erase(body.begin() + static_cast<std::ptrdiff_t>(at[0]));
+  if (!solved) return;
+  body.insert(body.begin() + static_cast<std::ptrdiff_t>(at[0]),
+              std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
+}
+
+bool ClassExpander::solveGroup(const std::vector<StmtPtr>& body, const std::vector<size_t>& at,
+                               bool discrete, std::vector<StmtPtr>& out) {
+  beginSite();
+  std::vector<NodeId> r;
+  std::vector<SourceRange> rRange;
+  for (size_t i : at) {
+    const Stmt& st = *body[i];
+    SymVal lhs, rhs, d;
+    if (!convert(*st.exprs[0], lhs) || !convert(*st.exprs[1], rhs) || !checkBudget(st.range))
+      return false;
+    elementwise(g_, Op::Sub, lhs, rhs, d);
+    size_t before = r.size();
+    flatten(d, r);
+    rRange.insert(rRange.end(), r.size() - before, st.range);
+  }
+  std::vector<Name> unknowns = unknownsOf(body, r, discrete);
+  SourceRange where = body[at[0]]->range;
+  if (!checkSolvable(unknowns, r, rRange, where)) return false;
+  std::vector<NodeId> sol;
+  if (!solveLinearSymbolic(unknowns, r, rRange, sol)) return false;
+  for (size_t j = 0; j < unknowns.size(); ++j) {
+    auto a = std::make_unique<Stmt>(StmtKind::Assign, where);
+    a->assign = discrete ? AssignKind::Discrete : AssignKind::Continuous;
+    auto t = std::make_unique<Expr>(ExprKind::Var, where);
+    t->name = unknowns[j];
+    a->exprs.push_back(std::move(t));
+    a->exprs.push_back(emit(SymVal::scalar(sol[j]), where));
+    out.push_back(std::move(a));
+    if (!discrete) contAssigned_[unknowns[j]]++;
+  }
+  return checkBudget(where);
+}
+
+// The unknowns (BTA.gaussianElimination): the variables of the equations that no directed
+// equation in scope defines (with its lower derivatives), of each family the one with the most
+// primes. In the discrete phase the lower derivatives of a directed variable are unknowns too,
+// and the names this list assigns discretely are known.
+std::vector<Name> ClassExpander::unknownsOf(const std::vector<StmtPtr>& body,
+                                            const std::vector<NodeId>& residuals,
+                                            bool discrete) const {
+  std::vector<Name> vars;
+  std::set<NodeId> seen;
+  for (NodeId n : residuals) variablesOf(n, vars, seen);
+  std::set<Name> directed;
+  for (const std::set<Name>& s : directedStack_) directed.insert(s.begin(), s.end());
+  std::set<Name> known;
+  if (!discrete) {
+    known = directed;
+  } else {
+    for (const Name& d : directed) {
+      if (!directed.count(Name{d.id, d.primes + 1})) known.insert(d);
+    }
+    for (const StmtPtr& st : body) {
+      if (st->kind != StmtKind::Assign || st->assign != AssignKind::Discrete) continue;
+      if (std::optional<Name> n = targetName(*st->exprs[0])) {
+        for (int p = 0; p <= n->primes; ++p) known.insert(Name{n->id, p});
+      }
+    }
+  }
+  std::vector<Name> out;
+  for (const Name& v : vars) {
+    if (known.count(v)) continue;
+    bool higher = false;
+    for (const Name& w : vars) higher = higher || (w.id == v.id && w.primes > v.primes);
+    if (!higher) out.push_back(v);
+  }
+  return out;
+}
+
+bool ClassExpander::checkSolvable(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
+                                  const std::vector<SourceRange>& rRange, SourceRange where) {
+  std::string names;
+  for (const Name& u : unknowns) names += (names.empty() ? "" : ", ") + u.str();
+  if (unknowns.size() != r.size()) {
+    Diagnostic d;
+    d.kind = DiagKind::UnknownsEquationsMismatch;
+    d.range = where;
+    d.message = "found " + std::to_string(r.size()) + (r.size() == 1 ? " equation" : " equations") +
+                " and " + std::to_string(unknowns.size()) +
+                (unknowns.size() == 1 ? " unknown" : " unknowns") +
+                (unknowns.empty() ? "" : " (" + names + ")") +
+                ": the unknowns of implicit equations are the variables no directed equation "
+                "defines, of each the highest derivative" +
+                (unknowns.size() > r.size() && !unknowns.empty()
+                     ? "; give a known variable its value by an equation, e.g. " +
+                           unknowns.back().str() + " = 2"
+                     : std::string());
+    for (size_t i = 1; i < rRange.size(); ++i) {
+      if (!(rRange[i] == rRange[i - 1]))
+        d.notes.push_back({rRange[i], "equation of the same list"});
+    }
+    diags_.add(std::move(d));
+    return false;
+  }
+  bool ok = true;
+  for (const Name& u : unknowns) {
+    if (!fields_.count(u)) {
+      diags_.error(DiagKind::BadCoordinate, where,
+                   "the unknown " + u.str() + " of these equations is not a field of model " +
+                       cls_.name + " (declare it in 'initially')");
+      ok = false;
+    } else if (shape_.count(u)) {
+      diags_.error(DiagKind::BadCoordinate, where,
+                   "the unknown " + u.str() +
+                       " is a vector; only scalar unknowns are supported (write one equation "
+                       "per element)");
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// A u + b = 0 solved symbolically by Gaussian elimination (GE.run): pivots chosen by structure,
+// the largest constant when the column's candidates are all constants, else the first entry
+// that is not the constant 0. Each coefficient must be free of the unknowns (linearity).
+bool ClassExpander::solveLinearSymbolic(const std::vector<Name>& unknowns,
+                                        const std::vector<NodeId>& r,
+                                        const std::vector<SourceRange>& rRange,
+                                        std::vector<NodeId>& sol) {
+  const size_t n = unknowns.size();
+  std::vector<NodeId> u;
+  std::unordered_set<NodeId> unknownSet;
+  std::unordered_map<NodeId, NodeId> toZero;
+  for (const Name& name : unknowns) {
+    u.push_back(g_.symbol(name));
+    unknownSet.insert(u.back());
+    toZero[u.back()] = g_.constant(0, true);
+  }
+  std::vector<std::vector<NodeId>> A(n, std::vector<NodeId>(n));
+  std::vector<NodeId> b(n);
+  bool ok = true;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) {
+      DiffFailure fail;
+      NodeId a = partial(g_, r[i], u[j], &fail);
+      if (a == kNoNode) {
+        if (checkBudget(rRange[i])) reportDiffFailure(fail, rRange[i]);
+        return false;
+      }
+      a = simp_.simplify(a);
+      if (!checkBudget(rRange[i])) return false;
+      if (reachesAny(g_, a, unknownSet)) {
+        diags_.error(DiagKind::NotLinear, rRange[i],
+                     "Non-linear equations: this equation is not linear in " + unknowns[j].str());
+        ok = false;
+      }
+      A[i][j] = a;
+    }
+    b[i] = simp_.simplify(substitute(g_, r[i], toZero));
+  }
+  if (!ok || !checkBudget(rRange[0])) return false;
+  std::vector<size_t> row(n);  // row[p]: the equation that became row p
+  for (size_t i = 0; i < n; ++i) row[i] = i;
+  for (size_t p = 0; p < n; ++p) {
+    size_t piv = n;
+    bool allConst = true;
+    for (size_t i = p; i < n; ++i) allConst = allConst && g_.isConst(A[i][p]);
+    for (size_t i = p; i < n; ++i) {
+      if (g_.isConst(A[i][p], 0.0)) continue;
+      if (piv == n) piv = i;
+      if (allConst && std::fabs(g_.node(A[i][p]).value) > std::fabs(g_.node(A[piv][p]).value))
+        piv = i;
+    }
+    if (piv == n) {
+      diags_.error(
+          DiagKind::NotLinear, rRange[row[p]],
+          "Matrix is singular can't be solved: no equation left determines " + unknowns[p].str());
+      return false;
+    }
+    std::swap(A[p], A[piv]);
+    std::swap(b[p], b[piv]);
+    std::swap(row[p], row[piv]);
+    for (size_t i = p + 1; i < n; ++i) {
+      if (g_.isConst(A[i][p], 0.0)) continue;
+      NodeId f = g_.div(A[i][p], A[p][p]);
+      for (size_t k = p + 1; k < n; ++k) A[i][k] = g_.sub(A[i][k], g_.mul(f, A[p][k]));
+      b[i] = g_.sub(b[i], g_.mul(f, b[p]));
+      A[i][p] = g_.constant(0, true);
+    }
+  }
+  std::vector<NodeId> x(n);
+  for (size_t i = n; i-- > 0;) {
+    NodeId acc = g_.neg(b[i]);
+    for (size_t k = i + 1; k < n; ++k) acc = g_.sub(acc, g_.mul(A[i][k], x[k]));
+    x[i] = g_.div(acc, A[i][i]);
+  }
+  sol = x;
+  return checkBudget(rRange[0]);
 }
 
 void ClassExpander::rewriteStmt(StmtPtr& st) {
