@@ -7,6 +7,39 @@
 
 namespace acumen {
 
+namespace {
+
+// A `#semantics` directive this tool cannot run is shown where it is written by every check
+// (`acumen-cli check`, the IDE's live checker) as a warning: only a run that would use it fails,
+// and chooseSemantics then turns this warning into that error.
+void warnUnknownSemantics(const SourceFile& file, Diagnostics& diags) {
+  FileHeader header = readFileHeader(file);
+  std::string why;
+  const Directive* directive = nullptr;
+  std::string id = defaultSemanticsId(header, &why, &directive);
+  if (!directive) return;
+  if (id.empty()) {
+    diags.warning(DiagKind::UnknownSemantics, directive->range,
+                  why + " (a run needs a semantics chosen by --semantics or the Semantics menu)");
+  } else if (!sim::registry().find(id)) {
+    diags.warning(DiagKind::UnknownSemantics, directive->range,
+                  "semantics " + id +
+                      " is not available (a run needs a semantics chosen by --semantics or the "
+                      "Semantics menu)");
+  }
+}
+
+// The warning of warnUnknownSemantics at `at`, if check() gave one.
+Diagnostic* unknownSemanticsWarning(Diagnostics& diags, SourceRange at) {
+  for (Diagnostic& d : diags.all()) {
+    if (d.kind == DiagKind::UnknownSemantics && d.severity == Severity::Warning && d.range == at)
+      return &d;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptions& options) {
   CheckedProgram out;
   out.file = std::move(file);
@@ -15,6 +48,7 @@ CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptio
   po.strict2013 = options.strict2013;
   ParseResult parsed = parseSource(*out.file, out.diags, po);
   out.program = std::move(parsed.program);
+  warnUnknownSemantics(*out.file, out.diags);
   out.parsed = parsed.ok() && !out.diags.hasErrors();
   if (!out.parsed) return out;
   sym::ExpandOptions eo;
@@ -53,19 +87,36 @@ const sim::Semantics* chooseSemantics(const CheckedProgram& checked,
   std::string why;
   const Directive* directive = nullptr;
   std::string id = defaultSemanticsId(header, &why, &directive);
+  SourceRange at = directive ? directive->range : SourceRange{};
+  Diagnostic* warned = directive ? unknownSemanticsWarning(diags, at) : nullptr;
   if (requested) {
-    if (directive && id.empty())
-      diags.warning(DiagKind::UnknownSemantics, directive->range,
-                    why + " (ignored: the run uses " + requested->info().id + ")");
+    if (directive && id.empty()) {
+      std::string msg = why + " (ignored: the run uses " + requested->info().id + ")";
+      if (warned)
+        warned->message = msg;
+      else
+        diags.warning(DiagKind::UnknownSemantics, directive->range, msg);
+    } else if (warned) {
+      warned->message = "semantics " + id + " is not available (ignored: the run uses " +
+                        requested->info().id + ")";
+    }
     return requested;
   }
-  SourceRange at = directive ? directive->range : SourceRange{};
+  // The run would use the directive: the warning of check() becomes the error.
+  auto fail = [&](std::string msg) {
+    if (warned) {
+      warned->severity = Severity::Error;
+      warned->message = std::move(msg);
+    } else {
+      diags.error(DiagKind::UnknownSemantics, at, std::move(msg));
+    }
+  };
   if (id.empty()) {
-    diags.error(DiagKind::UnknownSemantics, at, why);
+    fail(why);
     return nullptr;
   }
   const sim::Semantics* s = sim::registry().find(id);
-  if (!s) diags.error(DiagKind::UnknownSemantics, at, "semantics " + id + " is not available");
+  if (!s) fail("semantics " + id + " is not available");
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/lang/functions.h"
 #include "core/lang/resolve.h"
 #include "core/sym/diff.h"
 #include "core/sym/emit.h"
@@ -45,7 +46,10 @@ bool isNotation2016(const Expr& e) {
 // An equation whose left side is not a name, a field or an indexed name (DIALECT-2015 6.2 step
 // 5): `m*x'' + k*x = 0`, `L'[t']' - L'[t] = torque`, `A * trans(v) + = b`. The symbolic pass
 // solves the undirected equations of one statement list together.
-bool isUndirected(const Stmt& st) {
+// Only 2015-dialect programs (`v2015`) have them: a 2013 assignment to anything but a name is the
+// resolver's FIX-4 error.
+bool isUndirected(const Stmt& st, bool v2015) {
+  if (!v2015) return false;
   if (st.kind != StmtKind::Assign || st.exprs.size() != 2) return false;
   if (st.assign != AssignKind::Continuous && st.assign != AssignKind::Discrete) return false;
   const Expr& t = *st.exprs[0];
@@ -54,9 +58,12 @@ bool isUndirected(const Stmt& st) {
     case ExprKind::Field:
       return false;
     case ExprKind::Call:
+      // v(i) is an element (directed); a built-in function of something is not.
       if (isNotation2016(t)) return true;
-      return !(t.name.id == kIndexCall && !t.args.empty() &&
-               (t.args[0]->kind == ExprKind::Var || t.args[0]->kind == ExprKind::Field));
+      if (t.name.id == kIndexCall)
+        return t.args.empty() ||
+               (t.args[0]->kind != ExprKind::Var && t.args[0]->kind != ExprKind::Field);
+      return t.name.primes == 0 && findFunction(t.name.id) != nullptr;
     default:
       return true;
   }
@@ -79,8 +86,9 @@ Name primed(const Name& n, int more = 1) {
 class ClassExpander {
  public:
   ClassExpander(const std::set<std::string>& classNames, ClassDecl& cls, Diagnostics& diags,
-                const ExpandOptions& opts)
-      : classNames_(classNames),
+                const ExpandOptions& opts, bool v2015)
+      : v2015_(v2015),
+        classNames_(classNames),
         cls_(cls),
         diags_(diags),
         opts_(opts),
@@ -88,7 +96,7 @@ class ClassExpander {
         g_(*graph_),
         simp_(g_) {}
 
-  static bool needsExpansion(const ClassDecl& cls);
+  static bool needsExpansion(const ClassDecl& cls, bool v2015);
   void run();
 
  private:
@@ -159,6 +167,7 @@ class ClassExpander {
                      const std::vector<NodeId>& constraints);
   void checkPrivateInits();
 
+  const bool v2015_;  // a 2015-dialect program: undirected equations exist
   const std::set<std::string>& classNames_;
   ClassDecl& cls_;
   Diagnostics& diags_;
@@ -201,23 +210,23 @@ bool hasSymbolic(const Expr& e) {
   return false;
 }
 
-bool hasSymbolic(const std::vector<StmtPtr>& body) {
+bool hasSymbolic(const std::vector<StmtPtr>& body, bool v2015) {
   for (const StmtPtr& st : body) {
     if (st->kind == StmtKind::Implicit || st->kind == StmtKind::Lagrange) return true;
-    if (isUndirected(*st)) return true;
+    if (isUndirected(*st, v2015)) return true;
     for (const ExprPtr& e : st->exprs) {
       if (e && hasSymbolic(*e)) return true;
     }
-    if (hasSymbolic(st->body) || hasSymbolic(st->elseBody)) return true;
+    if (hasSymbolic(st->body, v2015) || hasSymbolic(st->elseBody, v2015)) return true;
     for (const SwitchCase& c : st->cases) {
-      if (hasSymbolic(c.body) || (c.claim && hasSymbolic(*c.claim))) return true;
+      if (hasSymbolic(c.body, v2015) || (c.claim && hasSymbolic(*c.claim))) return true;
     }
   }
   return false;
 }
 
-bool ClassExpander::needsExpansion(const ClassDecl& cls) {
-  if (hasSymbolic(cls.body)) return true;
+bool ClassExpander::needsExpansion(const ClassDecl& cls, bool v2015) {
+  if (hasSymbolic(cls.body, v2015)) return true;
   for (const PrivateInit& p : cls.privates) {
     if (p.value && hasSymbolic(*p.value)) return true;
   }
@@ -1028,25 +1037,27 @@ bool hasNotation2016(const Expr& e) {
 
 // Does a statement list hold what only an unrolled foreach can give (6.2 step 4): undirected
 // equations, or derivatives in the 2016 notation (whose variable may name the loop index)?
-bool needsUnrolling(const std::vector<StmtPtr>& body) {
+bool needsUnrolling(const std::vector<StmtPtr>& body, bool v2015) {
   for (const StmtPtr& st : body) {
-    if (isUndirected(*st)) return true;
+    if (isUndirected(*st, v2015)) return true;
     for (const ExprPtr& e : st->exprs) {
       if (e && hasNotation2016(*e)) return true;
     }
-    if (needsUnrolling(st->body) || needsUnrolling(st->elseBody)) return true;
+    if (needsUnrolling(st->body, v2015) || needsUnrolling(st->elseBody, v2015)) return true;
     for (const SwitchCase& c : st->cases) {
-      if (needsUnrolling(c.body)) return true;
+      if (needsUnrolling(c.body, v2015)) return true;
     }
   }
   return false;
 }
 
-bool hasUndirected(const std::vector<StmtPtr>& body) {
+bool hasUndirected(const std::vector<StmtPtr>& body, bool v2015) {
   for (const StmtPtr& st : body) {
-    if (isUndirected(*st) || hasUndirected(st->body) || hasUndirected(st->elseBody)) return true;
+    if (isUndirected(*st, v2015) || hasUndirected(st->body, v2015) ||
+        hasUndirected(st->elseBody, v2015))
+      return true;
     for (const SwitchCase& c : st->cases) {
-      if (hasUndirected(c.body)) return true;
+      if (hasUndirected(c.body, v2015)) return true;
     }
   }
   return false;
@@ -1130,10 +1141,10 @@ std::optional<std::vector<ExprPtr>> ClassExpander::staticElements(const Expr& co
 void ClassExpander::unrollStatic(std::vector<StmtPtr>& body) {
   for (size_t i = 0; i < body.size(); ++i) {
     Stmt& st = *body[i];
-    if (st.kind != StmtKind::For || !needsUnrolling(st.body)) continue;
+    if (st.kind != StmtKind::For || !needsUnrolling(st.body, v2015_)) continue;
     std::optional<std::vector<ExprPtr>> elems = staticElements(*st.exprs[0]);
     if (!elems) {
-      if (!hasUndirected(st.body)) continue;
+      if (!hasUndirected(st.body, v2015_)) continue;
       diags_.error(DiagKind::UnknownsEquationsMismatch, st.exprs[0]->range,
                    "the collection of a foreach that holds implicit equations must be known "
                    "when the model is loaded (a range with constant bounds, e.g. 0 : "
@@ -1213,7 +1224,7 @@ void ClassExpander::variablesOf(NodeId root, std::vector<Name>& out, std::set<No
 void ClassExpander::solveUndirected(std::vector<StmtPtr>& body, bool discrete) {
   std::vector<size_t> at;
   for (size_t i = 0; i < body.size(); ++i) {
-    if (isUndirected(*body[i]) && (body[i]->assign == AssignKind::Discrete) == discrete)
+    if (isUndirected(*body[i], v2015_) && (body[i]->assign == AssignKind::Discrete) == discrete)
       at.push_back(i);
   }
   if (at.empty()) return;
@@ -1888,9 +1899,10 @@ bool expandSymbolic(Program& program, Diagnostics& diags, const ExpandOptions& o
   size_t before = diags.errorCount();
   std::set<std::string> classNames;
   for (const ClassDecl& c : program.classes) classNames.insert(c.name);
+  const bool v2015 = program.dialect == Dialect::Acumen2015;
   for (ClassDecl& c : program.classes) {
-    if (!ClassExpander::needsExpansion(c)) continue;
-    ClassExpander(classNames, c, diags, opts).run();
+    if (!ClassExpander::needsExpansion(c, v2015)) continue;
+    ClassExpander(classNames, c, diags, opts, v2015).run();
   }
   return diags.errorCount() == before;
 }

@@ -272,3 +272,33 @@ TEST(Pipeline, HypothesesOfA2015FileAreCompiledAndReported) {
   EXPECT_NE(report.find("low"), std::string::npos) << report;
   EXPECT_NE(report.find("Falsified"), std::string::npos) << report;
 }
+
+// Issue 12 item 5: every check shows an unknown #semantics at its position as a warning (only
+// a run that would use it fails); the run's error replaces that warning, never doubles it.
+TEST(Pipeline, CheckWarnsAboutAnUnknownSemanticsWhereItIsWritten) {
+  SourceFile f("u.acm",
+               "#semantics \"2016 Fantastic\"\n"
+               "model Main(simulator) =\ninitially x = 1, x' = 0\nalways x' = -x\n");
+  CheckedProgram checked = check(f);
+  EXPECT_TRUE(checked.ok()) << checked.rendered();
+  ASSERT_EQ(checked.diags.all().size(), 1u) << checked.rendered();
+  EXPECT_NE(checked.rendered().find("u.acm:1:1: warning: Unrecognized semantics string: 2016 "
+                                    "Fantastic (a run needs a semantics chosen by --semantics"),
+            std::string::npos)
+      << checked.rendered();
+  LoadedModel chosen = load(f);
+  EXPECT_FALSE(chosen);
+  ASSERT_EQ(chosen.diags.all().size(), 1u) << chosen.rendered();
+  EXPECT_NE(chosen.rendered().find("u.acm:1:1: error: Unrecognized semantics string"),
+            std::string::npos)
+      << chosen.rendered();
+  RunRequest r;
+  r.semantics = sim::registry().find("reference-2015");
+  LoadedModel overridden = load(f, r);
+  ASSERT_TRUE(overridden) << overridden.rendered();
+  ASSERT_EQ(overridden.diags.all().size(), 1u) << overridden.rendered();
+  EXPECT_NE(overridden.rendered().find("warning: Unrecognized semantics string: 2016 Fantastic "
+                                       "(ignored: the run uses reference-2015)"),
+            std::string::npos)
+      << overridden.rendered();
+}
