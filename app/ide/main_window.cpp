@@ -3,6 +3,8 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
@@ -12,6 +14,7 @@
 #include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
@@ -112,6 +115,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     }
     m_checker->last = std::move(r);
     m_editor->setDiagnostics(m_checker->last.diagnostics);
+    updateSemanticsLabel();
     emit checked();
   });
   connect(m_runner, &RunController::stateChanged, this, &MainWindow::updateRunState);
@@ -134,6 +138,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+  for (RunController* r : m_compareRunners) r->stopAndWait();
   m_runner->stopAndWait();
   m_checker->watcher.waitForFinished();
 }
@@ -367,6 +372,18 @@ void MainWindow::createMenus() {
   m_semanticsMenu = menuBar()->addMenu(tr("&Semantics"));
   m_semanticsGroup = new QActionGroup(this);
   m_semanticsGroup->setExclusive(true);
+  // The first entry leaves the choice to the file (FIX-19), as the CLI does without
+  // --semantics: its #semantics line, else Traditional for 2013 files, Reference 2015 for 2015.
+  QAction* fromFile = m_semanticsMenu->addAction(tr("&From the File"));
+  fromFile->setCheckable(true);
+  fromFile->setData(QString());
+  fromFile->setToolTip(
+      tr("The file's #semantics line, else its dialect's default (Traditional "
+         "for 2013 files, Reference 2015 for 2015 files)"));
+  fromFile->setStatusTip(fromFile->toolTip());
+  fromFile->setChecked(true);
+  m_semanticsGroup->addAction(fromFile);
+  m_semanticsMenu->addSeparator();
   for (const SemanticsEntry& s : RunController::semanticsList()) {
     QAction* a = m_semanticsMenu->addAction(s.name);
     a->setCheckable(true);
@@ -374,11 +391,17 @@ void MainWindow::createMenus() {
     a->setToolTip(s.description);
     a->setStatusTip(s.description);
     m_semanticsGroup->addAction(a);
-    if (s.id == RunController::defaultSemantics()) a->setChecked(true);
   }
   m_semanticsMenu->setToolTipsVisible(true);
-  connect(m_semanticsGroup, &QActionGroup::triggered, this,
-          [this](QAction* a) { m_semanticsLabel->setText(tr("Semantics: %1").arg(a->text())); });
+  m_semanticsMenu->addSeparator();
+  m_compareAct =
+      m_semanticsMenu->addAction(tr("&Compare with..."), this, &MainWindow::chooseComparison);
+  m_compareAct->setStatusTip(
+      tr("Run the model under two or more semantics at once and overlay their plots"));
+  connect(m_semanticsGroup, &QActionGroup::triggered, this, [this] {
+    endComparison();
+    updateSemanticsLabel();
+  });
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("Language &Reference"), QKeySequence::HelpContents, this,
@@ -414,8 +437,7 @@ void MainWindow::createToolBars() {
 void MainWindow::createStatusBar() {
   m_semanticsLabel = new QLabel;
   statusBar()->addPermanentWidget(m_semanticsLabel);
-  if (QAction* a = m_semanticsGroup->checkedAction())
-    m_semanticsLabel->setText(tr("Semantics: %1").arg(a->text()));
+  updateSemanticsLabel();
   statusBar()->showMessage(tr("Ready"), 2000);
 }
 
@@ -772,29 +794,174 @@ void MainWindow::checkNow() {
 
 QString MainWindow::semanticsId() const {
   QAction* a = m_semanticsGroup->checkedAction();
-  return a ? a->data().toString() : RunController::defaultSemantics();
+  return a ? a->data().toString() : QString();
+}
+
+QString MainWindow::effectiveSemanticsId() const {
+  QString id = semanticsId();
+  if (!id.isEmpty()) return id;
+  if (!m_checker->last.fileSemanticsId.isEmpty()) return m_checker->last.fileSemanticsId;
+  return RunController::defaultSemantics();
 }
 
 bool MainWindow::selectSemantics(const QString& id) {
   for (QAction* a : m_semanticsGroup->actions()) {
     if (a->data().toString() == id) {
       a->setChecked(true);
-      m_semanticsLabel->setText(tr("Semantics: %1").arg(a->text()));
+      endComparison();
+      updateSemanticsLabel();
       return true;
     }
   }
   return false;
 }
 
+void MainWindow::updateSemanticsLabel() {
+  if (!m_semanticsLabel) return;
+  if (!m_compareIds.isEmpty()) {
+    m_semanticsLabel->setText(
+        tr("Comparing: %1").arg(m_compareIds.join(QStringLiteral(" \u2194 "))));
+    return;
+  }
+  QAction* a = m_semanticsGroup->checkedAction();
+  if (a && !a->data().toString().isEmpty()) {
+    m_semanticsLabel->setText(tr("Semantics: %1").arg(a->text()));
+  } else if (!m_checker->last.fileSemanticsName.isEmpty()) {
+    // The one the next run will use: the file's #semantics, or its dialect's default.
+    m_semanticsLabel->setText(
+        tr("Semantics: %1 (from the file)").arg(m_checker->last.fileSemanticsName));
+  } else {
+    m_semanticsLabel->setText(tr("Semantics: from the file"));
+  }
+}
+
+QVector<RunController*> MainWindow::compareRunners() const {
+  return m_compareRunners;
+}
+
+bool MainWindow::anyRunActive() const {
+  if (m_runner->isActive()) return true;
+  for (RunController* r : m_compareRunners)
+    if (r->isActive()) return true;
+  return false;
+}
+
+bool MainWindow::compareWith(const QStringList& ids) {
+  QStringList known;
+  for (const SemanticsEntry& s : RunController::semanticsList()) known << s.id;
+  if (ids.size() < 2 || QStringList(ids).removeDuplicates() != 0) return false;
+  for (const QString& id : ids)
+    if (!known.contains(id)) return false;
+  if (anyRunActive()) return false;
+  endComparison();
+  m_compareIds = ids;
+  for (int k = 1; k < ids.size(); ++k) {
+    auto* r = new RunController(this);
+    const QString id = ids[k];
+    connect(r, &RunController::rowsAppended, m_plot, &PlotView::refresh);
+    connect(r, &RunController::stateChanged, this, &MainWindow::updateRunState);
+    connect(r, &RunController::finished, this, [this, r, id] { onCompareRunFinished(r, id); });
+    connect(r, &RunController::message, m_console,
+            [this, id](const QString& t) { m_console->log(QStringLiteral("[%1] %2").arg(id, t)); });
+    m_compareRunners << r;
+  }
+  QVector<QPair<QString, const RunController*>> others;
+  for (int k = 0; k < m_compareRunners.size(); ++k)
+    others.push_back({ids[k + 1], m_compareRunners[k]});
+  m_plot->setComparison(ids[0], others);
+  updateSemanticsLabel();
+  m_console->log(tr("Comparing %1: the next runs run the model under each at once; the plot "
+                    "draws them in one colour each.")
+                     .arg(ids.join(QStringLiteral(", "))));
+  return true;
+}
+
+void MainWindow::endComparison() {
+  if (m_compareIds.isEmpty()) return;
+  m_plot->setComparison(QString(), {});
+  for (RunController* r : m_compareRunners) {
+    r->stopAndWait();
+    r->deleteLater();
+  }
+  m_compareRunners.clear();
+  m_compareIds.clear();
+  updateSemanticsLabel();
+}
+
+// The dialog of Compare with...: the current semantics and the ones to draw over it.
+void MainWindow::chooseComparison() {
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Compare Semantics"));
+  auto* layout = new QVBoxLayout(&dialog);
+  QString current = effectiveSemanticsId();
+  layout->addWidget(new QLabel(
+      tr("Run the model under the semantics ticked here at once; the first ticked one is the "
+         "main run (table, 3D, events), the others are drawn over it in the plot.")));
+  auto* list = new QListWidget;
+  for (const SemanticsEntry& s : RunController::semanticsList()) {
+    auto* item = new QListWidgetItem(QStringLiteral("%1 (%2)").arg(s.name, s.id), list);
+    item->setData(Qt::UserRole, s.id);
+    item->setToolTip(s.description);
+    item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+    bool on = m_compareIds.isEmpty() ? (s.id == current || s.id == QStringLiteral("dopri45"))
+                                     : m_compareIds.contains(s.id);
+    item->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+  }
+  layout->addWidget(list);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  layout->addWidget(buttons);
+  auto ticked = [list] {
+    QStringList ids;
+    for (int i = 0; i < list->count(); ++i)
+      if (list->item(i)->checkState() == Qt::Checked)
+        ids << list->item(i)->data(Qt::UserRole).toString();
+    return ids;
+  };
+  auto update = [&] { buttons->button(QDialogButtonBox::Ok)->setEnabled(ticked().size() >= 2); };
+  connect(list, &QListWidget::itemChanged, &dialog, update);
+  update();
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  if (dialog.exec() != QDialog::Accepted) return;
+  QStringList ids = ticked();
+  // The main run first: the semantics of the menu when it is ticked.
+  if (ids.removeOne(current)) ids.prepend(current);
+  if (compareWith(ids)) startRun(false);
+}
+
+void MainWindow::onCompareRunFinished(RunController* runner, const QString& id) {
+  const RunOutcome& out = runner->outcome();
+  for (const RunDiagnostic& d : out.diagnostics)
+    m_console->logDiagnostic(d.error ? ConsoleWidget::Error : ConsoleWidget::Warning,
+                             QStringLiteral("[%1] %2").arg(id, d.rendered), -1, -1);
+  if (out.ran) {
+    RunData::Reader r(runner->data());
+    double end = r && r->rowCount() > 0 ? r->time(r->rowCount() - 1) : 0;
+    m_console->log(out.failed ? tr("[%1] the run stopped at time %2 (its curves end there); "
+                                   "the other runs go on.")
+                                    .arg(id)
+                                    .arg(end, 0, 'g', 10)
+                              : tr("[%1] %2 rows to time %3 in %4s")
+                                    .arg(id)
+                                    .arg(r ? r->rowCount() : 0)
+                                    .arg(end, 0, 'g', 10)
+                                    .arg(out.seconds, 0, 'f', 3));
+  }
+  m_plot->runFinished();
+  updateRunState();
+}
+
 void MainWindow::runOrPause() {
   switch (m_runner->state()) {
     case RunController::State::Running:
       m_runner->pause();
+      for (RunController* r : m_compareRunners) r->pause();
       m_console->log(tr("Paused."));
       break;
     case RunController::State::Paused:
       m_console->log(tr("Resuming..."));
       m_runner->resume();
+      for (RunController* r : m_compareRunners) r->resume();
       break;
     case RunController::State::Idle:
       startRun(false);
@@ -807,17 +974,24 @@ void MainWindow::step() {
     startRun(true);
   else
     m_runner->stepOnce();
+  for (RunController* r : m_compareRunners)
+    if (r->isActive()) r->stepOnce();
 }
 
 void MainWindow::stop() {
-  if (!m_runner->isActive()) return;
+  if (!anyRunActive()) return;
   m_stopRequested = true;
   m_runner->stop();
+  for (RunController* r : m_compareRunners) r->stop();
 }
 
 void MainWindow::reset() {
   m_runner->stopAndWait();
   m_runner->clearResults();
+  for (RunController* r : m_compareRunners) {
+    r->stopAndWait();
+    r->clearResults();
+  }
   m_progress->setValue(0);
   m_progress->setFormat(QString());
   m_plot->refresh();
@@ -858,7 +1032,11 @@ void MainWindow::startRun(bool stepOnly, const QStringList& initialValues) {
   m_progress->setValue(0);
   m_progress->setFormat(QString());
   QString name = m_currentFile.isEmpty() ? QStringLiteral("[Untitled]") : m_currentFile;
-  if (!m_runner->start(text, name, semanticsId(), stepOnly, initialValues)) {
+  // Comparing: the other runs start first (each on its own worker), the main run last.
+  for (int k = 0; k < m_compareRunners.size(); ++k)
+    m_compareRunners[k]->start(text, name, m_compareIds[k + 1], stepOnly, initialValues);
+  QString mainSemantics = m_compareIds.isEmpty() ? semanticsId() : m_compareIds.front();
+  if (!m_runner->start(text, name, mainSemantics, stepOnly, initialValues)) {
     // Static errors: nothing ran; show every diagnostic and mark the editor.
     m_console->log(tr("The model has errors; nothing was simulated."));
     onRunFinished();
@@ -919,7 +1097,9 @@ void MainWindow::updateRunState() {
   m_runAct->setToolTip(st == RunController::State::Running  ? tr("Pause (Ctrl+R)")
                        : st == RunController::State::Paused ? tr("Resume (Ctrl+R)")
                                                             : tr("Run (Ctrl+R)"));
+  active = active || anyRunActive();
   m_stopAct->setEnabled(active);
+  m_compareAct->setEnabled(!active);
   m_newAct->setEnabled(!active);
   m_openAct->setEnabled(!active);
   m_recoverAct->setEnabled(!active);

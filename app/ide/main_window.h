@@ -51,6 +51,18 @@ class MainWindow : public QMainWindow {
   // Scripted use: run to the end (or error), then call `done`.
   void runToEnd(std::function<void(bool ok)> done);
   bool selectSemantics(const QString& id);
+  // Compare with... (issue 14 item 4): the next runs run the model under every semantics of
+  // `ids` at once, the first the main run (table, 3D, events), the others drawn over it in the
+  // plot. False (nothing changes) unless there are two or more known, distinct ids. Choosing
+  // one semantics in the menu ends the comparison.
+  bool compareWith(const QStringList& ids);
+  void endComparison();
+  QStringList comparedSemantics() const { return m_compareIds; }
+  // The runs beside the main one while comparing (in the order of comparedSemantics()[1...]).
+  QVector<RunController*> compareRunners() const;
+  QLabel* semanticsLabel() const { return m_semanticsLabel; }
+  // The semantics the next run uses: the menu's, or (From the File) the file's choice.
+  QString effectiveSemanticsId() const;
   QString semanticsId() const;
 
   CodeEditor* editor() const { return m_editor; }
@@ -126,6 +138,10 @@ class MainWindow : public QMainWindow {
   void flashConsoleTab();
   void offerRecovery();
   void showHelp(const QString& page);
+  void chooseComparison();
+  void updateSemanticsLabel();
+  void onCompareRunFinished(RunController* runner, const QString& id);
+  bool anyRunActive() const;
   void mirrorBuffer();
   static QString locateExamples();
 
@@ -177,6 +193,9 @@ class MainWindow : public QMainWindow {
   QMenu* m_recentMenu = nullptr;
   QMenu* m_semanticsMenu = nullptr;
   QActionGroup* m_semanticsGroup = nullptr;
+  QAction* m_compareAct = nullptr;
+  QStringList m_compareIds;                  // empty: no comparison
+  QVector<RunController*> m_compareRunners;  // children of the window
 
   QString m_currentFile;
   QString m_lastRunText;

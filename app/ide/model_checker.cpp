@@ -3,6 +3,7 @@
 #include "core/lang/lexer.h"
 #include "core/lang/token.h"
 #include "core/sim/pipeline.h"
+#include "core/sim/semantics.h"
 #include "core/support/source.h"
 
 #include "app/ide/model_checker.h"
@@ -51,6 +52,11 @@ CheckResult checkModel(const QString& text, const QString& fileName) {
                                QString::fromStdString(d.message)});
     out.rendered << QString::fromStdString(renderDiagnostic(file, d));
     (error ? out.errors : out.warnings)++;
+  }
+  Diagnostics choiceDiags;  // a bad #semantics line is reported when a run chooses
+  if (const sim::Semantics* s = chooseSemantics(checked, nullptr, choiceDiags)) {
+    out.fileSemanticsId = QString::fromStdString(s->info().id);
+    out.fileSemanticsName = QString::fromStdString(s->info().displayName);
   }
   for (const ClassDecl& c : checked.program.classes) {
     ClassInfo info;

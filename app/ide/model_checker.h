@@ -24,6 +24,10 @@ struct CheckResult {
   QVector<ClassInfo> classes;
   int errors = 0;
   int warnings = 0;
+  // The semantics a run chooses when the menu leaves it to the file (pipeline.h's
+  // chooseSemantics: its #semantics line, else the dialect's default); empty when none.
+  QString fileSemanticsId;
+  QString fileSemanticsName;
 };
 
 // Thread-safe: no state.

@@ -25,6 +25,7 @@
 #include <QSpinBox>
 #include <QSplitter>
 #include <QSvgGenerator>
+#include <QTimer>
 #include <QToolButton>
 #include <QTreeView>
 #include <QVBoxLayout>
@@ -111,6 +112,9 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   m_overlay->setToolTip(tr("Draw all curves in one frame instead of stacked strips"));
   m_enabled = new QCheckBox(tr("Plot"));
   m_enabled->setChecked(true);
+  m_diffBox = new QCheckBox(tr("Differences"));
+  m_diffBox->setToolTip(tr("Under each strip, the other runs minus the main run"));
+  m_diffBox->setVisible(false);
   m_style = new QComboBox;
   m_style->addItems({tr("Lines"), tr("Dots"), tr("Both")});
   auto tool = [this](const QString& text, const QString& tip, QStyle::StandardPixmap icon) {
@@ -146,6 +150,7 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   bar->setContentsMargins(2, 2, 2, 2);
   bar->addWidget(m_enabled);
   bar->addWidget(m_overlay);
+  bar->addWidget(m_diffBox);
   bar->addWidget(m_style);
   bar->addWidget(home);
   bar->addWidget(back);
@@ -184,6 +189,11 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
 
   connect(m_model, &QStandardItemModel::itemChanged, this, &PlotView::onItemChanged);
   connect(m_overlay, &QCheckBox::toggled, m_canvas, &PlotCanvas::setOverlay);
+  connect(m_diffBox, &QCheckBox::toggled, this, [this] {
+    rebuildDifferences();
+    m_canvas->updateMinimumHeight();
+    m_canvas->update();
+  });
   connect(m_enabled, &QCheckBox::toggled, this, [this] {
     RunData::Reader r(m_runner->data());
     if (r) syncSeries(*r.get());
@@ -331,7 +341,8 @@ void PlotView::refresh() {
     if (t) {
       m_times.reserve(static_cast<size_t>(rows));
       for (int i = m_rows; i < rows; ++i) m_times.push_back(t->time(i));
-      for (Series& s : m_series) fillSeries(*t, s, m_rows, rows);
+      for (Series& s : m_series)
+        if (s.diffOf == 0) fillSeries(*t, s, m_rows, rows);
     }
     int before = m_rows;
     bool newColumns = t && cols > m_columnsChosen;
@@ -343,8 +354,160 @@ void PlotView::refresh() {
       applyDefaultChoice(*t);
     }
   }
+  refreshOthers();
+  if (comparing()) rebuildDifferences();
   m_canvas->updateMinimumHeight();
   m_canvas->update();
+}
+
+// --- comparing runs ----------------------------------------------------------------------
+
+QColor PlotView::runColour(int run) {
+  return kOverlayColours[static_cast<size_t>(run) % std::size(kOverlayColours)];
+}
+
+QStringList PlotView::runLabels() const {
+  QStringList out;
+  if (!comparing()) return out;
+  out << m_primaryLabel;
+  for (const OtherRun& o : m_others) out << o.label;
+  return out;
+}
+
+void PlotView::setComparison(const QString& primaryLabel,
+                             const QVector<QPair<QString, const RunController*>>& others) {
+  m_primaryLabel = primaryLabel;
+  m_others.clear();
+  for (const auto& [label, runner] : others) {
+    OtherRun o;
+    o.label = label;
+    o.runner = runner;
+    m_others.push_back(std::move(o));
+  }
+  for (Series& s : m_series) {
+    s.other.assign(m_others.size(), {});
+    s.otherColumn.assign(m_others.size(), -1);
+  }
+  m_diffBox->setVisible(comparing());
+  refresh();
+}
+
+bool PlotView::differences() const {
+  return m_diffBox->isChecked();
+}
+
+void PlotView::setDifferences(bool on) {
+  m_diffBox->setChecked(on);
+}
+
+// New rows and columns of the other runs; each series picks up its column there by name.
+void PlotView::refreshOthers() {
+  for (size_t k = 0; k < m_others.size(); ++k) {
+    OtherRun& o = m_others[k];
+    RunData::Reader r(o.runner->data());
+    const TraceAccess* t = r.get();
+    int rows = t ? t->rowCount() : 0;
+    if (static_cast<size_t>(rows) < o.times.size()) {  // cleared
+      o.times.clear();
+      o.columnByName.clear();
+      o.columns = 0;
+      for (Series& s : m_series) {
+        if (k < s.other.size()) s.other[k].clear();
+        if (k < s.otherColumn.size()) s.otherColumn[k] = -1;
+      }
+    }
+    if (!t) continue;
+    for (int c = o.columns; c < t->columnCount(); ++c) o.columnByName.insert(t->column(c).name, c);
+    o.columns = t->columnCount();
+    for (int i = static_cast<int>(o.times.size()); i < rows; ++i) o.times.push_back(t->time(i));
+    for (Series& s : m_series)
+      if (s.diffOf == 0) fillOther(s, k, *t);
+  }
+}
+
+void PlotView::fillOther(Series& s, size_t k, const TraceAccess& t) {
+  if (s.other.size() < m_others.size()) {
+    s.other.resize(m_others.size());
+    s.otherColumn.resize(m_others.size(), -1);
+  }
+  const OtherRun& o = m_others[k];
+  std::vector<double>& v = s.other[k];
+  if (s.otherColumn[k] < 0) {
+    s.otherColumn[k] = o.columnByName.value(s.name, -1);
+    if (s.otherColumn[k] < 0) return;
+    v.clear();
+  }
+  int c = s.otherColumn[k], first = 0, last = 0;
+  t.lifetime(c, first, last);
+  for (int i = static_cast<int>(v.size()); i < static_cast<int>(o.times.size()); ++i)
+    v.push_back(i >= first && i < last ? t.number(i, c) : qQNaN());
+}
+
+// The value of a curve at time t: the row at t (the first of several at one instant), else
+// linear between the rows around t; NaN outside its rows or where it has no value.
+static double valueAt(const std::vector<double>& times, const std::vector<double>& values,
+                      double t) {
+  size_t n = std::min(times.size(), values.size());
+  size_t j =
+      std::lower_bound(times.begin(), times.begin() + static_cast<long>(n), t) - times.begin();
+  if (j < n && times[j] == t) return values[j];
+  if (j == 0 || j >= n) return qQNaN();
+  double t0 = times[j - 1], t1 = times[j];
+  double a = (t - t0) / (t1 - t0);
+  return values[j - 1] + a * (values[j] - values[j - 1]);
+}
+
+// Difference strips, rebuilt from the series they follow (after every refresh while comparing).
+void PlotView::rebuildDifferences() {
+  std::vector<Series> next;
+  for (Series& s : m_series) {
+    if (s.diffOf != 0) continue;
+    next.push_back(std::move(s));
+    if (!m_diffBox->isChecked()) continue;
+    const Series& base = next.back();
+    for (size_t k = 0; k < m_others.size(); ++k) {
+      Series d;
+      d.column = base.column;
+      d.diffOf = static_cast<int>(k) + 1;
+      d.name = QStringLiteral("\u0394 %1: %2 \u2212 %3")
+                   .arg(base.name, m_others[k].label, m_primaryLabel);
+      d.values.resize(base.values.size(), qQNaN());
+      if (k < base.other.size() && !base.other[k].empty())
+        for (size_t i = 0; i < base.values.size() && i < m_times.size(); ++i)
+          d.values[i] = valueAt(m_others[k].times, base.other[k], m_times[i]) - base.values[i];
+      next.push_back(std::move(d));
+    }
+  }
+  m_series = std::move(next);
+}
+
+QVector<PlotView::Curve> PlotView::curvesOf(const Series& s) const {
+  QVector<Curve> out;
+  if (s.diffOf != 0) {
+    out.push_back({&m_times, &s.values, s.diffOf});
+    return out;
+  }
+  out.push_back({&m_times, &s.values, 0});
+  for (size_t k = 0; k < m_others.size() && k < s.other.size(); ++k)
+    if (k < s.otherColumn.size() && s.otherColumn[k] >= 0)
+      out.push_back({&m_others[k].times, &s.other[k], static_cast<int>(k) + 1});
+  return out;
+}
+
+bool PlotView::curve(const QString& name, int run, std::vector<double>& times,
+                     std::vector<double>& values) const {
+  for (const Series& s : m_series) {
+    if (s.diffOf != 0 || s.name != name) continue;
+    for (const Curve& c : curvesOf(s))
+      if (c.run == run) {
+        times = *c.times;
+        values = *c.values;
+        values.resize(std::min(values.size(), times.size()));
+        times.resize(values.size());
+        return true;
+      }
+  }
+  return false;
 }
 
 // The tree: object -> field -> element. Only numeric columns are offered (11.8); simulator
@@ -442,13 +605,14 @@ void PlotView::setChecked(int column, bool on) {
 // Keeps one cached Series per checked column, in column order.
 void PlotView::syncSeries(const TraceAccess& t) {
   std::vector<Series> next;
+  bool newOnes = false;
   if (m_enabled->isChecked()) {
     QList<int> cols = m_columnItems.keys();
     std::sort(cols.begin(), cols.end());
     for (int c : cols) {
       if (m_columnItems[c]->checkState() != Qt::Checked) continue;
       auto old = std::find_if(m_series.begin(), m_series.end(),
-                              [c](const Series& s) { return s.column == c; });
+                              [c](const Series& s) { return s.column == c && s.diffOf == 0; });
       if (old != m_series.end()) {
         next.push_back(std::move(*old));
       } else {
@@ -458,6 +622,7 @@ void PlotView::syncSeries(const TraceAccess& t) {
         s.state = t.column(c).state;
         fillSeries(t, s, 0, m_rows);
         next.push_back(std::move(s));
+        newOnes = true;
       }
     }
   }
@@ -465,6 +630,16 @@ void PlotView::syncSeries(const TraceAccess& t) {
   std::stable_sort(next.begin(), next.end(),
                    [](const Series& a, const Series& b) { return a.state && !b.state; });
   m_series = std::move(next);
+  if (comparing()) {
+    // The other runs' data is locked one run at a time, never while `t`'s lock is held by
+    // the caller for the same run; a new series fetches its curves in the next refresh.
+    if (newOnes)
+      for (Series& s : m_series) {
+        s.other.resize(m_others.size());
+        s.otherColumn.resize(m_others.size(), -1);
+      }
+    if (newOnes) QTimer::singleShot(0, this, [this] { refresh(); });
+  }
   m_canvas->updateMinimumHeight();
 }
 
@@ -478,12 +653,14 @@ void PlotView::fillSeries(const TraceAccess& t, Series& s, int fromRow, int toRo
 }
 
 int PlotView::seriesCount() const {
-  return static_cast<int>(m_series.size());
+  return static_cast<int>(std::count_if(m_series.begin(), m_series.end(),
+                                        [](const Series& s) { return s.diffOf == 0; }));
 }
 
 QStringList PlotView::seriesNames() const {
   QStringList out;
-  for (const Series& s : m_series) out << s.name;
+  for (const Series& s : m_series)
+    if (s.diffOf == 0) out << s.name;
   return out;
 }
 
@@ -630,32 +807,36 @@ void PlotCanvas::xRange(double& x0, double& x1) const {
   const auto& t = m_owner->m_times;
   x0 = t.empty() ? 0 : t.front();
   x1 = t.empty() ? 1 : t.back();
+  for (const PlotView::OtherRun& o : m_owner->m_others)  // the union of the runs' times
+    if (!o.times.empty()) {
+      x0 = t.empty() ? o.times.front() : std::min(x0, o.times.front());
+      x1 = std::max(x1, o.times.back());
+    }
   if (!(x1 > x0)) x1 = x0 + 1;
 }
 
 void PlotCanvas::yRange(int series, double x0, double x1, double& y0, double& y1) const {
-  int key = series < 0 ? -1 : m_owner->m_series[series].column;
+  int key = series < 0 ? -1 : m_owner->m_series[series].key();
   if (m_view.y.contains(key)) {
     y0 = m_view.y[key].first;
     y1 = m_view.y[key].second;
     return;
   }
-  const auto& t = m_owner->m_times;
-  size_t b = std::lower_bound(t.begin(), t.end(), x0) - t.begin();
-  size_t e = std::upper_bound(t.begin(), t.end(), x1) - t.begin();
   y0 = qInf();
   y1 = -qInf();
-  auto scan = [&](const std::vector<double>& v) {
+  auto scan = [&](const std::vector<double>& t, const std::vector<double>& v) {
+    size_t b = std::lower_bound(t.begin(), t.end(), x0) - t.begin();
+    size_t e = std::upper_bound(t.begin(), t.end(), x1) - t.begin();
     for (size_t i = b; i < e && i < v.size(); ++i)
       if (std::isfinite(v[i])) {
         y0 = std::min(y0, v[i]);
         y1 = std::max(y1, v[i]);
       }
   };
-  if (series >= 0)
-    scan(m_owner->m_series[series].values);
-  else
-    for (const auto& s : m_owner->m_series) scan(s.values);
+  for (size_t k = 0; k < m_owner->m_series.size(); ++k)
+    if (series < 0 || static_cast<size_t>(series) == k)
+      for (const PlotView::Curve& c : m_owner->curvesOf(m_owner->m_series[k]))
+        scan(*c.times, *c.values);
   if (!(y1 >= y0)) {
     y0 = -1;
     y1 = 1;
@@ -685,7 +866,7 @@ void PlotCanvas::layoutStrips(QSize size, int leftMargin, int titleHeight) {
   }
   std::vector<int> shown;
   for (int i = 0; i < n; ++i)
-    if (m_view.focus == INT_MIN || series[i].column == m_view.focus) shown.push_back(i);
+    if (m_view.focus == INT_MIN || series[i].key() == m_view.focus) shown.push_back(i);
   if (shown.empty())
     for (int i = 0; i < n; ++i) shown.push_back(i);  // the zoomed strip was unticked
   int k = static_cast<int>(shown.size());
@@ -781,10 +962,6 @@ void PlotCanvas::render(QPainter& p, QSize size) {
       m_strips[i].y1 = keep[i].y1;
     }
   }
-  size_t b = std::lower_bound(times.begin(), times.end(), x0) - times.begin();
-  size_t e = std::upper_bound(times.begin(), times.end(), x1) - times.begin();
-  if (b > 0) --b;  // one sample beyond each edge, so lines reach the border
-  if (e < times.size()) ++e;
 
   for (int si = 0; si < m_strips.size(); ++si) {
     Strip& s = m_strips[si];
@@ -803,13 +980,18 @@ void PlotCanvas::render(QPainter& p, QSize size) {
       p.drawText(QRectF(0, y - fm.height() / 2.0, r.left() - 6, fm.height()),
                  Qt::AlignRight | Qt::AlignVCenter, yt.labels[k]);
     }
-    if (s.y0 < 0 && s.y1 > 0) {  // the blue zero line of 2013
-      p.setPen(QColor(0x40, 0x40, 0xff));
+    if (s.y0 < 0 && s.y1 > 0) {  // the blue zero line of 2013 (grey when runs have colours)
+      p.setPen(m_owner->comparing() ? QColor(0x90, 0x90, 0x90) : QColor(0x40, 0x40, 0xff));
       p.drawLine(QPointF(r.left(), mapY(0)), QPointF(r.right(), mapY(0)));
     }
     p.save();
     p.setClipRect(r);
-    auto drawSeries = [&](const PlotView::Series& ser, QColor colour) {
+    auto drawCurve = [&](const std::vector<double>& ts, const std::vector<double>& values,
+                         QColor colour) {
+      size_t b = std::lower_bound(ts.begin(), ts.end(), x0) - ts.begin();
+      size_t e = std::upper_bound(ts.begin(), ts.end(), x1) - ts.begin();
+      if (b > 0) --b;  // one sample beyond each edge, so lines reach the border
+      if (e < ts.size()) ++e;
       // Envelope per pixel column: first, min, max and last value of the samples falling in
       // it, drawn as one vertical stroke plus the connection to the next column.
       QPainterPath path;
@@ -824,15 +1006,15 @@ void PlotCanvas::render(QPainter& p, QSize size) {
         path.lineTo(col, mapY(vlast));
       };
       bool dense = (e - b) > static_cast<size_t>(2 * r.width());
-      for (size_t i = b; i < e && i < ser.values.size(); ++i) {
-        double v = ser.values[i];
+      for (size_t i = b; i < e && i < values.size(); ++i) {
+        double v = values[i];
         if (!std::isfinite(v)) {
           flush();
           col = INT_MIN;
           pen = false;
           continue;
         }
-        double x = mapX(times[i]);
+        double x = mapX(ts[i]);
         if (m_style != Style::Lines && !dense) dots << QPointF(x, mapY(v));
         if (m_style == Style::Dots && !dense) continue;
         if (!dense) {
@@ -864,11 +1046,31 @@ void PlotCanvas::render(QPainter& p, QSize size) {
       p.setPen(Qt::NoPen);
       for (const QPointF& d : dots) p.drawEllipse(d, 2.0, 2.0);
     };
+    // Comparing runs: one colour per run (the legend says which); else the 2013 red, and
+    // one colour per curve in the overlay.
+    const bool comparing = m_owner->comparing();
+    const int runs = comparing ? static_cast<int>(m_owner->m_others.size()) + 1 : 1;
+    QStringList legend;
+    QVector<QColor> legendColours;
     if (s.series >= 0) {
-      drawSeries(series[s.series], QColor(0xd0, 0x00, 0x00));
+      for (const PlotView::Curve& c : m_owner->curvesOf(series[s.series])) {
+        QColor colour = comparing ? PlotView::runColour(c.run) : QColor(0xd0, 0x00, 0x00);
+        drawCurve(*c.times, *c.values, colour);
+        if (comparing && series[s.series].diffOf == 0) {
+          legend << m_owner->runLabels().value(c.run);
+          legendColours << colour;
+        }
+      }
     } else {
       for (size_t k = 0; k < series.size(); ++k)
-        drawSeries(series[k], kOverlayColours[k % std::size(kOverlayColours)]);
+        for (const PlotView::Curve& c : m_owner->curvesOf(series[k])) {
+          QColor colour = kOverlayColours[(k * runs + c.run) % std::size(kOverlayColours)];
+          drawCurve(*c.times, *c.values, colour);
+          legend << (comparing ? QStringLiteral("%1 [%2]").arg(series[k].name,
+                                                               m_owner->runLabels().value(c.run))
+                               : series[k].name);
+          legendColours << colour;
+        }
     }
     // Time cursor (3D playback) and hover line.
     if (std::isfinite(m_cursorTime) && m_cursorTime >= x0 && m_cursorTime <= x1) {
@@ -891,17 +1093,32 @@ void PlotCanvas::render(QPainter& p, QSize size) {
       p.setPen(QColor(0x70, 0x70, 0x70));
       QString note = ser.state ? tr("state variable") : QString();
       if (m_view.focus != INT_MIN) note = tr("click: all strips");
-      p.drawText(band.adjusted(0, 0, -2, 0), Qt::AlignRight | Qt::AlignVCenter, note);
+      if (!legend.isEmpty()) {
+        // The legend of the runs, right-aligned in the band: a colour bar, then the name.
+        int x = band.right() - 2;
+        for (int k = static_cast<int>(legend.size()) - 1; k >= 0; --k) {
+          int w = fm.horizontalAdvance(legend[k]);
+          x -= w;
+          p.setPen(legendColours[k]);
+          p.drawText(QRect(x, band.top(), w, band.height()), Qt::AlignVCenter, legend[k]);
+          x -= 16;
+          p.fillRect(x, band.center().y() - 1, 12, 3, legendColours[k]);
+          x -= 10;
+        }
+      } else {
+        p.drawText(band.adjusted(0, 0, -2, 0), Qt::AlignRight | Qt::AlignVCenter, note);
+      }
     } else {
       int y = r.top() + 4;
-      for (size_t k = 0; k < series.size() && y + fm.height() < r.bottom(); ++k) {
-        QColor c = kOverlayColours[k % std::size(kOverlayColours)];
-        p.fillRect(r.right() - 14, y + 4, 10, 4, c);
-        p.drawText(QRect(r.left(), y, r.width() - 20, fm.height()), Qt::AlignRight, series[k].name);
+      for (int k = 0; k < legend.size() && y + fm.height() < r.bottom(); ++k) {
+        p.fillRect(r.right() - 14, y + 4, 10, 4, legendColours[k]);
+        p.drawText(QRect(r.left(), y, r.width() - 20, fm.height()), Qt::AlignRight, legend[k]);
         y += fm.height();
       }
-      drawn.title = tr("%n curve(s)", nullptr, static_cast<int>(series.size()));
+      drawn.title = tr("%n curve(s)", nullptr, static_cast<int>(legend.size()));
     }
+    drawn.legend = legend;
+    drawn.colours = legendColours;
     m_drawn << drawn;
     p.setPen(QColor(0xa0, 0xa0, 0xa0));
     p.setBrush(Qt::NoBrush);
@@ -954,10 +1171,28 @@ void PlotCanvas::render(QPainter& p, QSize size) {
           p.setBrush(QColor(0x00, 0xb0, 0x00));
           p.drawEllipse(QPointF(x, y), 4, 4);
         }
-        emit hoverText(QStringLiteral("%1 @ %2 = %3")
+        QString text = QStringLiteral("%1 @ %2 = %3")
                            .arg(series[k].name)
                            .arg(times[i], 0, 'g', 10)
-                           .arg(std::isfinite(v) ? QString::number(v, 'g', 12) : tr("(none)")));
+                           .arg(std::isfinite(v) ? QString::number(v, 'g', 12) : tr("(none)"));
+        if (m_owner->comparing() && series[k].diffOf == 0) {
+          // Every run's value at its row nearest to that time.
+          QStringList parts;
+          for (const PlotView::Curve& c : m_owner->curvesOf(series[k])) {
+            const auto& ts = *c.times;
+            size_t j = std::lower_bound(ts.begin(), ts.end(), times[i]) - ts.begin();
+            if (j >= ts.size() || (j > 0 && times[i] - ts[j - 1] < ts[j] - times[i])) --j;
+            double cv = j < c.values->size() ? (*c.values)[j] : qQNaN();
+            parts << QStringLiteral("%1 = %2").arg(
+                m_owner->runLabels().value(c.run),
+                std::isfinite(cv) ? QString::number(cv, 'g', 12) : tr("(none)"));
+          }
+          text = QStringLiteral("%1 @ %2: %3")
+                     .arg(series[k].name)
+                     .arg(times[i], 0, 'g', 10)
+                     .arg(parts.join(QStringLiteral(", ")));
+        }
+        emit hoverText(text);
       }
     }
   }
@@ -994,7 +1229,7 @@ void PlotCanvas::mouseMoveEvent(QMouseEvent* e) {
     int si = stripAt(m_dragStart);
     if (si >= 0) {  // vertical pan of the strip that was grabbed
       const Strip& s = m_strips[si];
-      int key = s.series < 0 ? -1 : m_owner->m_series[s.series].column;
+      int key = s.series < 0 ? -1 : m_owner->m_series[s.series].key();
       double y0 = s.y0, y1 = s.y1;
       if (m_dragView.y.contains(key)) {
         y0 = m_dragView.y[key].first;
@@ -1026,7 +1261,7 @@ void PlotCanvas::mouseReleaseEvent(QMouseEvent* e) {
     int si = stripAt(m_dragStart);
     if (sel.width() <= 4 && sel.height() <= 4 && si >= 0 && m_strips[si].series >= 0) {
       // A click zooms into that strip; a click on the zoomed strip shows all again.
-      int column = m_owner->m_series[m_strips[si].series].column;
+      int column = m_owner->m_series[m_strips[si].series].key();
       focusColumn(m_view.focus == column ? INT_MIN : column);
       return;
     }
@@ -1039,7 +1274,7 @@ void PlotCanvas::mouseReleaseEvent(QMouseEvent* e) {
       m_view.x0 = toTime(sel.left(), s.rect, x0, x1);
       m_view.x1 = toTime(sel.right(), s.rect, x0, x1);
       if (sel.height() > 4) {
-        int key = s.series < 0 ? -1 : m_owner->m_series[s.series].column;
+        int key = s.series < 0 ? -1 : m_owner->m_series[s.series].key();
         auto toY = [&](int py) {
           return s.y0 + (s.rect.bottom() - py) * (s.y1 - s.y0) / std::max(1, s.rect.height());
         };

@@ -58,6 +58,25 @@ class PlotView : public QWidget {
   // True while the checks are the automatic default (the user has not changed one).
   bool isDefaultChoice() const { return m_autoChecks; }
 
+  // Compare with... (issue 14 item 4): other runs of the same model under other semantics,
+  // drawn in each strip over the main run, one colour per run (runColour), matched by column
+  // name, each on its own time grid; the strip's band shows the legend. `primaryLabel` names the
+  // main run. An empty list ends the comparison. The controllers must outlive the comparison.
+  void setComparison(const QString& primaryLabel,
+                     const QVector<QPair<QString, const RunController*>>& others);
+  bool comparing() const { return !m_others.empty(); }
+  QStringList runLabels() const;  // the main run first
+  static QColor runColour(int run);
+  // A difference strip under each strip: (run k) - (main run) at the main run's times, the
+  // other run interpolated linearly between its rows.
+  void setDifferences(bool on);
+  bool differences() const;
+  QCheckBox* differencesBox() const { return m_diffBox; }
+  // The plotted curve of column `name` in run k (0: the main run), for tests: false when that
+  // run has no such column.
+  bool curve(const QString& name, int run, std::vector<double>& times,
+             std::vector<double>& values) const;
+
  private:
   friend class PlotCanvas;
   struct Series {
@@ -65,6 +84,20 @@ class PlotView : public QWidget {
     QString name;
     bool state = false;          // a state variable: drawn before the others
     std::vector<double> values;  // one per row; NaN where the object does not exist
+    // Comparing: the same column in each other run (values on that run's times) ...
+    std::vector<std::vector<double>> other;
+    std::vector<int> otherColumn;  // its column there, -1 while it has none
+    // ... and for a difference strip, the run it is the difference of (1 ...), else 0.
+    int diffOf = 0;
+    // The key of its strip (zoom, fixed y range): the column, or a negative number of its own.
+    int key() const { return diffOf == 0 ? column : -2 - (column * 16 + diffOf); }
+  };
+  struct OtherRun {
+    QString label;
+    const RunController* runner = nullptr;
+    std::vector<double> times;
+    QHash<QString, int> columnByName;
+    int columns = 0;
   };
   struct Range {  // of a column's values so far, to tell the fields that change
     double lo = qInf(), hi = -qInf();
@@ -78,6 +111,16 @@ class PlotView : public QWidget {
   void onItemChanged(QStandardItem* item);
   void propagateDown(QStandardItem* item, Qt::CheckState state);
   void propagateUp(QStandardItem* item);
+  void refreshOthers();
+  void fillOther(Series& s, size_t k, const TraceAccess& t);
+  void rebuildDifferences();
+  // The curves of a strip: (times, values, run) for every run that has the column.
+  struct Curve {
+    const std::vector<double>* times;
+    const std::vector<double>* values;
+    int run;
+  };
+  QVector<Curve> curvesOf(const Series& s) const;
 
   RunController* m_runner;
   QStandardItemModel* m_model;
@@ -86,6 +129,7 @@ class PlotView : public QWidget {
   QLabel* m_readout;
   QCheckBox* m_overlay;
   QCheckBox* m_enabled;
+  QCheckBox* m_diffBox;
   QComboBox* m_style;
   QScrollArea* m_scroll;
   int m_columns = 0;
@@ -98,7 +142,9 @@ class PlotView : public QWidget {
   QHash<QString, QStandardItem*> m_fieldItems;
   QHash<int, QStandardItem*> m_columnItems;
   std::vector<double> m_times;
-  std::vector<Series> m_series;  // in column order
+  std::vector<Series> m_series;  // in column order; difference strips after their series
+  QString m_primaryLabel;
+  std::vector<OtherRun> m_others;
 };
 
 class PlotCanvas : public QWidget {
@@ -132,6 +178,8 @@ class PlotCanvas : public QWidget {
     QString title;
     QRect rect;
     QStringList tickLabels;
+    QStringList legend;       // comparing: the run of each curve, in drawing order
+    QVector<QColor> colours;  // ... and its colour
   };
   const QVector<DrawnStrip>& drawnStrips() const { return m_drawn; }
 

@@ -442,17 +442,17 @@ class MainWindowTest : public QObject {
 
   void semanticsMenuListsTheRegistry() {
     MainWindow w;
-    QList<QAction*> items = w.semanticsMenu()->actions();
+    QList<QAction*> items;
+    for (QAction* a : w.semanticsMenu()->actions())
+      if (a->isCheckable()) items << a;
     QVector<SemanticsEntry> reg = RunController::semanticsList();
-    QCOMPARE(items.size(), reg.size());
+    QCOMPARE(items.size(), reg.size() + 1);  // "From the File" first
     QVERIFY(reg.size() >= 3);
     int checked = 0;
-    for (QAction* a : items) {
-      QVERIFY(a->isCheckable());
-      checked += a->isChecked();
-    }
+    for (QAction* a : items) checked += a->isChecked();
     QCOMPARE(checked, 1);
-    QCOMPARE(w.semanticsId(), RunController::defaultSemantics());
+    QVERIFY(items.front()->isChecked());
+    QCOMPARE(w.semanticsId(), QString());  // the file decides
     QVERIFY(w.selectSemantics(reg.last().id));
     QCOMPARE(w.semanticsId(), reg.last().id);
     QVERIFY(w.statusBar()->findChildren<QLabel*>().size() > 0);
@@ -460,6 +460,41 @@ class MainWindowTest : public QObject {
     for (QLabel* l : w.statusBar()->findChildren<QLabel*>())
       shown |= l->text().contains(reg.last().name);
     QVERIFY(shown);
+  }
+
+  // Before a run, the status bar names the semantics the run will use: the file's
+  // #semantics line, else its dialect's default.
+  void statusBarNamesTheSemanticsTheRunWillUse() {
+    MainWindow w;
+    w.show();
+    QTemporaryDir tmp;
+    auto write = [&](const QString& name, const QByteArray& text) {
+      QString path = tmp.filePath(name);
+      QFile f(path);
+      f.open(QIODevice::WriteOnly);
+      f.write(text);
+      return path;
+    };
+    QString m2015 = write(QStringLiteral("a.acm"),
+                          "model Main(simulator) =\ninitially x = 0, x' = 1\nalways x' = 1\n");
+    QString m2013 = write(QStringLiteral("b.acm"), "class Main(simulator)\nend\n");
+    QString directive = write(QStringLiteral("c.acm"),
+                              "#semantics \"2014 Reference\"\nmodel Main(simulator) =\n"
+                              "initially x = 0, x' = 1\nalways x' = 1\n");
+    QVERIFY(w.loadFile(m2015));
+    QTRY_COMPARE(w.semanticsLabel()->text(),
+                 QStringLiteral("Semantics: Reference 2015 (from the file)"));
+    QCOMPARE(w.effectiveSemanticsId(), QStringLiteral("reference-2015"));
+    QVERIFY(w.loadFile(m2013));
+    QTRY_COMPARE(w.semanticsLabel()->text(),
+                 QStringLiteral("Semantics: Traditional (2013) (from the file)"));
+    QVERIFY(w.loadFile(directive));
+    QTRY_COMPARE(w.semanticsLabel()->text(),
+                 QStringLiteral("Semantics: Reference 2014 (from the file)"));
+    // A choice in the menu wins over the file's.
+    QVERIFY(w.selectSemantics(QStringLiteral("rk4")));
+    QCOMPARE(w.semanticsLabel()->text(), QStringLiteral("Semantics: Runge-Kutta 4 (fixed step)"));
+    QCOMPARE(w.effectiveSemanticsId(), QStringLiteral("rk4"));
   }
 
   void itemModelsPassTheTester() {

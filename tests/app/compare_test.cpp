@@ -1,0 +1,207 @@
+// Compare with... (issue 14 item 4) as the user sees it: the bouncing ball under traditional and
+// dopri45 in one plot, one colour per run with a legend in each strip's band, the curves of both
+// runs (traditional's ball sinks centimetres into the floor, dopri45's a fraction of a micrometre),
+// an optional difference strip, and a run that fails ending its curves at the error while the
+// other goes on.
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QLabel>
+#include <QMenu>
+#include <QTabWidget>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <algorithm>
+
+#include "app/ide/console_widget.h"
+#include "app/ide/main_window.h"
+#include "app/ide/plot_view.h"
+#include "app/ide/run_controller.h"
+
+using namespace acumen::ide;
+
+namespace {
+
+const QString kBallP = QStringLiteral("(#0.1.0 : mass_1d).p");
+
+QString example(const char* name) {
+  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
+}
+
+void saveShot(QWidget* w, const QString& name) {
+  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
+  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
+}
+
+bool allIdle(const MainWindow& w) {
+  if (w.runner()->isActive()) return false;
+  for (RunController* r : w.compareRunners())
+    if (r->isActive()) return false;
+  return true;
+}
+
+// Runs and waits until every run of the comparison has ended.
+bool runAll(MainWindow& w) {
+  w.runOrPause();
+  QElapsedTimer t;
+  t.start();
+  while (!allIdle(w) && t.elapsed() < 120000) QTest::qWait(20);
+  QTest::qWait(50);  // the queued finished handlers
+  return allIdle(w);
+}
+
+const PlotCanvas::DrawnStrip* strip(const PlotCanvas* c, const QString& title) {
+  for (const auto& s : c->drawnStrips())
+    if (s.title == title) return &s;
+  return nullptr;
+}
+
+// Pixels in `r` within a small distance of `c` (curves are antialiased).
+int pixelsOf(const QImage& img, const QRect& r, QColor c) {
+  int n = 0;
+  for (int y = r.top(); y <= r.bottom(); ++y)
+    for (int x = r.left(); x <= r.right(); ++x) {
+      QColor p = img.pixelColor(x, y);
+      if (std::abs(p.red() - c.red()) + std::abs(p.green() - c.green()) +
+              std::abs(p.blue() - c.blue()) <
+          60)
+        ++n;
+    }
+  return n;
+}
+
+double minOf(const std::vector<double>& v) {
+  double m = qInf();
+  for (double x : v)
+    if (std::isfinite(x)) m = std::min(m, x);
+  return m;
+}
+
+}  // namespace
+
+class CompareTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void init() { QSettings().clear(); }
+
+  void theMenuOffersCompareAndTheLabelSaysWhatRuns() {
+    MainWindow w;
+    QAction* compare = nullptr;
+    for (QAction* a : w.semanticsMenu()->actions())
+      if (a->text().remove('&') == QStringLiteral("Compare with...")) compare = a;
+    QVERIFY(compare);
+    QVERIFY(!w.compareWith({QStringLiteral("traditional")}));  // one is no comparison
+    QVERIFY(!w.compareWith({QStringLiteral("traditional"), QStringLiteral("nosuch")}));
+    QVERIFY(!w.compareWith({QStringLiteral("rk4"), QStringLiteral("rk4")}));
+    QVERIFY(w.compareWith({QStringLiteral("traditional"), QStringLiteral("dopri45")}));
+    QCOMPARE(w.semanticsLabel()->text(), QStringLiteral("Comparing: traditional \u2194 dopri45"));
+    QCOMPARE(w.compareRunners().size(), 1);
+    QVERIFY(w.plotView()->differencesBox()->isVisibleTo(w.plotView()));
+    // Choosing one semantics in the menu ends the comparison.
+    QVERIFY(w.selectSemantics(QStringLiteral("rk4")));
+    QVERIFY(w.comparedSemantics().isEmpty());
+    QVERIFY(w.compareRunners().isEmpty());
+    QVERIFY(!w.plotView()->comparing());
+    QVERIFY(w.semanticsLabel()->text().startsWith(QStringLiteral("Semantics: ")));
+  }
+
+  void bouncingBallUnderTraditionalAndDopri45() {
+    MainWindow w;
+    w.resize(1500, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.loadFile(example("bouncing_ball.acm")));
+    QVERIFY(w.compareWith({QStringLiteral("traditional"), QStringLiteral("dopri45")}));
+    QVERIFY(runAll(w));
+    PlotView* plot = w.plotView();
+    w.resultTabs()->setCurrentWidget(plot);
+    // The ball's height alone, so its strip is large.
+    int column = -1, columns = 0;
+    {
+      RunData::Reader r(w.runner()->data());
+      QVERIFY(r);
+      columns = r->columnCount();
+      for (int c = 0; c < columns; ++c)
+        if (r->column(c).name == kBallP) column = c;
+    }
+    QVERIFY(column >= 0);
+    for (int c = 0; c < columns; ++c) plot->setChecked(c, c == column);
+    QTest::qWait(50);
+    std::vector<double> t0, v0, t1, v1;
+    QCOMPARE(plot->seriesNames(), QStringList{kBallP});
+    plot->canvas()->repaint();
+    QVERIFY(plot->curve(kBallP, 0, t0, v0));
+    QVERIFY(plot->curve(kBallP, 1, t1, v1));
+    // The numbers the user reads: traditional's ball goes centimetres below the floor,
+    // dopri45's (event location) a fraction of a micrometre.
+    QVERIFY2(minOf(v0) < -0.02 && minOf(v0) > -0.1, qPrintable(QString::number(minOf(v0))));
+    QVERIFY2(minOf(v1) > -1e-6 && minOf(v1) < 0, qPrintable(QString::number(minOf(v1))));
+    QVERIFY(t1.size() > t0.size());  // dopri45's located impacts are rows of its own
+    QVERIFY(std::abs(t0.back() - 10) < 0.02 && std::abs(t1.back() - 10) < 1e-9);
+
+    const PlotCanvas::DrawnStrip* s = strip(plot->canvas(), kBallP);
+    QVERIFY(s);
+    QCOMPARE(s->legend, (QStringList{QStringLiteral("traditional"), QStringLiteral("dopri45")}));
+    QCOMPARE(s->colours, (QVector<QColor>{PlotView::runColour(0), PlotView::runColour(1)}));
+    QVERIFY(PlotView::runColour(0) != PlotView::runColour(1));
+    QImage img = plot->canvas()->grab().toImage();
+    QVERIFY2(pixelsOf(img, s->rect, PlotView::runColour(0)) > 300, "no traditional curve");
+    QVERIFY2(pixelsOf(img, s->rect, PlotView::runColour(1)) > 300, "no dopri45 curve");
+    saveShot(&w, QStringLiteral("compare_bouncing_ball"));
+
+    // The difference strip: dopri45 - traditional under the strip.
+    plot->setDifferences(true);
+    plot->canvas()->repaint();
+    const QString diffTitle = QStringLiteral("\u0394 %1: dopri45 \u2212 traditional").arg(kBallP);
+    const PlotCanvas::DrawnStrip* d = strip(plot->canvas(), diffTitle);
+    QVERIFY(d);
+    QCOMPARE(plot->canvas()->drawnStrips().size(), 2);
+    QCOMPARE(plot->seriesCount(), 1);  // the difference is no variable of its own
+    img = plot->canvas()->grab().toImage();
+    QVERIFY(pixelsOf(img, d->rect, PlotView::runColour(1)) > 100);
+    saveShot(plot, QStringLiteral("compare_bouncing_ball_differences"));
+  }
+
+  void aFailingRunEndsItsCurvesAndTheOtherGoesOn() {
+    QTemporaryDir dir;
+    QString path = dir.filePath(QStringLiteral("sink.acm"));
+    {
+      QFile f(path);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(R"(class Main(simulator)
+  private x := 1; x' := 0; x'' := 0; e := 0; e' := 0 end
+  x'' = -9.81;
+  e' = sqrt(x + 0.01);
+  if (x < 0 && x' < 0) x' := -0.9 * x' end;
+  simulator.endTime := 2
+end
+)");
+    }
+    MainWindow w;
+    w.resize(1200, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.loadFile(path));
+    QVERIFY(w.compareWith({QStringLiteral("dopri45"), QStringLiteral("traditional")}));
+    QVERIFY(runAll(w));
+    QVERIFY(w.runner()->outcome().completed);
+    QVERIFY(w.compareRunners()[0]->outcome().failed);
+    QString console;
+    for (int i = 0; i < w.console()->count(); ++i) console += w.console()->item(i)->text() + '\n';
+    QVERIFY2(console.contains(QStringLiteral("[traditional] the run stopped at time 0.45")),
+             qPrintable(console));
+    QVERIFY(console.contains(QStringLiteral("field e")));
+    std::vector<double> t0, v0, t1, v1;
+    QVERIFY(w.plotView()->curve(QStringLiteral("(#0 : Main).x"), 0, t0, v0));
+    QVERIFY(w.plotView()->curve(QStringLiteral("(#0 : Main).x"), 1, t1, v1));
+    QCOMPARE(t0.back(), 2.0);
+    QVERIFY(std::abs(t1.back() - 0.45) < 1e-9);
+    w.resultTabs()->setCurrentWidget(w.plotView());
+    w.plotView()->canvas()->repaint();
+    saveShot(&w, QStringLiteral("compare_failing_run"));
+  }
+};
+
+QTEST_MAIN(CompareTest)
+#include "compare_test.moc"
