@@ -3,7 +3,9 @@
 // source range of the assignment, to the EventListener installed in the State (State::events,
 // Simulation::setEventListener). Nobody listening costs one null test per discrete step.
 // Reported by the discrete step the Traditional family shares (engine.cpp: traditional,
-// traditional-2012, rk4, dopri45, bdf); the Reference 2014/2015 steps do not report yet.
+// traditional-2012, rk4, dopri45, bdf) and by the Reference 2014/2015 discrete steps
+// (semantics_reference.cpp: the collected `:=` assignments that change their field; 2015's
+// writes to _3D, _3DView and _plot and the equations' new values are no events).
 #pragma once
 
 #include <cstdint>

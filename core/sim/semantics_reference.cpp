@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/sim/engine.h"
+#include "core/sim/events.h"
 #include "core/sim/hypotheses.h"
 
 namespace acumen::sim {
@@ -265,6 +266,30 @@ void countDiscreteStep(State& s) {
        r, M.cAssigns.empty() ? kNoObject : M.cAssigns.front().self);
 }
 
+bool isSpecialField(const Machine& M, uint32_t obj, int32_t slot);
+
+// The discrete step's assignments that change their field, before they are written (events.h):
+// `values[i]` is the new value of `assigns[i]`; pinned (command-line) and, in 2015, `_3D`,
+// `_3DView` and `_plot` writes are no events. Called only when a listener is installed.
+void reportEvent(State& s, const std::vector<Collected>& assigns, const std::vector<Value>& values,
+                 bool created, bool skipSpecial) {
+  const Machine& M = s.machine;
+  DiscreteEvent e;
+  e.time = s.time();
+  e.stepAtInstant = s.discreteStepsAtInstant;
+  e.created = created;
+  e.terminated = M.terminated.size();
+  e.machine = &M;
+  for (size_t i = 0; i < assigns.size() && i < values.size(); ++i) {
+    const Collected& a = assigns[i];
+    uint32_t abs = absOf(M, a.obj, a.slot);
+    if (M.pinned[abs] || (skipSpecial && isSpecialField(M, a.obj, a.slot))) continue;
+    if (Value::sameBits(M.store.slots[abs], values[i])) continue;
+    e.assignments.push_back({a.obj, a.slot, &M.store.slots[abs], &values[i], a.range});
+  }
+  if (!e.assignments.empty() || e.created || e.terminated) s.events->onEvent(e);
+}
+
 void applyStructure(Machine& M) {
   for (auto& [obj, parent] : M.reparent)
     if (M.store.objects[obj].alive && M.store.objects[parent].alive) M.store.setParent(obj, parent);
@@ -360,6 +385,7 @@ void step2014(const CompiledModel& m, State& s, ReferenceData& d) {
       return;
     }
     countDiscreteStep(s);
+    if (s.events) reportEvent(s, M.cAssigns, d.vals, M.created, false);
     for (size_t i = 0; i < M.cAssigns.size(); ++i) {
       const Collected& a = M.cAssigns[i];
       if (M.pinned[absOf(M, a.obj, a.slot)]) continue;
@@ -448,6 +474,7 @@ void step2015(const CompiledModel& m, State& s, ReferenceData& d) {
       return;
     }
     countDiscreteStep(s);
+    if (s.events) reportEvent(s, M.cAssigns, dv, born, true);
     for (size_t j = 0; j < eqs.size(); ++j) {
       const Collected& e = M.cEquations[static_cast<size_t>(eqs[j])];
       M.checkedWrite(e.obj, e.slot, std::move(ev[j]), e.range);

@@ -108,6 +108,35 @@ class EventInspectorTest : public QObject {
     QCOMPARE(m->rowCount(), ball + 1);  // and Main's
   }
 
+  // Reference 2014 and 2015 report their discrete steps too (a 2015 file's default): the
+  // same impacts, each h' with its value before and after.
+  void referenceSemanticsListTheirEvents() {
+    for (const QString& sem :
+         {QStringLiteral("reference-2015"), QStringLiteral("reference-2014")}) {
+      MainWindow w;
+      w.show();
+      QVERIFY(w.loadFile(QStringLiteral(ACUMEN_TEST_DATA "/bouncing_ball.acm")));
+      QVERIFY(w.selectSemantics(sem));
+      QVERIFY(runAndWait(w));
+      QVERIFY(w.runner()->outcome().completed);
+      EventTableModel* m = w.eventInspector()->model();
+      QComboBox* f = w.eventInspector()->filter();
+      f->setCurrentIndex(f->findText(QStringLiteral("#0.1 : Ball")));
+      QVERIFY2(m->rowCount() > 5, qPrintable(sem));
+      QVERIFY2(std::abs(cell(m, 0, EventTableModel::Time).toDouble() - 0.64) < 0.011,
+               qPrintable(sem + ": " + cell(m, 0, EventTableModel::Time)));
+      QCOMPARE(cell(m, 0, EventTableModel::Guard), QStringLiteral("line 8: if h < 0 && h' < 0"));
+      QString a = cell(m, 0, EventTableModel::Assignments);
+      QVERIFY2(a.startsWith(QStringLiteral("h' = -6.")), qPrintable(sem + ": " + a));
+      QStringList parts = a.mid(5).split(QStringLiteral(" \u2192 "));
+      QCOMPARE(parts.size(), 2);
+      QVERIFY(std::abs(parts[1].toDouble() + 0.7 * parts[0].toDouble()) < 1e-9);
+      f->setCurrentIndex(0);
+      QCOMPARE(cell(m, 0, EventTableModel::Assignments),
+               QStringLiteral("endTime = 10.0 \u2192 5.0"));
+    }
+  }
+
   // Two objects of two classes: the filter shows one of them only.
   void filterByObjectAndClass() {
     QTemporaryDir dir;
