@@ -128,6 +128,11 @@ class Compiler {
         Value v = literal(*e.args[0]);
         return v.isInt() ? Value::integer(-v.asInt()) : Value::real(-v.asDouble());
       }
+      case ExprKind::Vector: {  // a tuple label (DIALECT-2015 3.1)
+        ValueVec elems;
+        for (const ExprPtr& a : e.args) elems.push_back(literal(*a));
+        return Value::vector(std::move(elems));
+      }
       default:
         return Value();
     }

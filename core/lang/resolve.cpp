@@ -622,13 +622,19 @@ class Resolver {
       case StmtKind::Switch: {
         auto n = std::make_unique<Stmt>(StmtKind::Switch, s.range);
         n->exprs.push_back(expr(*s.exprs[0]));
+        bool tupleSubject = s.exprs[0]->kind == ExprKind::Vector;
+        bool reported = false;
         for (const SwitchCase& c : s.cases) {
           SwitchCase nc;
           nc.range = c.range;
-          if (c.label->kind == ExprKind::Vector)
-            error(DiagKind::NotSupported, c.label->range,
-                  "tuple labels need reference-2014 or reference-2015, which this tool does not "
-                  "run yet");
+          // QUIRK-22 / FIX-22: HEAD compares tuple labels only with a subject written as a
+          // tuple (anything else is an internal error there).
+          if (c.label->kind == ExprKind::Vector && !tupleSubject && !reported) {
+            reported = true;
+            error(DiagKind::NotSupported, s.exprs[0]->range,
+                  "the subject of a match on tuples must be written as a tuple, e.g. match (a, b) "
+                  "with [...] (FIX-22)");
+          }
           nc.label = expr(*c.label);  // claims are ignored (4.6)
           stmts(c.body, nc.body);
           n->cases.push_back(std::move(nc));

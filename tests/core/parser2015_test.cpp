@@ -436,3 +436,21 @@ always
   EXPECT_EQ(r->num("#0.1", "p"), 10.0);
   EXPECT_EQ(r->num("#0.1", "q"), 10.0);
 }
+
+// Tuple labels (DIALECT-2015 3.1, QUIRK-22): a subject written as a tuple is compared with
+// each label by value; here the second case is taken, so x' = 2 and x = 2 t.
+TEST(Run2015, MatchOnATupleTakesTheEqualLabel) {
+  const char* m =
+      "model Main(simulator) =\n"
+      "initially s1 = \"B\", s2 = 1, x = 0, x' = 0\n"
+      "always\n"
+      "  simulator.endTime + = 1,\n"
+      "  match (s1, s2) with [ (\"A\", 1) -> x' = 1 | (\"B\", 1) -> x' = 2 | (\"B\", 2) -> x' = 3 "
+      "]\n";
+  for (const char* sem : {"reference-2015", "reference-2014", "traditional"}) {
+    auto r = acumen::testing::run(m, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << r->errorText() << r->diagText();
+    EXPECT_DOUBLE_EQ(r->num("#0", "x'"), 2.0) << sem;
+    EXPECT_NEAR(r->num("#0", "x"), 2.0 * r->time(), 1e-9) << sem;
+  }
+}
