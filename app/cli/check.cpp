@@ -28,7 +28,7 @@ constexpr const char* kCheckHelp =
     "                 and 'sum ... for i = c' (FIX-2) become errors instead of warnings\n"
     "  --no-ext       the 2013 language without our extensions (spec 14.3): implicit,\n"
     "                 lagrange, over and forces are ordinary names\n"
-    "  -q, --quiet    print nothing for valid files\n"
+    "  -q, --quiet    print nothing for valid files\n" ACUMEN_CLI_FRONT_END_LIMITS_HELP
     "  --help         show this help\n"
     "\n"
     "Exit status: 0 every file is valid, 1 some file has an error, 2 usage error.\n";
@@ -38,7 +38,11 @@ int runCheck(const std::vector<std::string>& args) {
   bool quiet = false;
   std::vector<std::string> files;
   bool onlyFiles = false;
-  for (const std::string& a : args) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    int rc = onlyFiles ? -1 : frontEndLimitOption(args, i, "check", opts);
+    if (rc > 0) return rc;
+    if (rc == 0) continue;
     if (!onlyFiles && a == "--") {
       onlyFiles = true;
     } else if (!onlyFiles && (a == "--help" || a == "-h")) {

@@ -2,11 +2,16 @@
 // Exit codes: 0 ok, 1 model error, 2 usage error.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "core/support/source.h"
+
+namespace acumen {
+struct FrontEndOptions;
+}
 
 namespace acumen::cli {
 
@@ -31,6 +36,23 @@ inline constexpr const char* kRenderSynopsis =
 // (the build tree), then at ACUMEN_RENDER_HELPER_REL from it (an install: libexec/acumen/).
 // Empty when neither exists; `looked` lists the places tried.
 std::string findHelper(const std::string& name, std::string* looked = nullptr);
+
+// A count limit: an integer from 1 to `max` (written 1000000 or 1e6); nan, inf, fractions
+// and values beyond `max` are refused instead of wrapping around.
+bool parseCount(const std::string& s, double max, uint64_t& out);
+
+// The front end's limits (core/README.md "Limits"), options of check and run. When args[i]
+// is --max-nesting-depth or --max-expansion-nodes, reads its value (args[++i]) into
+// `options` and returns 0, or prints the usage error and returns 2; returns -1 for any other
+// argument.
+int frontEndLimitOption(const std::vector<std::string>& args, size_t& i, const char* command,
+                        FrontEndOptions& options);
+// Their lines of --help (a string literal, for the help texts' concatenations).
+#define ACUMEN_CLI_FRONT_END_LIMITS_HELP                                                 \
+  "  --max-nesting-depth N  bound on the nesting of the source: parentheses, vectors,\n" \
+  "                        calls, statements, operator chains (default 1000)\n"          \
+  "  --max-expansion-nodes N  expression nodes the symbolic pass may build per class\n"  \
+  "                        (partial, ddt, implicit, lagrange; default 100000)\n"
 
 // Prints "acumen-cli: error: <message>" and a hint to use --help; returns 2.
 int usageError(const std::string& message);

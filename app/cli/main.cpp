@@ -1,11 +1,14 @@
 // acumen-cli: the headless front end. Each subcommand lives in its own file.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <new>
 #include <stdexcept>
 
 #include "app/cli/command.h"
+#include "core/sim/pipeline.h"
 
 namespace acumen::cli {
 
@@ -18,6 +21,34 @@ int usageError(const std::string& message) {
   std::cerr << "acumen-cli: error: " << message << "\n"
             << "Try 'acumen-cli --help' for more information.\n";
   return 2;
+}
+
+bool parseCount(const std::string& s, double max, uint64_t& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double d = std::strtod(s.c_str(), &end);
+  if (!end || *end != '\0' || !std::isfinite(d) || d < 1 || d > max || d != std::floor(d))
+    return false;
+  out = static_cast<uint64_t>(d);
+  return true;
+}
+
+int frontEndLimitOption(const std::vector<std::string>& args, size_t& i, const char* command,
+                        FrontEndOptions& options) {
+  const std::string& a = args[i];
+  if (a != "--max-nesting-depth" && a != "--max-expansion-nodes") return -1;
+  const double max = a == "--max-nesting-depth" ? 1e6 : 1e9;
+  uint64_t n = 0;
+  const std::string v = i + 1 < args.size() ? args[++i] : std::string();
+  if (!parseCount(v, max, n))
+    return usageError(std::string(command) + ": " + a + " needs a whole number from 1 to " +
+                      (a == "--max-nesting-depth" ? "1e6" : "1e9") +
+                      (v.empty() ? std::string() : ", not " + v));
+  if (a == "--max-nesting-depth")
+    options.maxNestingDepth = static_cast<unsigned>(n);
+  else
+    options.maxExpansionNodes = static_cast<size_t>(n);
+  return 0;
 }
 
 int loadModelFile(const std::string& path, SourceFile& out) {

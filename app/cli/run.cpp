@@ -64,7 +64,7 @@ constexpr const char* kRunHelp =
     "                        values included (default 1000000)\n"
     "  --max-time-steps N    bound on continuous steps of the run (default 100000000); a run\n"
     "                        whose timeStep cannot reach endTime within it stops before it\n"
-    "                        starts\n"
+    "                        starts\n" ACUMEN_CLI_FRONT_END_LIMITS_HELP
     "  --engine E            reference (the interpreter alone), kernels (compiled kernels) or\n"
     "                        native (kernels and native code; the default). Same results bit for\n"
     "                        bit; for comparing and timing\n"
@@ -153,16 +153,6 @@ bool parseNumber(const std::string& s, double& out) {
   char* end = nullptr;
   out = std::strtod(s.c_str(), &end);
   return end && *end == '\0';
-}
-
-// A count limit: an integer from 1 to `max` (written 1000000 or 1e6); nan, inf, fractions
-// and values beyond `max` are refused instead of wrapping around.
-bool parseCount(const std::string& s, double max, uint64_t& out) {
-  double d;
-  if (!parseNumber(s, d) || !std::isfinite(d) || d < 1 || d > max || d != std::floor(d))
-    return false;
-  out = static_cast<uint64_t>(d);
-  return true;
 }
 
 // The semantics of --compare ID,ID...: known, distinct, at least two.
@@ -292,6 +282,7 @@ int runRun(const std::vector<std::string>& args) {
     std::fputc('\n', stderr);
   };
   bool stats = app::kernelStatsFromEnvironment();
+  FrontEndOptions frontEnd;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](std::string& out) {
@@ -300,7 +291,9 @@ int runRun(const std::vector<std::string>& args) {
       return true;
     };
     std::string v;
-    if (a == "--help" || a == "-h") {
+    if (int rc = frontEndLimitOption(args, i, "run", frontEnd); rc >= 0) {
+      if (rc) return rc;
+    } else if (a == "--help" || a == "-h") {
       std::cout << kRunHelp;
       return 0;
     } else if (a == "--semantics" || a == "-i") {
@@ -385,6 +378,7 @@ int runRun(const std::vector<std::string>& args) {
     std::string error;
     if (!compareList(compareSpec, list, error)) return usageError("run: --compare: " + error);
     RunRequest request;
+    request.frontEnd = frontEnd;
     request.simulation = opts;
     request.initialValues = initialValues;
     return runCompare(file, list, request, tracePath, format);
@@ -398,6 +392,7 @@ int runRun(const std::vector<std::string>& args) {
   auto loadedSource = std::make_shared<SourceFile>();
   if (int rc = loadModelFile(file, *loadedSource)) return rc;
   RunRequest request;
+  request.frontEnd = frontEnd;
   request.semantics = requested;
   request.simulation = opts;
   request.initialValues = initialValues;

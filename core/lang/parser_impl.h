@@ -350,7 +350,7 @@ class Parser {
       if (p.depth_ >= p.opts_.maxDepth) {
         p.error(DiagKind::NestingTooDeep, p.errorRange(),
                 "expression nested too deeply (more than " + std::to_string(p.opts_.maxDepth) +
-                    " levels)");
+                    " levels, option max-nesting-depth)");
         throw ParseAbort{};
       }
       ++p.depth_;

@@ -46,6 +46,7 @@ CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptio
   ParseOptions po;
   po.ext = options.ext;
   po.strict2013 = options.strict2013;
+  po.maxDepth = options.maxNestingDepth;
   ParseResult parsed = parseSource(*out.file, out.diags, po);
   out.program = std::move(parsed.program);
   warnUnknownSemantics(*out.file, out.diags);
@@ -53,6 +54,7 @@ CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptio
   if (!out.parsed) return out;
   sym::ExpandOptions eo;
   eo.share = options.shareSubexpressions;
+  eo.maxNodes = options.maxExpansionNodes;
   if (options.collectDerived) eo.derived = &out.derived;
   out.expanded = sym::expandSymbolic(out.program, out.diags, eo) && !out.diags.hasErrors();
   if (!out.expanded) return out;

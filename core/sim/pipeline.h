@@ -35,6 +35,10 @@ struct FrontEndOptions {
   bool strict2013 = false;          // FIX-1 / FIX-2 warnings become errors
   bool shareSubexpressions = true;  // the symbolic pass binds shared subexpressions by let
   bool collectDerived = false;      // keep the systems derived from implicit/lagrange
+  // The front end's limits (core/README.md "Limits"; CLI --max-nesting-depth and
+  // --max-expansion-nodes of check and run).
+  unsigned maxNestingDepth = 1000;    // ParseOptions::maxDepth
+  size_t maxExpansionNodes = 100000;  // sym::ExpandOptions::maxNodes, per class
 };
 using CompileOptions = FrontEndOptions;
 

@@ -776,7 +776,7 @@ bool ClassExpander::checkBudget(SourceRange range) {
     budgetReported_ = true;
     diags_.error(DiagKind::ExpansionTooLarge, range,
                  "symbolic expansion too large: more than " + std::to_string(g_.maxNodes()) +
-                     " expression nodes in class " + cls_.name);
+                     " expression nodes in class " + cls_.name + " (option max-expansion-nodes)");
   }
   return false;
 }

@@ -167,3 +167,44 @@ TEST(CliPretty, PrintsCanonicalLayout) {
   EXPECT_EQ(run("pretty " + quoted(write("bad3.acm", "class"))).code, 1);
   EXPECT_EQ(run("pretty").code, 2);
 }
+
+TEST(CliCheck, FrontEndLimitsAreOptionsNamedInTheirMessages) {
+  // The nesting depth and the symbolic expansion budget (core/README.md "Limits") are set per
+  // run with check's and run's options, and each message names its option.
+  auto nest = write("nest12.acm",
+                    "class Main(simulator)\n  private x := 0 end\n  x = ((((((((((((1))))))))))))\n"
+                    "end\n");
+  EXPECT_EQ(run("check " + quoted(nest)).code, 0);
+  Result deep = run("check --max-nesting-depth 5 " + quoted(nest));
+  EXPECT_EQ(deep.code, 1);
+  EXPECT_NE(deep.err.find(nest.string() +
+                          ":3:11: error: expression nested too deeply (more than 5 levels, "
+                          "option max-nesting-depth)"),
+            std::string::npos)
+      << deep.err;
+  // A deeper limit accepts what the default refuses (1200 parentheses).
+  auto parens = write("parens1200.acm",
+                      "class Main(simulator) private x := 0 end x = " + std::string(1200, '(') +
+                          "1" + std::string(1200, ')') + " end\n");
+  EXPECT_EQ(run("check " + quoted(parens)).code, 1);
+  EXPECT_EQ(run("check --max-nesting-depth 3000 " + quoted(parens)).code, 0);
+
+  auto sym = write("partial.acm",
+                   "class Main(simulator)\n  private x := 1; x' := 0; y := 0 end\n"
+                   "  y = partial(sin(x)*exp(x)*x^3, x)\nend\n");
+  EXPECT_EQ(run("check " + quoted(sym)).code, 0);
+  for (const char* cmd : {"check ", "run --end-time 0.01 "}) {
+    Result big = run(std::string(cmd) + "--max-expansion-nodes 5 " + quoted(sym));
+    EXPECT_EQ(big.code, 1) << cmd;
+    EXPECT_NE(big.err.find(sym.string() +
+                           ":3:7: error: symbolic expansion too large: more than 5 expression "
+                           "nodes in class Main (option max-expansion-nodes)"),
+              std::string::npos)
+        << cmd << big.err;
+  }
+  Result bad = run("check --max-nesting-depth 1e30 " + quoted(sym));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--max-nesting-depth needs a whole number from 1 to 1e6, not 1e30"),
+            std::string::npos)
+      << bad.err;
+}

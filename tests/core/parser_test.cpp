@@ -446,7 +446,8 @@ TEST(ParserLimits, DeepParenthesesGiveADiagnostic) {
   auto p = prog(s);
   ASSERT_EQ(p->result.errors, 1u);
   EXPECT_EQ(p->diags.all()[0].kind, DiagKind::NestingTooDeep);
-  EXPECT_EQ(p->diags.all()[0].message, "expression nested too deeply (more than 1000 levels)");
+  EXPECT_EQ(p->diags.all()[0].message,
+            "expression nested too deeply (more than 1000 levels, option max-nesting-depth)");
   EXPECT_EQ(p->result.program.classes.size(), 1u);
 }
 
@@ -485,7 +486,7 @@ TEST(ParserLimits, DepthIsConfigurable) {
   ParseOptions o;
   o.maxDepth = 10;
   EXPECT_EQ(ex("((((((((((((1))))))))))))", o),
-            "ERROR: expression nested too deeply (more than 10 levels)");
+            "ERROR: expression nested too deeply (more than 10 levels, option max-nesting-depth)");
   EXPECT_EQ(ex("((1))", o), "1");
 }
 
