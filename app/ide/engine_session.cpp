@@ -272,11 +272,17 @@ class CoreSession final : public EngineSession, public sim::EventListener {
 std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const QString& fileName,
                                                      const QString& semanticsId,
                                                      QVector<RunDiagnostic>& diagnostics,
-                                                     const QStringList& initialValues) {
+                                                     const QStringList& initialValues,
+                                                     std::function<void(const QString&)> print) {
   RunRequest request;
   for (const QString& v : initialValues) request.initialValues.push_back(v.toStdString());
   request.semantics = sim::registry().find(semanticsId.toStdString());  // null: the default
   request.simulation.engine = app::engineOptionsFromEnvironment();
+  // `print` (DIALECT-2015 5.3) goes to the console (the CLI writes it on stderr).
+  if (print)
+    request.simulation.engine.print = [print](const std::string& t) {
+      print(QString::fromStdString(t));
+    };
   QByteArray utf8 = text.toUtf8();
   LoadedModel loaded = load(
       std::make_shared<const SourceFile>(

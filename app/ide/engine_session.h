@@ -2,6 +2,8 @@
 // row, and expose its trace to the views. The run controller drives it on its worker thread.
 #pragma once
 
+#include <functional>
+
 #include <QString>
 #include <QVector>
 #include <atomic>
@@ -23,7 +25,8 @@ class EngineSession {
   static std::unique_ptr<EngineSession> create(const QString& text, const QString& fileName,
                                                const QString& semanticsId,
                                                QVector<RunDiagnostic>& diagnostics,
-                                               const QStringList& initialValues = {});
+                                               const QStringList& initialValues = {},
+                                               std::function<void(const QString&)> print = {});
 
   // Computes up to the next output row and appends it to the trace; `tracing` is the lock
   // the views take to read. Returns false when the run ended (completed or failed);

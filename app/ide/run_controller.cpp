@@ -150,8 +150,21 @@ bool RunController::start(const QString& text, const QString& fileName, const QS
   m_outcome = RunOutcome{};
   std::unique_ptr<EngineSession> session;
   try {
-    session =
-        EngineSession::create(text, fileName, semanticsId, m_outcome.diagnostics, initialValues);
+    // print output reaches the console through `message`, queued from the worker; at most
+    // kMaxPrints lines per run, so a print in every step cannot flood it.
+    auto printed = std::make_shared<std::atomic<int>>(0);
+    auto print = [this, printed](const QString& t) {
+      int n = ++*printed;
+      if (n > kMaxPrints) return;
+      QString line = n < kMaxPrints ? t
+                                    : tr("(print: %1 lines shown; the rest of this run's print "
+                                         "output is not)")
+                                          .arg(kMaxPrints - 1);
+      QMetaObject::invokeMethod(
+          this, [this, line] { emit message(line); }, Qt::QueuedConnection);
+    };
+    session = EngineSession::create(text, fileName, semanticsId, m_outcome.diagnostics,
+                                    initialValues, print);
   } catch (const std::exception& e) {
     m_outcome.diagnostics.push_back({true, false, 0, 0, QString::fromUtf8(e.what()),
                                      QStringLiteral("internal error: %1").arg(e.what())});

@@ -50,6 +50,7 @@ class RunController : public QObject {
   explicit RunController(QObject* parent = nullptr);
   ~RunController() override;
 
+  static constexpr int kMaxPrints = 1000;  // print lines per run shown in the console
   static QVector<SemanticsEntry> semanticsList();
   static QString defaultSemantics();
 
