@@ -24,7 +24,8 @@ foreach(src ${CLI_TEST_SOURCES})
   get_filename_component(stem ${src} NAME_WE)
   acumen_add_gtest(NAME cli_${stem} SOURCES ${src} LIBS acumen::core LABELS cli)
   add_dependencies(cli_${stem} acumen-cli)
-  target_compile_definitions(cli_${stem} PRIVATE ACUMEN_CLI="$<TARGET_FILE:acumen-cli>")
+  target_compile_definitions(cli_${stem} PRIVATE ACUMEN_CLI="$<TARGET_FILE:acumen-cli>"
+                             ACUMEN_HAS_RENDER=$<BOOL:${ACUMEN_BUILD_RENDER}>)
 endforeach()
 
 if(ACUMEN_BUILD_IDE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)

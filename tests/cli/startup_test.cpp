@@ -33,6 +33,8 @@ TEST(CliStartup, CheckAndRunLoadNoRenderLayer) {
 }
 
 TEST(CliStartup, TheRendererLoadsOpenSceneGraphAndOSMesa) {
+  if (!ACUMEN_HAS_RENDER)
+    GTEST_SKIP() << "built without the render layer (ACUMEN_BUILD_RENDER=OFF: the debug preset)";
   const fs::path helper = fs::path(ACUMEN_CLI).parent_path() / "acumen-cli-render";
   const std::string libs = loadedObjects(helper, tmpDir("startup"));
   EXPECT_NE(libs.find("libosg"), std::string::npos) << libs;
