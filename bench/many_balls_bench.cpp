@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   int mismatches = 0, found = 0;
   for (uint32_t o = 0; o < store.objects.size(); ++o) {
     if (store.objects[o].cls != model->classIndex("Ball")) continue;
-    int i = store.objects[o].id.back() - 1;  // #0.(i+1)
+    int i = store.objects[o].ordinal - 1;  // #0.(i+1)
     ++found;
     if (!bench::same(store.slot(o, sx).asDouble(), hand.x[i]) ||
         !bench::same(store.slot(o, sxd).asDouble(), hand.xd[i]) ||

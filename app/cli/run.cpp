@@ -58,7 +58,7 @@ constexpr const char* kRunHelp =
     "  --snapshots           with --final-json: also the step counter and the first four\n"
     "                        discrete fixed points, as the real Acumen recorded them\n"
     "  --max-discrete-steps N  bound on discrete steps at one instant (default 100000, FIX-13)\n"
-    "  --max-objects N       bound on live objects (default 1000000)\n"
+    "  --max-objects N       bound on live objects (default 10000000)\n"
     "  --max-object-depth N  bound on the depth of the object tree (default 1000)\n"
     "  --max-vector-length N values in one vector built by the model, nested vectors'\n"
     "                        values included (default 1000000)\n"

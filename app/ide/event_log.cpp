@@ -105,7 +105,7 @@ void EventLog::add(const sim::DiscreteEvent& e, double timeStep) {
     auto [it, fresh] = m_objects.try_emplace(a.object);
     if (fresh) {
       const ObjectRec& o = M.store.objects[a.object];
-      it->second.id = QString::fromStdString(o.idText);
+      it->second.id = QString::fromStdString(M.store.idText(a.object));
       it->second.classIndex = o.cls;
       it->second.cls =
           o.cls >= 0 ? QString::fromStdString(m_model.classes[size_t(o.cls)].name) : QString();

@@ -10,7 +10,7 @@ namespace acumen {
 namespace {
 
 std::string shortText(const Value& v, const Store& st) {
-  std::string s = formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
+  std::string s = formatValue(v, [&](uint32_t o) { return st.idText(o); });
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }
@@ -43,9 +43,9 @@ void Machine::checkVectorSize(const ValueVec& elems, SourceRange r) {
 std::string Machine::describeObject(uint32_t obj) const {
   if (obj >= store.objects.size()) return "?";
   const ObjectRec& r = store.objects[obj];
-  std::string id = r.idText;
+  std::string id = store.idText(obj);
   if (id.size() > 48)  // a deep object: its id is as long as its depth
-    id = id.substr(0, 24) + "..." + id.substr(id.size() - 12) + " (" + std::to_string(r.id.size()) +
+    id = id.substr(0, 24) + "..." + id.substr(id.size() - 12) + " (" + std::to_string(r.depth) +
          " deep)";
   return id + " : " + m_->classes[static_cast<size_t>(r.cls)].name;
 }
@@ -87,12 +87,14 @@ void Machine::fail(const std::string& msg, SourceRange r) {
 
 void Machine::ensureScratch() {
   size_t n = store.slots.size();
+  // Called at every create: grown a sixteenth ahead, so that a million creates resize a few
+  // hundred times, while at most that sixteenth is written (made resident) before it is used.
   if (stamp_.size() < n) {
-    size_t cap = std::max(n, stamp_.size() * 2);
-    stamp_.resize(cap, 0);
-    pendIndex_.resize(cap, 0);
-    eStamp_.resize(cap, 0);
-    pinned.resize(cap, false);
+    const size_t m = n + n / 16 + 64;
+    stamp_.resize(m, 0);
+    pendIndex_.resize(m, 0);
+    eStamp_.resize(m, 0);
+    pinned.resize(m, false);
   }
   if (config.collect && bindStamp_.size() < stamp_.size()) {
     bindStamp_.resize(stamp_.size(), 0);
@@ -118,10 +120,9 @@ void Machine::initialStore() {
   for (TraversalPlan& p : plans_) p.valid = false;
   for (KernelSlot& ks : kernels_) ks.cacheObj = kNoObject;
   const ClassInfo& mainCls = m_->classes[static_cast<size_t>(m_->mainClass)];
-  uint32_t mainObj = store.add(m_->mainClass, kNoObject, mainCls.fields.size(), {0});
-  store.objects[mainObj].nextChild = 1;
+  uint32_t mainObj = store.add(m_->mainClass, kNoObject, mainCls.fields.size());
   const ClassInfo& simCls = m_->classes[static_cast<size_t>(m_->simulatorClass)];
-  uint32_t sim = store.add(m_->simulatorClass, mainObj, simCls.fields.size(), {0, 0});
+  uint32_t sim = store.add(m_->simulatorClass, mainObj, simCls.fields.size());  // #0.0
   store.slot(sim, kSimTime) = Value::real(0.0);
   store.slot(sim, kSimTimeStep) = Value::real(0.01);
   store.slot(sim, kSimEndTime) = Value::real(10.0);
@@ -214,7 +215,7 @@ void Machine::traverse(Phase ph) {
     stack.push_back({Store::kMain, 0});
     while (!stack.empty()) {
       auto& top = stack.back();
-      const auto& kids = store.objects[top.first].children;
+      const auto& kids = store.children(top.first);
       if (top.second >= kids.size()) {
         stack.pop_back();
         continue;
@@ -242,7 +243,7 @@ void Machine::traverse(Phase ph) {
       }
       ++top.second;
       visit(c, ph);
-      if (!store.objects[c].children.empty()) stack.push_back({c, 0});
+      if (store.hasChildren(c)) stack.push_back({c, 0});
     }
   } catch (Located& l) {
     throw l.e;
@@ -285,16 +286,18 @@ void Machine::runPlan(const TraversalPlan& plan) {
 const Machine::SiblingRuns& Machine::siblingRuns(uint32_t parent) {
   SiblingRuns& sr = runs_[parent];
   if (sr.version == store.structureVersion) return sr;
-  const auto& kids = store.objects[parent].children;
+  const auto& kids = store.children(parent);
   size_t n = kids.size();
   sr.runLen.assign(n, 1);
   sr.bases.resize(n);
   for (size_t j = n; j-- > 0;) {
     const ObjectRec& r = store.objects[kids[j]];
     sr.bases[j] = r.base;
-    if (j + 1 < n && r.children.empty()) {
+    if (j + 1 < n && !store.hasChildren(kids[j])) {
       const ObjectRec& q = store.objects[kids[j + 1]];
-      if (q.children.empty() && q.cls == r.cls) sr.runLen[j] = sr.runLen[j + 1] + 1;
+      if (!store.hasChildren(kids[j + 1]) && q.cls == r.cls)
+        sr.runLen[j] =
+            static_cast<uint8_t>(std::min<int>(sr.runLen[j + 1] + 1, SiblingRuns::kRunCap));
     }
   }
   sr.evenLen.assign(n, 1);
@@ -303,7 +306,10 @@ const Machine::SiblingRuns& Machine::siblingRuns(uint32_t parent) {
     if (sr.bases[j + 1] <= sr.bases[j]) continue;
     const uint32_t d = sr.bases[j + 1] - sr.bases[j];
     sr.stride[j] = d;
-    sr.evenLen[j] = sr.stride[j + 1] == d ? sr.evenLen[j + 1] + 1 : 2;
+    sr.evenLen[j] =
+        sr.stride[j + 1] == d
+            ? static_cast<uint8_t>(std::min<int>(sr.evenLen[j + 1] + 1, SiblingRuns::kRunCap))
+            : 2;
   }
   sr.version = store.structureVersion;
   return sr;
@@ -423,7 +429,7 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
         slot = slotIn(target, s.name);
         if (slot < 0)
           fail("variable " + m_->nameStrings[static_cast<size_t>(s.name)] +
-                   " not declared (in object " + store.objects[target].idText + ")",
+                   " not declared (in object " + store.idText(target) + ")",
                s.targetRange);
       }
       uint32_t me = self_;
@@ -439,7 +445,7 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       uint32_t newParent = store.objects[o].parent;
       // Reference 2015 finds the orphans when it removes the objects (3.3), the others now.
       if (!config.deferCreate)
-        for (uint32_t c : store.objects[o].children) reparent.push_back({c, newParent});
+        for (uint32_t c : store.children(o)) reparent.push_back({c, newParent});
       terminated.push_back(o);
       return;
     }
@@ -452,8 +458,7 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
       uint32_t mv = moved.objectIndex();
       checkAlive(mv);
       if (store.objects[mv].parent != o)
-        fail("object " + store.objects[mv].idText + " is not a child of " + store.objects[o].idText,
-             s.range);
+        fail("object " + store.idText(mv) + " is not a child of " + store.idText(o), s.range);
       uint32_t p = evalObject(s.expr, true);
       reparent.push_back({mv, p});
       return;
@@ -491,7 +496,7 @@ void Machine::execAssign(const CStmt& s, Phase ph) {
     if (slot < 0) {
       std::string f = m_->nameStrings[static_cast<size_t>(s.name)];
       RuntimeError e;
-      e.message = "variable " + f + " not declared (in object " + store.objects[obj].idText + ")";
+      e.message = "variable " + f + " not declared (in object " + store.idText(obj) + ")";
       e.range = s.targetRange;
       e.object = self_;
       e.field = f;
@@ -564,7 +569,7 @@ void Machine::discreteWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) 
     if (!(first == v)) {
       RuntimeError e;
       e.message = "repeated discrete assignment to " + fieldName(obj, slot) + " (in object " +
-                  store.objects[obj].idText + "): " + shortText(first, store) + " and " +
+                  store.idText(obj) + "): " + shortText(first, store) + " and " +
                   shortText(v, store);
       e.range = r;
       e.object = obj;
@@ -606,7 +611,7 @@ void Machine::continuousWrite(uint32_t obj, int32_t slot, Value v, SourceRange r
     if (prev && !(*prev == v)) {
       RuntimeError e;
       e.message = "repeated continuous assignment to " + fieldName(obj, slot) + " (in object " +
-                  store.objects[obj].idText + "): " + shortText(*prev, store) + " and " +
+                  store.idText(obj) + "): " + shortText(*prev, store) + " and " +
                   shortText(v, store);
       e.range = r;
       e.object = obj;
@@ -692,8 +697,7 @@ void Machine::integrate(uint32_t obj, int32_t slot, const Value& e, SourceRange 
         if (it->abs == abs) {
           RuntimeError err;
           err.message = "repeated continuous assignment to " + fieldName(obj, slot) +
-                        " (in object " + store.objects[obj].idText +
-                        "): an equation and its integration";
+                        " (in object " + store.idText(obj) + "): an equation and its integration";
           err.range = r;
           err.object = obj;
           err.field = fieldName(obj, slot);
@@ -858,7 +862,7 @@ void Machine::execSolve(const CStmt& s) {
 void Machine::checkAlive(uint32_t obj) {
   if (!store.objects[obj].alive) {
     RuntimeError e;
-    e.message = "object " + store.objects[obj].idText + " no longer exists";
+    e.message = "object " + store.idText(obj) + " no longer exists";
     e.object = self_;
     throw e;
   }
@@ -869,12 +873,10 @@ void Machine::checkAccess(uint32_t obj) {
   checkAlive(obj);
   if (store.objects[obj].parent == self_) return;
   std::string kids;
-  for (uint32_t c : store.objects[self_].children)
-    kids += (kids.empty() ? "" : ", ") + store.objects[c].idText;
+  for (uint32_t c : store.children(self_)) kids += (kids.empty() ? "" : ", ") + store.idText(c);
   RuntimeError e;
-  e.message = "object " + store.objects[obj].idText + " is neither self nor a child of self (" +
-              store.objects[self_].idText +
-              ", whose children are: " + (kids.empty() ? "none" : kids) + ")";
+  e.message = "object " + store.idText(obj) + " is neither self nor a child of self (" +
+              store.idText(self_) + ", whose children are: " + (kids.empty() ? "none" : kids) + ")";
   e.object = self_;
   throw e;
 }
@@ -918,14 +920,14 @@ Value Machine::readField(const Value& o, int32_t name, const Node& n) {
       return r.parent == kNoObject ? Value::none() : Value::object(r.parent);
     case kSlotChildren: {
       ValueVec kids;
-      for (uint32_t c : r.children) kids.push_back(Value::object(c));
+      for (uint32_t c : store.children(obj)) kids.push_back(Value::object(c));
       return Value::list(std::move(kids));
     }
     default:
       break;
   }
   fail("variable " + m_->nameStrings[static_cast<size_t>(name)] + " not declared (in object " +
-           r.idText + ")",
+           store.idText(obj) + ")",
        n.range);
 }
 
@@ -967,7 +969,7 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range, int32_
     fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) +
              ", run option max-objects); is an object created in every discrete step?",
          range);
-  if (store.objects[self_].id.size() >= maxObjectDepth)
+  if (store.objects[self_].depth >= maxObjectDepth)
     fail("objects nested more than " + std::to_string(maxObjectDepth) +
              " deep (run option max-object-depth); does each " + ci.name + " create another one?",
          range);
@@ -977,9 +979,7 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range, int32_
              " create itself in its private section?)",
          range);
   uint32_t parent = self_;
-  std::vector<int32_t> id = store.objects[parent].id;
-  id.push_back(store.objects[parent].nextChild++);
-  uint32_t obj = store.add(cls, parent, ci.fields.size(), std::move(id));
+  uint32_t obj = store.add(cls, parent, ci.fields.size());
   ensureScratch();
   // The new object is reachable by an override path when its create is a private initialiser
   // of an object that is (InitOverride).

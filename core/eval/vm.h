@@ -142,7 +142,7 @@ class Machine {
   const CompiledModel& model() const { return *m_; }
   Store store;
   ExecConfig config;
-  size_t maxLiveObjects = 1'000'000;
+  size_t maxLiveObjects = 10'000'000;  // RunLimits::maxLiveObjects
   // Depth of the object tree (#0.1.1.1 is 4 deep): an id is as long as its depth, so a chain
   // of objects each creating the next would need memory growing with the square of it.
   size_t maxObjectDepth = 1000;
@@ -244,10 +244,10 @@ class Machine {
   int32_t selfClass_ = 0;
   std::vector<Value> locals_;
   std::vector<std::pair<uint32_t, uint32_t>> stack_;  // traversal: (object, next child)
-  std::vector<uint32_t> stamp_, pendIndex_;           // pendIndex_: into pending, or kUnchanged
+  GrowArray<uint32_t> stamp_, pendIndex_;             // pendIndex_: into pending, or kUnchanged
   static constexpr uint32_t kUnchanged = ~0u;         // written with the bits the field holds
   uint32_t epoch_ = 1;
-  std::vector<uint32_t> eStamp_;
+  GrowArray<uint32_t> eStamp_;
   uint32_t eEpoch_ = 1;
   std::vector<std::pair<uint32_t, Value>> eSaved_;
   uint32_t visits_ = 0;
@@ -373,10 +373,13 @@ class Machine {
   // starting there, and each child's first slot; rebuilt when the tree changes.
   struct SiblingRuns {
     uint64_t version = ~uint64_t{0};
-    std::vector<uint32_t> runLen, bases;
-    // From each child on: how many first slots lie at one constant stride (siblings created one
-    // after the other), and that stride.
-    std::vector<uint32_t> evenLen, stride;
+    // From each child on: how many childless siblings of its class follow, counting itself,
+    // and how many first slots lie at one constant stride (siblings created one after the
+    // other), and that stride. The counts stop at kRunCap: a batch takes at most 64 lanes.
+    static constexpr uint8_t kRunCap = 255;
+    static_assert(kKernelLanes <= kRunCap);
+    std::vector<uint8_t> runLen, evenLen;
+    std::vector<uint32_t> bases, stride;
     // The stride of the n lanes from child `at` on, or 0 when they are not evenly spaced.
     uint32_t strideOf(uint32_t at, uint32_t n) const { return evenLen[at] >= n ? stride[at] : 0; }
   };

@@ -323,10 +323,10 @@ void Machine::checkedWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) {
   if (id != "_3D" && id != "_3DView" && id != "_plot" && id != "device" &&
       plotCount(cur) != plotCount(v)) {
     auto text = [&](const Value& x) {
-      return formatValue(x, [&](uint32_t o) { return store.objects[o].idText; });
+      return formatValue(x, [&](uint32_t o) { return store.idText(o); });
     };
     RuntimeError e;
-    e.message = "Can not change value of (" + store.objects[obj].idText + ":" + c.name + ")." +
+    e.message = "Can not change value of (" + store.idText(obj) + ":" + c.name + ")." +
                 fieldName(obj, slot) + " from " + text(cur) + " of type " + scalaTypeName(cur) +
                 " to " + text(v) + " of type " + scalaTypeName(v) +
                 ". These values require a different number of plots.";

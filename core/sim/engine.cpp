@@ -89,7 +89,7 @@ StepStatus discreteStep(const CompiledModel& m, State& s) {
         fields += ", ...";
         break;
       }
-      fields += (fields.empty() ? "" : ", ") + M.store.objects[w.obj].idText + "." +
+      fields += (fields.empty() ? "" : ", ") + M.store.idText(w.obj) + "." +
                 M.fieldName(w.obj, w.slot);
     }
     if (M.created)

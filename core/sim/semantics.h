@@ -52,7 +52,7 @@ enum class StepStatus { Ok, Error, Cancelled };
 // error that reports it.
 struct RunLimits {
   uint64_t maxDiscreteSteps = 100'000;  // --max-discrete-steps: at one instant (FIX-13)
-  size_t maxLiveObjects = 1'000'000;    // --max-objects: a bound instead of an out-of-memory kill
+  size_t maxLiveObjects = 10'000'000;   // --max-objects: a bound instead of an out-of-memory kill
   uint64_t maxTimeSteps = 100'000'000;  // --max-time-steps: continuous steps of one run
   size_t maxObjectDepth = 1000;         // --max-object-depth: depth of the object tree
   size_t maxVectorLength = 1'000'000;   // --max-vector-length: values in one vector, nested too

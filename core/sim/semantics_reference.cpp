@@ -316,7 +316,7 @@ std::string reportValue(const Value& v, const Store& st) {
       return out + ")";
     }
     default:
-      return formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
+      return formatValue(v, [&](uint32_t o) { return st.idText(o); });
   }
 }
 
@@ -338,8 +338,8 @@ void testHypotheses(State& s, ReferenceData& d,
                "is not a boolean: " + reportValue(v, M.store),
            M.model().nodes[static_cast<size_t>(hi0.node)].range, h.obj);
     HypothesisLog::Result r;
-    r.id = M.store.objects[h.obj].id;
-    r.idText = M.store.objects[h.obj].idText;
+    r.id = M.store.idPath(h.obj);
+    r.idText = M.store.idText(h.obj);
     r.className = c.name;
     r.name = hi0.name;
     r.named = hi0.named;

@@ -102,13 +102,13 @@ class ExprEval {
   // Field `name` of store object `obj`.
   Value read(uint32_t obj, const Expr& e) {
     const ObjectRec& o = st_->objects[obj];
-    if (!o.alive) throw EvalError("object " + o.idText + " was terminated");
+    if (!o.alive) throw EvalError("object " + st_->idText(obj) + " was terminated");
     const ClassInfo& ci = m_->classes[static_cast<size_t>(o.cls)];
     int32_t id = nameId(e);
     int32_t slot = id >= 0 ? ci.slotByName[static_cast<size_t>(id)] : kNoSlot;
     switch (slot) {
       case kNoSlot:
-        throw NameError(o.idText + " : " + ci.name + " has no field " + e.name.str() +
+        throw NameError(st_->idText(obj) + " : " + ci.name + " has no field " + e.name.str() +
                         " (its fields: " + fieldList(o.cls) + ")");
       case kSlotClassName:
         return Value::className(ci.internedName);
@@ -116,7 +116,7 @@ class ExprEval {
         return o.parent == kNoObject ? Value::none() : Value::object(o.parent);
       case kSlotChildren: {
         ValueVec kids;
-        for (uint32_t c : o.children) kids.push_back(Value::object(c));
+        for (uint32_t c : st_->children(obj)) kids.push_back(Value::object(c));
         return Value::list(std::move(kids));
       }
       default:

@@ -115,7 +115,7 @@ static std::string csvCell(const Value& v, const Store& st) {
   if (v.isString())
     s = v.str();
   else
-    s = formatValue(v, [&](uint32_t o) { return st.objects[o].idText; });
+    s = formatValue(v, [&](uint32_t o) { return st.idText(o); });
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) {
@@ -145,7 +145,7 @@ static nlohmann::json jsonValue(const Value& v, const Store& st) {
       return a;
     }
     case ValueKind::ObjRef:
-      return {{"ref", st.objects[v.objectIndex()].idText}};
+      return {{"ref", st.idText(v.objectIndex())}};
     case ValueKind::None:
       return {{"ref", "#none"}};
     case ValueKind::ClassName:
@@ -174,7 +174,7 @@ static nlohmann::ordered_json storeDoc(const CompiledModel& m, const Store& st, 
   for (uint32_t o : order) {
     const ClassInfo& c = m.classes[static_cast<size_t>(st.objects[o].cls)];
     nlohmann::ordered_json obj;
-    obj["id"] = st.objects[o].idText;
+    obj["id"] = st.idText(o);
     obj["class"] = c.name;
     nlohmann::ordered_json fields = nlohmann::ordered_json::object();
     std::vector<size_t> idx(c.fields.size());

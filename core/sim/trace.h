@@ -29,7 +29,7 @@ class RowView {
   ResultType resultType() const { return rt_; }
   size_t objectCount() const { return objects_.size(); }
   uint32_t objectIndex(size_t i) const { return objects_[i]; }  // store index, stable for a run
-  const std::string& objectId(size_t i) const { return st_.objects[objects_[i]].idText; }
+  std::string objectId(size_t i) const { return st_.idText(objects_[i]); }
   const std::string& className(size_t i) const;
   size_t fieldCount(size_t i) const;
   const std::string& fieldName(size_t i, size_t k) const;
@@ -38,7 +38,7 @@ class RowView {
   const Value* field(size_t i, const std::string& name) const;
   const CompiledModel& model() const { return m_; }
   const Store& store() const { return st_; }
-  std::string idOf(uint32_t storeIndex) const { return st_.objects[storeIndex].idText; }
+  std::string idOf(uint32_t storeIndex) const { return st_.idText(storeIndex); }
 
  private:
   const CompiledModel& m_;

@@ -116,9 +116,10 @@ inline std::string firstDifference(const Run& k, const Run& t) {
     return "store sizes differ";
   for (size_t i = 0; i < sa.objects.size(); ++i) {
     const ObjectRec &x = sa.objects[i], &y = sb.objects[i];
-    if (x.idText != y.idText || x.cls != y.cls || x.alive != y.alive || x.parent != y.parent ||
-        x.base != y.base || x.children != y.children)
-      return "store object " + x.idText + " vs " + y.idText;
+    if (sa.idText(uint32_t(i)) != sb.idText(uint32_t(i)) || x.cls != y.cls || x.alive != y.alive ||
+        x.parent != y.parent || x.base != y.base ||
+        sa.children(uint32_t(i)) != sb.children(uint32_t(i)))
+      return "store object " + sa.idText(uint32_t(i)) + " vs " + sb.idText(uint32_t(i));
   }
   for (size_t s = 0; s < sa.slots.size(); ++s)
     if (!Value::sameBits(sa.slots[s], sb.slots[s])) {

@@ -57,7 +57,7 @@ bool finalValue(const sim::Simulation& sim, const std::string& id, const std::st
   const Store& st = sim.state().store();
   const CompiledModel& m = sim.model();
   for (uint32_t o = 0; o < st.objects.size(); ++o) {
-    if (!st.objects[o].alive || st.objects[o].idText != id) continue;
+    if (!st.objects[o].alive || st.idText(o) != id) continue;
     const ClassInfo& c = m.classes[static_cast<size_t>(st.objects[o].cls)];
     for (size_t k = 0; k < c.fields.size(); ++k) {
       if (c.fields[k].str() == field) {

@@ -26,7 +26,7 @@ struct Run {
   uint32_t object(const std::string& id) const {
     const Store& st = sim->state().store();
     for (uint32_t i = 0; i < st.objects.size(); ++i)
-      if (st.objects[i].alive && st.objects[i].idText == id) return i;
+      if (st.objects[i].alive && st.idText(i) == id) return i;
     return kNoObject;
   }
   Value field(const std::string& id, const std::string& name) const {

@@ -102,7 +102,7 @@ TEST(Traditional, CreateIdsAreDepthFirst) {  // 7.2, 7.5
   EXPECT_EQ(ids, (std::vector<std::string>{"#0:Main", "#0.0:Simulator", "#0.1:A", "#0.1.0:B",
                                            "#0.1.1:B", "#0.2:B"}));
   EXPECT_EQ(formatValue(r->field("#0", "b"),
-                        [&](uint32_t o) { return r->sim->state().store().objects[o].idText; }),
+                        [&](uint32_t o) { return r->sim->state().store().idText(o); }),
             "#0.2");
 }
 
