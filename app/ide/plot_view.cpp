@@ -294,12 +294,17 @@ void PlotView::applyDefaultChoice(const TraceAccess& t) {
                .arg(cols.size())
                .arg(chosen.size())
                .arg(wanted);
+  else if (listedObjects && state.empty() && changing.empty())
+    // Every plotted object has a `_plot`: its list is the whole choice ("0 state variables"
+    // read as if the model had none).
+    text = tr("%1 variables: showing the %2 that _plot names").arg(cols.size()).arg(named.size());
   else
-    text = tr("%1 variables: showing %2 state variables and %3 other fields that change%4")
-               .arg(cols.size())
-               .arg(state.size())
-               .arg(changing.size())
-               .arg(listedObjects ? tr(", and what _plot names") : QString());
+    text =
+        tr("%1 variables: showing %2 state variables and %3 other fields that change%4")
+            .arg(cols.size())
+            .arg(state.size())
+            .arg(changing.size())
+            .arg(listedObjects ? tr(", and the %1 that _plot names").arg(named.size()) : QString());
   m_readout->setText(text);
   syncSeries(t);
 }

@@ -130,7 +130,9 @@ class PlotViewTest : public QObject {
     QVERIFY(openAndRun(w, example("bouncing_ball_2015.acm")));
     QCOMPARE(w.plotView()->seriesNames(),
              QStringList({QStringLiteral("(#0.1 : Ball).h"), QStringLiteral("(#0.1 : Ball).h'")}));
-    QVERIFY(w.plotView()->readout()->text().contains(QStringLiteral("_plot")));
+    QCOMPARE(w.plotView()->readout()->text(),
+             QStringLiteral("%1 variables: showing the 2 that _plot names")
+                 .arg(w.plotView()->readout()->text().section(' ', 0, 0)));
     checkStripsReadable(w.plotView()->canvas(), w.plotView()->seriesNames());
   }
 
