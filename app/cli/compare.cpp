@@ -10,6 +10,8 @@
 #include <limits>
 #include <memory>
 
+#include "core/sim/trace.h"
+
 namespace acumen::cli {
 namespace {
 
@@ -45,16 +47,6 @@ std::string unquote(const std::string& cell) {
     if (cell[i] == '"') ++i;  // "" -> "
   }
   return s;
-}
-
-std::string quote(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
 }
 
 struct Part {
@@ -97,7 +89,8 @@ bool joinCsvTraces(const std::vector<ComparePart>& parts, const std::string& out
   }
   std::string line = "time";
   for (size_t r = 0; r < ps.size(); ++r)
-    for (const std::string& h : ps[r]->header) line += "," + quote(parts[r].id + ":" + unquote(h));
+    for (const std::string& h : ps[r]->header)
+      line += "," + sim::csvQuote(parts[r].id + ":" + unquote(h));
   out << line << '\n';
   for (;;) {
     // The smallest next time; NaN times (never written by the engine) go first, alone.

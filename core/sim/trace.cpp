@@ -110,12 +110,7 @@ const Value* Trace::view3D(size_t row) const {
 
 // --- value encodings -----------------------------------------------------------------------
 
-static std::string csvCell(const Value& v, const Store& st) {
-  std::string s;
-  if (v.isString())
-    s = v.str();
-  else
-    s = formatValue(v, [&](uint32_t o) { return st.idText(o); });
+std::string csvQuote(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) {
@@ -123,6 +118,11 @@ static std::string csvCell(const Value& v, const Store& st) {
     q += c;
   }
   return q + "\"";
+}
+
+static std::string csvCell(const Value& v, const Store& st) {
+  return csvQuote(v.isString() ? v.str()
+                               : formatValue(v, [&](uint32_t o) { return st.idText(o); }));
 }
 
 static nlohmann::json jsonValue(const Value& v, const Store& st) {

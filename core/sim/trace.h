@@ -113,6 +113,10 @@ class Trace : public RowListener {
   std::vector<std::vector<int>> columnsOf_;  // objects_ index -> column per row-field k
 };
 
+// One CSV cell as CsvTraceWriter writes it (RFC 4180): quoted when it holds a comma, a quote
+// or a line break, with quotes doubled; --compare writes its headers with the same rule.
+std::string csvQuote(const std::string& s);
+
 // CSV: a `time` column, then one column per (object, field), vector fields of numbers split
 // into one column per element (by the length of their first value), in order of first
 // appearance; cells empty before an object exists and after it is gone. Rows are streamed as

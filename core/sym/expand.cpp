@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -141,6 +142,10 @@ class ClassExpander {
                                const std::vector<NodeId>& residuals, bool discrete) const;
   bool checkSolvable(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
                      const std::vector<SourceRange>& rRange, SourceRange where);
+  bool linearize(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
+                 const std::vector<SourceRange>& rRange, const SourceRange* budgetAt,
+                 const std::function<std::string(size_t, size_t)>& nonLinear,
+                 std::vector<NodeId>& A, std::vector<NodeId>& b);
   bool solveLinearSymbolic(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
                            const std::vector<SourceRange>& rRange, std::vector<NodeId>& sol);
   void rewriteStmt(StmtPtr& st);
@@ -1351,13 +1356,13 @@ bool ClassExpander::checkSolvable(const std::vector<Name>& unknowns, const std::
   return ok;
 }
 
-// A u + b = 0 solved symbolically by Gaussian elimination (GE.run): pivots chosen by structure,
-// the largest constant when the column's candidates are all constants, else the first entry
-// that is not the constant 0. Each coefficient must be free of the unknowns (linearity).
-bool ClassExpander::solveLinearSymbolic(const std::vector<Name>& unknowns,
-                                        const std::vector<NodeId>& r,
-                                        const std::vector<SourceRange>& rRange,
-                                        std::vector<NodeId>& sol) {
+// The residuals r as A u + b, A = dr/du row-major and b = r at u = 0, each simplified. A
+// coefficient that still holds an unknown is reported (nonLinear(i, j) words it): the system
+// is not linear. The budget is checked at *budgetAt, or at each equation when it is null.
+bool ClassExpander::linearize(const std::vector<Name>& unknowns, const std::vector<NodeId>& r,
+                              const std::vector<SourceRange>& rRange, const SourceRange* budgetAt,
+                              const std::function<std::string(size_t, size_t)>& nonLinear,
+                              std::vector<NodeId>& A, std::vector<NodeId>& b) {
   const size_t n = unknowns.size();
   std::vector<NodeId> u;
   std::unordered_set<NodeId> unknownSet;
@@ -1367,39 +1372,58 @@ bool ClassExpander::solveLinearSymbolic(const std::vector<Name>& unknowns,
     unknownSet.insert(u.back());
     toZero[u.back()] = g_.constant(0, true);
   }
-  std::vector<std::vector<NodeId>> A(n, std::vector<NodeId>(n));
-  std::vector<NodeId> b(n);
+  A.assign(n * n, kNoNode);
+  b.assign(n, kNoNode);
   bool ok = true;
   for (size_t i = 0; i < n; ++i) {
+    const SourceRange& at = budgetAt ? *budgetAt : rRange[i];
     for (size_t j = 0; j < n; ++j) {
       DiffFailure fail;
       NodeId a = partial(g_, r[i], u[j], &fail);
       if (a == kNoNode) {
-        if (checkBudget(rRange[i])) reportDiffFailure(fail, rRange[i]);
+        if (checkBudget(at)) reportDiffFailure(fail, rRange[i]);
         return false;
       }
-      a = simp_.simplify(a);
-      if (!checkBudget(rRange[i])) return false;
+      a = simp_.simplify(a);  // the linearity check is syntactic after simplification
+      if (!checkBudget(at)) return false;
       if (reachesAny(g_, a, unknownSet)) {
-        diags_.error(DiagKind::NotLinear, rRange[i],
-                     "Non-linear equations: this equation is not linear in " + unknowns[j].str());
+        diags_.error(DiagKind::NotLinear, rRange[i], nonLinear(i, j));
         ok = false;
       }
-      A[i][j] = a;
+      A[i * n + j] = a;
     }
     b[i] = simp_.simplify(substitute(g_, r[i], toZero));
   }
-  if (!ok || !checkBudget(rRange[0])) return false;
+  return ok && checkBudget(budgetAt ? *budgetAt : rRange[0]);
+}
+
+// A u + b = 0 solved symbolically by Gaussian elimination (GE.run): pivots chosen by structure,
+// the largest constant when the column's candidates are all constants, else the first entry
+// that is not the constant 0. Each coefficient must be free of the unknowns (linearity).
+bool ClassExpander::solveLinearSymbolic(const std::vector<Name>& unknowns,
+                                        const std::vector<NodeId>& r,
+                                        const std::vector<SourceRange>& rRange,
+                                        std::vector<NodeId>& sol) {
+  const size_t n = unknowns.size();
+  std::vector<NodeId> A, b;
+  if (!linearize(
+          unknowns, r, rRange, nullptr,
+          [&](size_t, size_t j) {
+            return "Non-linear equations: this equation is not linear in " + unknowns[j].str();
+          },
+          A, b))
+    return false;
+  auto a = [&](size_t i, size_t j) -> NodeId& { return A[i * n + j]; };
   std::vector<size_t> row(n);  // row[p]: the equation that became row p
   for (size_t i = 0; i < n; ++i) row[i] = i;
   for (size_t p = 0; p < n; ++p) {
     size_t piv = n;
     bool allConst = true;
-    for (size_t i = p; i < n; ++i) allConst = allConst && g_.isConst(A[i][p]);
+    for (size_t i = p; i < n; ++i) allConst = allConst && g_.isConst(a(i, p));
     for (size_t i = p; i < n; ++i) {
-      if (g_.isConst(A[i][p], 0.0)) continue;
+      if (g_.isConst(a(i, p), 0.0)) continue;
       if (piv == n) piv = i;
-      if (allConst && std::fabs(g_.node(A[i][p]).value) > std::fabs(g_.node(A[piv][p]).value))
+      if (allConst && std::fabs(g_.node(a(i, p)).value) > std::fabs(g_.node(a(piv, p)).value))
         piv = i;
     }
     if (piv == n) {
@@ -1408,22 +1432,22 @@ bool ClassExpander::solveLinearSymbolic(const std::vector<Name>& unknowns,
           "Matrix is singular can't be solved: no equation left determines " + unknowns[p].str());
       return false;
     }
-    std::swap(A[p], A[piv]);
+    std::swap_ranges(A.begin() + p * n, A.begin() + (p + 1) * n, A.begin() + piv * n);
     std::swap(b[p], b[piv]);
     std::swap(row[p], row[piv]);
     for (size_t i = p + 1; i < n; ++i) {
-      if (g_.isConst(A[i][p], 0.0)) continue;
-      NodeId f = g_.div(A[i][p], A[p][p]);
-      for (size_t k = p + 1; k < n; ++k) A[i][k] = g_.sub(A[i][k], g_.mul(f, A[p][k]));
+      if (g_.isConst(a(i, p), 0.0)) continue;
+      NodeId f = g_.div(a(i, p), a(p, p));
+      for (size_t k = p + 1; k < n; ++k) a(i, k) = g_.sub(a(i, k), g_.mul(f, a(p, k)));
       b[i] = g_.sub(b[i], g_.mul(f, b[p]));
-      A[i][p] = g_.constant(0, true);
+      a(i, p) = g_.constant(0, true);
     }
   }
   std::vector<NodeId> x(n);
   for (size_t i = n; i-- > 0;) {
     NodeId acc = g_.neg(b[i]);
-    for (size_t k = i + 1; k < n; ++k) acc = g_.sub(acc, g_.mul(A[i][k], x[k]));
-    x[i] = g_.div(acc, A[i][i]);
+    for (size_t k = i + 1; k < n; ++k) acc = g_.sub(acc, g_.mul(a(i, k), x[k]));
+    x[i] = g_.div(acc, a(i, i));
   }
   sol = x;
   return checkBudget(rRange[0]);
@@ -1727,37 +1751,14 @@ bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
                      std::to_string(m) + (m == 1 ? " equation" : " equations"));
     return false;
   }
-  std::vector<NodeId> u;
-  std::unordered_set<NodeId> unknownSet;
-  std::unordered_map<NodeId, NodeId> toZero;
-  for (const Name& name : unknowns) {
-    u.push_back(g_.symbol(name));
-    unknownSet.insert(u.back());
-    toZero[u.back()] = g_.constant(0, true);
-  }
-  std::vector<NodeId> A(n * n), b(n);
-  bool ok = true;
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = 0; j < n; ++j) {
-      DiffFailure fail;
-      NodeId a = partial(g_, r[i], u[j], &fail);
-      if (a == kNoNode) {
-        if (checkBudget(st.range)) reportDiffFailure(fail, rRange[i]);
-        return false;
-      }
-      a = simp_.simplify(a);  // the linearity check is syntactic after simplification
-      if (!checkBudget(st.range)) return false;
-      if (reachesAny(g_, a, unknownSet)) {
-        diags_.error(
-            DiagKind::NotLinear, rRange[i],
-            "equation " + std::to_string(i + 1) + " is not linear in " + unknowns[j].str());
-        ok = false;
-      }
-      A[i * n + j] = a;
-    }
-    b[i] = simp_.simplify(substitute(g_, r[i], toZero));
-  }
-  if (!ok || !checkBudget(st.range)) return false;
+  std::vector<NodeId> A, b;
+  if (!linearize(
+          unknowns, r, rRange, &st.range,
+          [&](size_t i, size_t j) {
+            return "equation " + std::to_string(i + 1) + " is not linear in " + unknowns[j].str();
+          },
+          A, b))
+    return false;
 
   auto out = std::make_unique<Stmt>(StmtKind::SolveLinear, st.range);
   out->names = unknowns;
@@ -1785,6 +1786,8 @@ bool ClassExpander::buildSolve(Stmt& st, const std::vector<Name>& unknowns,
     // Shown without the Baumgarte terms (J q'' = -J' q', exact on the constraint), so that
     // the printed system is the textbook one; the engine evaluates the stabilised rows.
     std::vector<NodeId> shown = b;
+    std::unordered_map<NodeId, NodeId> toZero;
+    for (const Name& name : unknowns) toZero[g_.symbol(name)] = g_.constant(0, true);
     for (size_t k = 0; k < plainRows.size(); ++k)
       shown[n - plainRows.size() + k] = simp_.simplify(substitute(g_, plainRows[k], toZero));
     recordDerived(st, unknowns, A, shown, cs);
