@@ -89,8 +89,8 @@ StepStatus discreteStep(const CompiledModel& m, State& s) {
         fields += ", ...";
         break;
       }
-      fields += (fields.empty() ? "" : ", ") + M.store.idText(w.obj) + "." +
-                M.fieldName(w.obj, w.slot);
+      fields +=
+          (fields.empty() ? "" : ", ") + M.store.idText(w.obj) + "." + M.fieldName(w.obj, w.slot);
     }
     if (M.created)
       fields += std::string(fields.empty() ? "" : "; ") + "objects are still being created";

@@ -326,8 +326,7 @@ TEST(Robust, NaNInAStateVariableBlamesTheEquationThatMadeIt) {
     EXPECT_NE(r.err.find("object #0 : Main, field x"), std::string::npos) << sem << "\n" << r.err;
   }
   Result b = cli("run " + p + " --semantics bdf");
-  EXPECT_NE(b.err.find("bdf: the derivative is not finite at t = 0.1"), std::string::npos)
-      << b.err;
+  EXPECT_NE(b.err.find("bdf: the derivative is not finite at t = 0.1"), std::string::npos) << b.err;
   Result t = cli("run " + p);
   EXPECT_NE(t.err.find("NaN or infinity reached the state variable x of #0 : Main: this "
                        "equation made its derivative NaN (at time 0.1"),
