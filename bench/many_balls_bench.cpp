@@ -41,9 +41,30 @@ struct Hand {
   double time = 0;
 };
 
-// The same model by hand, following spec 8: discrete phases to a fixed point (the reset uses
-// the values at the start of the step), then one continuous step per object in pre-order:
-// x'' := -9.81; x' := x' + x''*h; x := x + x'*h; and time := time + h.
+// The same model by hand, as a C++ programmer writing it for speed would: plain arrays, one
+// pass of resets (a reset makes x' positive, so a second discrete pass can find nothing: the
+// fixed point is reached after one), then one update loop, both branch-free so that GCC
+// vectorises them (-O3, no trapping math (which only concerns exception flags: the results are
+// the same) and an AVX2 clone for these two functions, as the engine's batch code
+// has). Spec 8's order of operations per ball: x'' := -9.81; x' := x' + x''*h; x := x + x'*h;
+// then time := time + h.
+#define ACUMEN_HAND_LOOP \
+  __attribute__((optimize("O3", "no-trapping-math"), target_clones("avx2", "default")))
+ACUMEN_HAND_LOOP static void resets(int n, const double* __restrict x, double* __restrict xd) {
+  for (int i = 0; i < n; ++i) {
+    const double v = xd[i], bounced = -0.9 * v;  // (unconditional, so the loop is if-converted)
+    xd[i] = (x[i] < 0) & (v < 0) ? bounced : v;
+  }
+}
+ACUMEN_HAND_LOOP static void update(int n, double h, double* __restrict x, double* __restrict xd,
+                                    double* __restrict xdd) {
+  for (int i = 0; i < n; ++i) {
+    xdd[i] = -9.81;
+    xd[i] = xd[i] + -9.81 * h;
+    x[i] = x[i] + xd[i] * h;
+  }
+}
+
 static Hand handLoop() {
   Hand s;
   s.x.resize(kBalls);
@@ -51,23 +72,9 @@ static Hand handLoop() {
   s.xdd.assign(kBalls, 0.0);
   for (int i = 0; i < kBalls; ++i) s.x[i] = 1.0 + static_cast<double>(i) / 10000.0;
   const double h = 0.001, end = kEnd;
-  std::vector<int> hits;
-  hits.reserve(kBalls);
   while (!(s.time > end)) {
-    for (;;) {  // discrete phase
-      hits.clear();
-      for (int i = 0; i < kBalls; ++i)
-        if (s.x[i] < 0 && s.xd[i] < 0) hits.push_back(i);
-      if (hits.empty()) break;
-      for (int i : hits) s.xd[i] = -0.9 * s.xd[i];
-    }
-    for (int i = 0; i < kBalls; ++i) {  // continuous step
-      s.xdd[i] = -9.81;
-      double p = s.xdd[i] * h;
-      s.xd[i] = s.xd[i] + p;
-      double q = s.xd[i] * h;
-      s.x[i] = s.x[i] + q;
-    }
+    resets(kBalls, s.x.data(), s.xd.data());
+    update(kBalls, h, s.x.data(), s.xd.data(), s.xdd.data());
     s.time = s.time + h;
   }
   return s;

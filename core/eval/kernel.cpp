@@ -13,11 +13,14 @@ namespace acumen {
 namespace {
 
 // One element of a compiled value: a register, or an integer constant (kept as an integer,
-// because integer arithmetic wraps and a stored integer stays an integer).
+// because integer arithmetic wraps and a stored integer stays an integer). `intReg`: a register
+// holding an integer (an integer field, or integer arithmetic on one), as its exact double.
 struct Elem {
   uint32_t reg = 0;
   bool isInt = false;
   int32_t i = 0;
+  bool intReg = false;
+  bool integer() const { return isInt || intReg; }
 };
 
 struct KVal {
@@ -39,13 +42,27 @@ class KernelCompiler {
     k_.skipIntegration = skip;
   }
 
-  std::optional<Kernel> run() {
+  // `at`: where compilation stopped, when it did (the innermost statement being compiled; empty
+  // for the appended integration), for the kernel report.
+  std::optional<Kernel> run(SourceRange* at) {
     try {
       const auto& body = c_.phaseBody[0][k_.phase == Phase::Continuous];
+      // Self fields the class itself changes (an assignment in any phase, a state variable):
+      // read as numbers even when they hold an integer at the sample (the initial `x'' := 0`
+      // an equation replaces by a double). The others (parameters) keep their kind.
+      changed_.assign(c_.fields.size(), false);
+      forEachStmt(c_.body, [&](const CStmt& st) {
+        if (st.op == StmtOp::AssignSelf) changed_[static_cast<size_t>(st.slot)] = true;
+      });
+      for (const Integration& in : c_.integrations) changed_[static_cast<size_t>(in.target)] = true;
+      for (size_t f = 0; f < c_.fields.size(); ++f)
+        if (c_.hasDerivative[f]) changed_[f] = true;
       stmts(body, kAlways);
+      at_ = SourceRange{};
       if (k_.phase == Phase::Continuous && !k_.skipIntegration) integrations();
       finish();
     } catch (Unsupported&) {
+      if (at) *at = at_;
       return std::nullopt;
     }
     return std::move(k_);
@@ -58,6 +75,8 @@ class KernelCompiler {
   uint32_t sample_;
   const std::vector<bool>& cdn_;
   Kernel k_;
+  SourceRange at_;             // the statement being compiled
+  std::vector<bool> changed_;  // per self slot: the class assigns it or integrates it
   std::map<uint64_t, uint32_t> consts_;
   std::map<std::tuple<int, int, uint32_t, uint32_t, uint32_t>, uint32_t> cse_;
   std::vector<std::vector<uint32_t>> cur_;  // per loc: current value (continuous phase)
@@ -215,7 +234,12 @@ class KernelCompiler {
     if (!l.loaded) {
       const Value* v = sampleValue(l);
       if (!v) unsupported();
-      if (v->isNumber()) {
+      if (v->isInt() && cur_[li].empty() &&
+          !(l.slot >= 0 ? changed_[static_cast<size_t>(l.slot)]
+                        : l.name < 0 || cdn_[static_cast<size_t>(l.name)])) {
+        l.shape = KShape::Int;
+        l.width = 1;
+      } else if (v->isNumber()) {
         l.shape = KShape::Num;
         l.width = 1;
       } else if (v->isVector() && v->size() >= 1 && v->size() <= 64) {
@@ -236,8 +260,9 @@ class KernelCompiler {
       l.loaded = true;
     }
     KVal r;
-    r.kind = l.shape == KShape::Num ? KVal::Num : l.shape == KShape::Vec ? KVal::Vec : KVal::Str;
-    for (uint32_t i = 0; i < l.width; ++i) r.e.push_back({l.init + i, false, 0});
+    r.kind = l.shape == KShape::Vec ? KVal::Vec : l.shape == KShape::Str ? KVal::Str : KVal::Num;
+    for (uint32_t i = 0; i < l.width; ++i)
+      r.e.push_back({l.init + i, false, 0, l.shape == KShape::Int});
     return r;
   }
   KVal current(uint32_t li) {
@@ -253,7 +278,7 @@ class KernelCompiler {
   void write(uint32_t li, const KVal& v, uint32_t mask) {
     if (v.kind != KVal::Num && v.kind != KVal::Vec) unsupported();
     for (const Elem& e : v.e)
-      if (e.isInt) unsupported();  // an integer stored; the tree walk keeps those
+      if (e.integer()) unsupported();  // an integer stored; the tree walk keeps those
     KLoc& l = k_.locs[li];
     if (l.integrated) unsupported();
     KShape shape = v.kind == KVal::Num ? KShape::Num : KShape::Vec;
@@ -297,6 +322,7 @@ class KernelCompiler {
                : v.kind == KVal::Vec ? ValueKind::Vector
                                      : ValueKind::Bool;
       for (const Elem& e : v.e) {
+        if (e.intReg) unsupported();  // (an integer register pended: the tree walk)
         p.regs.push_back(e.reg);
         p.isInt.push_back(e.isInt);
         p.ints.push_back(e.i);
@@ -370,7 +396,7 @@ class KernelCompiler {
         if (n.argCount < 1 || n.argCount > 64) unsupported();
         for (uint32_t i = 0; i < n.argCount; ++i) {
           KVal e = expr(m_.argPool[n.argBegin + i]);
-          if (e.kind != KVal::Num) unsupported();
+          if (e.kind != KVal::Num || e.e[0].intReg) unsupported();
           r.e.push_back(e.e[0]);
         }
         return r;
@@ -390,6 +416,7 @@ class KernelCompiler {
   KVal negate(const KVal& a) {
     if (a.kind == KVal::Num) {
       if (a.e[0].isInt) return foldInts(acumen::negate(Value::integer(a.e[0].i)));
+      if (a.e[0].intReg) return intResult(emit(KOp::Neg, a.e[0].reg));
       return num(emit(KOp::Neg, a.e[0].reg));
     }
     if (a.kind == KVal::Vec) {  // element-wise, always doubles (FIX-9)
@@ -450,6 +477,10 @@ class KernelCompiler {
       }
     }
     uint32_t x = reg(a), y = reg(b);
+    // Integer + - * integer is an integer (builtins.cpp's arith, wrapping at 32 bits): the
+    // double operation on the exact operands gives the same value while it stays in range.
+    if (a.integer() && b.integer() && (op == BinOp::Add || op == BinOp::Sub || op == BinOp::Mul))
+      return intResult(emit(arithOp(op), x, y));
     switch (op) {
       case BinOp::Add:
       case BinOp::Sub:
@@ -469,11 +500,20 @@ class KernelCompiler {
       case BinOp::Eq:
       case BinOp::Neq:
         // Kind-sensitive (QUIRK-7): an integer is never equal to a double.
-        if (a.isInt != b.isInt) return boolConst(op == BinOp::Neq);
+        if (a.integer() != b.integer()) return boolConst(op == BinOp::Neq);
         return boolean(emit(op == BinOp::Eq ? KOp::Eq : KOp::Ne, x, y));
       default:
         unsupported();
     }
+  }
+
+  // An integer register from a double operation on integers: the lane fails unless the value
+  // is within 32 bits (where it equals the wrapped integer result, and the double is exact).
+  KVal intResult(uint32_t r) {
+    uint32_t low = emit(KOp::Lt, r, konst(-2147483648.0));
+    uint32_t high = emit(KOp::Gt, r, konst(2147483647.0));
+    effect(KOp::FailIf, emit(KOp::Or, low, high));
+    return {KVal::Num, {{r, false, 0, true}}, -1, -1};
   }
 
   KVal stringCompare(BinOp op, const KVal& a, const KVal& b) {
@@ -501,8 +541,11 @@ class KernelCompiler {
       return num(acc);
     }
     if (!builtinIsNumeric(f)) unsupported();
-    for (const KVal& a : args)
+    bool anyIntReg = false;
+    for (const KVal& a : args) {
       if (a.kind != KVal::Num) unsupported();
+      anyIntReg = anyIntReg || a.e[0].intReg;
+    }
     bool allInt = true;
     for (const KVal& a : args) allInt = allInt && a.e[0].isInt;
     if (allInt) {
@@ -514,6 +557,8 @@ class KernelCompiler {
         unsupported();
       }
     }
+    if (anyIntReg && (f == Builtin::Atan2 || f == Builtin::Abs || !mathFunction(f)))
+      unsupported();  // (sin, cos ... take any number as its double, as scalarFn does)
     if (f == Builtin::Atan2) return num(emit(KOp::Atan2, reg(args[0].e[0]), reg(args[1].e[0])));
     if (args[0].e[0].isInt) unsupported();  // abs/signum ... of an integer: the tree walk
     if (f == Builtin::Abs) return num(emit(KOp::Abs, args[0].e[0].reg));
@@ -541,6 +586,7 @@ class KernelCompiler {
   }
 
   void stmt(const CStmt& s, uint32_t mask) {
+    at_ = s.range;
     switch (s.op) {
       case StmtOp::AssignSelf:
       case StmtOp::AssignDyn: {
@@ -598,6 +644,8 @@ class KernelCompiler {
       uint32_t t = locSelf(in.target), s = locSelf(in.source);
       if (k_.locs[t].written) unsupported();  // an equation and an integration: the tree walk
       KVal cv = current(t), ev = current(s);
+      for (const Elem& e : cv.e)
+        if (e.intReg) unsupported();  // an integer state variable: the tree walk
       if (cv.kind != ev.kind || cv.e.size() != ev.e.size() ||
           (cv.kind != KVal::Num && cv.kind != KVal::Vec))
         unsupported();
@@ -695,10 +743,10 @@ class KernelCompiler {
 
 std::optional<Kernel> compileKernel(const CompiledModel& m, int32_t cls, Phase ph,
                                     bool skipIntegration, const Store& store, uint32_t sample,
-                                    const std::vector<bool>& contDynNames) {
+                                    const std::vector<bool>& contDynNames, SourceRange* at) {
   const ClassInfo& c = m.classes[static_cast<size_t>(cls)];
   if (c.isSimulator) return std::nullopt;
-  return KernelCompiler(m, cls, ph, skipIntegration, store, sample, contDynNames).run();
+  return KernelCompiler(m, cls, ph, skipIntegration, store, sample, contDynNames).run(at);
 }
 
 std::string disassembleKernel(const CompiledModel& m, const Kernel& k) {
@@ -718,6 +766,7 @@ std::string disassembleKernel(const CompiledModel& m, const Kernel& k) {
       name = c.fields[static_cast<size_t>(k.bases[static_cast<size_t>(l.base)].slot)].str() + "." +
              name;
     out += "  loc " + name + (l.loaded ? " load r" + std::to_string(l.init) : "") +
+           (l.shape == KShape::Int ? " int" : "") +
            (l.width > 1 ? " x" + std::to_string(l.width) : "") + (l.written ? " written" : "") +
            (l.integrated ? " integrated" : "") + "\n";
   }

@@ -10,7 +10,8 @@
 // A kernel never changes what a run computes. Every field it reads is guarded (a double, a
 // vector of doubles of the compiled length, one of the kernel's strings); writes are kept in
 // registers and committed only at the end; anything the kernel cannot do exactly as the tree
-// walk does (an error, a conflict, NaN reaching a state variable, an integer field) makes the
+// walk does (an error, a conflict, NaN reaching a state variable, a field of another kind than
+// compiled, integer arithmetic that would wrap) makes the
 // lane fail before it has any effect, and the interpreter then runs that object as before. The
 // results are bit-identical because every operation is the one builtins.cpp performs, in the
 // same order (integer constants folded with binaryOp itself).
@@ -60,8 +61,10 @@ struct KInstr {
   uint32_t d = 0, a = 0, b = 0, c = 0;
 };
 
-// What a field holds, as far as a kernel is concerned.
-enum class KShape : uint8_t { Num, Vec, Str };
+// What a field holds, as far as a kernel is concerned. Int: an integer, read only (loaded as
+// its exact double; arithmetic on it is checked to stay within 32 bits, where the wrapping of
+// builtins.cpp and a double's result agree).
+enum class KShape : uint8_t { Num, Vec, Str, Int };
 
 // A field the kernel reads or writes: a slot of self, or field `name` of the object held in
 // self's slot `base`.
@@ -117,11 +120,14 @@ inline constexpr uint32_t kAlways = 0xffffffffu;  // KLoc::dirty: written on eve
 inline constexpr uint32_t kKernelLanes = 64;
 
 // Compiles class `cls`'s body for `ph`, with field shapes taken from object `sample`; nullopt
-// when the body uses anything the kernel does not do (the interpreter then runs it).
-// `contDynNames[name]`: a continuous assignment somewhere writes `o.name` for another object.
+// when the body uses anything the kernel does not do (the interpreter then runs it; `*at`, when
+// given, is set to the innermost statement it could not compile, empty for the appended
+// integration). `contDynNames[name]`: a continuous assignment somewhere writes `o.name` for
+// another object.
 std::optional<Kernel> compileKernel(const CompiledModel& m, int32_t cls, Phase ph,
                                     bool skipIntegration, const Store& store, uint32_t sample,
-                                    const std::vector<bool>& contDynNames);
+                                    const std::vector<bool>& contDynNames,
+                                    SourceRange* at = nullptr);
 
 // A readable listing (tests and debugging).
 std::string disassembleKernel(const CompiledModel& m, const Kernel& k);

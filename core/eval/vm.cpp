@@ -321,6 +321,8 @@ void Machine::runBody(uint32_t obj, Phase ph) {
     if (!ks->k.code.empty() || !ks->k.locs.empty()) runKernel1(*ks, obj);  // else nothing to do
     return;
   }
+  if (kernelsOn() && !kernels_.empty())  // (the kernel report: objects of uncompiled classes)
+    ++kernels_[kernelIndex(store.objects[obj].cls, ph)].lanesFailed;
   runBodyGeneric(obj, ph);
 }
 

@@ -274,7 +274,10 @@ class Machine {
     Kernel k;
     std::vector<double> regs;  // regCount * lanes, constants filled in
     uint32_t lanes = 0;        // the stride regs was laid out for
+    // Off: lanesFailed counts the objects the tree walk ran instead; offAt is the statement
+    // that could not be compiled (empty: the appended integration).
     uint64_t lanesRun = 0, lanesFailed = 0;
+    SourceRange offAt;
     // The last single object's resolved fields, valid while the tree and its references
     // are unchanged.
     uint32_t cacheObj = kNoObject;

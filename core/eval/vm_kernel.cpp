@@ -30,7 +30,8 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
   KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
   if (ks.state == KernelSlot::Ready) return &ks;
   if (ks.state == KernelSlot::Off) return nullptr;
-  std::optional<Kernel> k = compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_);
+  std::optional<Kernel> k =
+      compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_, &ks.offAt);
   ++kernelsVersion_;  // (a recorded traversal did not know this kernel's state)
   if (!k) {
     ks.state = KernelSlot::Off;
@@ -246,6 +247,10 @@ bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride
     case KShape::Num:
       if (!v.isDouble()) return false;
       *dst = v.asDouble();
+      return true;
+    case KShape::Int:
+      if (!v.isInt()) return false;
+      *dst = static_cast<double>(v.asInt());
       return true;
     case KShape::Vec: {
       if (!v.isVector()) return false;
@@ -867,10 +872,22 @@ std::string Machine::kernelReport() const {
   static const char* variants[] = {"discrete", "continuous", "derivatives"};
   for (size_t i = 0; i < kernels_.size(); ++i) {
     const KernelSlot& ks = kernels_[i];
-    if (ks.state == KernelSlot::Untried) continue;
-    out += m_->classes[i / 3].name + " " + variants[i % 3] + ": ";
+    const ClassInfo& c = m_->classes[i / 3];
+    if (ks.state == KernelSlot::Untried || c.isSimulator) continue;
+    out += c.name + " " + variants[i % 3] + ": ";
     if (ks.state == KernelSlot::Off) {
-      out += "not compiled\n";
+      out += "not compiled, " + std::to_string(ks.lanesFailed) + " run by the interpreter";
+      if (!ks.offAt.empty() && m_->source) {
+        const LineCol lc = m_->source->lineCol(ks.offAt.begin);
+        std::string text(m_->source->slice(ks.offAt));
+        if (const size_t nl = text.find('\n'); nl != std::string::npos)
+          text = text.substr(0, nl) + " ...";
+        out += " (stopped at " + std::to_string(lc.line) + ":" + std::to_string(lc.column) + ": " +
+               text + ")";
+      } else if (ks.offAt.empty()) {
+        out += " (stopped at the appended integration)";
+      }
+      out += "\n";
       continue;
     }
     out += std::to_string(ks.lanesRun) + " lanes, " + std::to_string(ks.lanesFailed) +

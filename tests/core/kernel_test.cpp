@@ -318,6 +318,54 @@ TEST(KernelDifferential, IntegerFieldsBecomeDoubles) {
       "end\n");
 }
 
+// Integer parameters (`create P(1, 1, 1, 1)`) are read as integers: integer + - * stays an
+// integer while it fits in 32 bits; the lanes ran as kernels (before, every lane fell back).
+// Two equations that read each other's derivatives, as the paper's double pendulum.
+const std::string kIntParams =
+    "class P(m1, m2, L1, L2)\n"
+    "  private a := 1; b := 0.5; a' := 0; b' := 0; a'' := 0; b'' := 0; g := 9.81 end\n"
+    "  a'' = (m2*L2*(b''*cos(a-b) + b'^2*sin(a-b)) + (m1+m2)*g*cos(a))*(-1)/((m1+m2)*L1);\n"
+    "  b'' = (m2*L1*(a''*cos(a-b) - a'^2*sin(a-b)) + m2*g*cos(b))*(-1)/(m2*L2)\n"
+    "end\n";
+
+TEST(KernelDifferential, IntegerParametersRunAsKernels) {
+  const std::string text =
+      mainWith("p := create P(1, 1, 1, 2); q := create P(2, 1, 3, 1)", "  done := true") +
+      kIntParams;
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    ASSERT_TRUE(p.kernels->sim);
+    ASSERT_EQ(p.kernels->status, sim::RunStatus::Finished) << p.kernels->errorText();
+    const std::string report = p.kernels->sim->state().machine.kernelReport();
+    Lanes l = lanesOf(report, "P", std::string(s) == "traditional" ? "continuous" : "derivatives");
+    EXPECT_TRUE(l.compiled) << s << "\n" << report;
+    EXPECT_GT(l.run, 2 * l.failed + 10) << s << "\n" << report;  // the kernel ran
+  }
+}
+
+// Integer arithmetic that wraps at 32 bits (100000 * 100000), integer division (a double),
+// integer comparisons, kind-sensitive equality, sin of an integer, and an integer parameter
+// that a discrete assignment turns into a double mid-run: the lanes that cannot be run exactly
+// fall back, the results are the tree walk's.
+TEST(KernelDifferential, IntegerArithmeticEdgeCases) {
+  const std::string text =
+      mainWith("", "  if not(done)  for i = 1:5  create J(i, 20000*i)  end;  done := true  end") +
+      "class J(k, n)\n"
+      "  private x := 1.0; x' := 0; w := 0; d := 0; e := 0; s := 0 end\n"
+      "  w = n*n*0.5 + (k - 3)*(k + 1);\n"
+      "  d = k/2 + n/7 - (-k);\n"
+      "  s = sin(k) + cos(n);\n"
+      "  if k == 2 || k == 3.0  e = 1.5  else  if k < 4  e = 2.5  else  e = -0.5  end  end;\n"
+      "  x' = -0.1*x + e*0.01 + d*0.000000001;\n"
+      "  if x < 0.9 && k == 4  k := 4.5  end\n"
+      "end\n";
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    ASSERT_TRUE(p.kernels->sim);
+    EXPECT_EQ(p.kernels->status, sim::RunStatus::Finished) << p.kernels->errorText();
+  }
+}
+
 TEST(KernelDifferential, VectorLengthChanges) {
   expectSameEverywhere(
       mainWith("", "  if not(done)  for i = 1:5  create V(i*0.1)  end;  done := true  end") +
