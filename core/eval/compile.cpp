@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/eval/program.h"
+#include "core/eval/specialize.h"
 
 namespace acumen {
 
@@ -586,6 +587,18 @@ CompiledModel compileProgram(const ResolvedProgram& program,
   m.rules = program.dialect == Dialect::Acumen2015 ? OpRules::Acumen2015 : OpRules::Acumen2013;
   Compiler(program, m).run();
   markFastPaths(m);
+  // Reference 2015 runs the program as HEAD's recorder does, after BTA (specialize.h).
+  if (program.dialect == Dialect::Acumen2015) {
+    ResolvedProgram bta = cloneResolved(program);
+    if (specializeStatic(bta)) {
+      auto sm = std::make_shared<CompiledModel>();
+      sm->source = m.source;
+      sm->rules = m.rules;
+      Compiler(bta, *sm).run();
+      markFastPaths(*sm);
+      m.specialized = std::move(sm);
+    }
+  }
   return m;
 }
 

@@ -214,6 +214,10 @@ struct CompiledModel {
   // The operator rules of the main file's dialect (builtins.h): matrices and slicing in 2015.
   OpRules rules = OpRules::Acumen2013;
   std::vector<std::unique_ptr<std::string>> classNameStore;
+  // The same program after Reference 2015's binding-time specialization (specialize.h), with
+  // the same classes and slots; null when it would change nothing. Semantics that ask for it
+  // (Semantics::specialized) run this one.
+  std::shared_ptr<const CompiledModel> specialized;
   int32_t nameId(const Name& n) const;  // -1 when the name never occurs in the model
   int32_t classIndex(const std::string& name) const;
 };

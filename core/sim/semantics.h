@@ -103,6 +103,9 @@ class Semantics {
   // The static checks of Reference 2014/2015 (checkReferenceRules, resolve.h) apply before a
   // run (DIALECT-2015 2.1, 5.1, 7.2); the pipeline makes them when this semantics is chosen.
   virtual bool referenceRules() const { return false; }
+  // Runs the program after the binding-time specialization of HEAD's 2015 recorder
+  // (CompiledModel::specialized, core/eval/specialize.h) when the model has one.
+  virtual bool specialized() const { return false; }
 };
 
 class SemanticsRegistry {

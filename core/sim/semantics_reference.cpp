@@ -586,6 +586,8 @@ class Reference : public Semantics {
   bool legacySnapshots() const override { return year_ == Year::R2014; }
   bool typeField() const override { return year_ == Year::R2015; }
   bool referenceRules() const override { return true; }
+  // HEAD's recorder runs BTA before Reference 2015 only (DIALECT-2015 2.1).
+  bool specialized() const override { return year_ == Year::R2015; }
 
  private:
   Year year_;

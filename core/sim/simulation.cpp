@@ -29,10 +29,10 @@ const CStmt* assignmentTo(const CompiledModel& m, const char* field) {
 
 Simulation::Simulation(const CompiledModel& model, const Semantics& semantics,
                        SimulationOptions options)
-    : model_(model),
+    : model_(semantics.specialized() && model.specialized ? *model.specialized : model),
       semantics_(semantics),
       options_(std::move(options)),
-      state_(std::make_unique<State>(model)) {
+      state_(std::make_unique<State>(model_)) {
   state_->limits = options_.limits;
   state_->machine.config = semantics.execConfig();
   state_->machine.maxLiveObjects = options_.limits.maxLiveObjects;

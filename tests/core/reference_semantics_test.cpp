@@ -17,6 +17,7 @@
 namespace acumen {
 namespace {
 
+using testing::compileOnly;
 using testing::run;
 using testing::start;
 
@@ -180,6 +181,47 @@ TEST(Reference, Bindings2015SubstituteEquations) {
   auto q = run(model, "reference-2014");
   ASSERT_EQ(q->status, sim::RunStatus::Finished) << q->errorText();
   EXPECT_NE(q->num("#0", "b"), 2 * q->num("#0", "c"));  // b lags c by one step
+}
+
+// DIALECT-2015 6.2 (BTA before Reference 2015): `n = 5` is static, so `0:(n-1)` and
+// `i/(n-1)` are evaluated at load time with n = 5 although the store still holds the initial
+// n = 2 when the objects are created; `create Seg(n)` (a name alone) reads the store. Reference
+// 2014 (no BTA) creates from n = 2.
+TEST(Reference, StaticEquationsAreSpecializedBeforeReference2015) {
+  const char* model =
+      "model Seg(a) =\n"
+      "initially b = 0\n"
+      "always b = a\n"
+      "model Main(simulator) =\n"
+      "initially n = 2, mode = \"init\"\n"
+      "always\n"
+      "  n = 5,\n"
+      "  match mode with [\n"
+      "    \"init\" ->\n"
+      "      foreach i in 0:(n-1) do create Seg(i/(n-1)),\n"
+      "      create Seg(n),\n"
+      "      mode += \"rest\"\n"
+      "  | \"rest\" -> ],\n"
+      "  simulator.endTime += 0.1\n";
+  auto r = run(model, "reference-2015");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  ASSERT_NE(r->model->specialized, nullptr);
+  EXPECT_EQ(&r->sim->model(), r->model->specialized.get());
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(r->num("#0." + std::to_string(k + 1), "a"), k / 4.0) << k;
+  EXPECT_EQ(r->field("#0.6", "a").asInt(), 2);  // the store's n at the creating step
+  EXPECT_EQ(r->object("#0.7"), kNoObject);
+  auto q = run(model, "reference-2014");
+  ASSERT_EQ(q->status, sim::RunStatus::Finished) << q->errorText();
+  EXPECT_EQ(&q->sim->model(), &*q->model);
+  EXPECT_EQ(q->num("#0.1", "a"), 0.0);
+  EXPECT_EQ(q->num("#0.2", "a"), 1.0);
+  EXPECT_EQ(q->field("#0.3", "a").asInt(), 2);
+  EXPECT_EQ(q->object("#0.4"), kNoObject);
+  // No static field, nothing to specialize: Reference 2015 runs the model as compiled.
+  auto plain = compileOnly(
+      "model Main(simulator) =\ninitially x = 0\nalways x = 2 * pi, simulator.endTime += 0.1\n");
+  ASSERT_TRUE(plain->model) << plain->diagText();
+  EXPECT_EQ(plain->model->specialized, nullptr);
 }
 
 TEST(Reference, AlgebraicLoop2015IsAnError) {
