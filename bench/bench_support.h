@@ -50,7 +50,7 @@ struct Times {
 // fails.
 template <class HandLoop>
 std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, const CompiledModel& model,
-                                               Times& times) {
+                                               Times& times, const char* semantics = nullptr) {
   using Clock = std::chrono::steady_clock;
   const char* env = std::getenv("ACUMEN_BENCH_ROUNDS");
   const int rounds = env && std::atoi(env) > 0 ? std::atoi(env) : 3;
@@ -63,8 +63,13 @@ std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, const CompiledMo
     double c1 = cpuSeconds();
     sim::SimulationOptions options;
     options.engine = app::engineOptionsFromEnvironment();  // ACUMEN_NO_KERNELS and the others
-    simulation =
-        std::make_unique<sim::Simulation>(model, sim::registry().defaultSemantics(), options);
+    const sim::Semantics* sem =
+        semantics ? sim::registry().find(semantics) : &sim::registry().defaultSemantics();
+    if (!sem) {
+      std::fprintf(stderr, "no semantics %s\n", semantics);
+      return nullptr;
+    }
+    simulation = std::make_unique<sim::Simulation>(model, *sem, options);
     auto t2 = Clock::now();
     double c2 = cpuSeconds();
     sim::RunStatus status = simulation->run();
@@ -88,10 +93,10 @@ std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, const CompiledMo
   return simulation;
 }
 
-inline void printTimes(const Times& t) {
+inline void printTimes(const Times& t, const char* semantics = "traditional") {
   std::printf("  hand-written loop: %.3f s wall, %.3f s CPU (best of %zu)\n", t.handWall, t.handCpu,
               t.ratios.size());
-  std::printf("  engine (traditional): %.3f s wall, %.3f s CPU (best of %zu)\n", t.engineWall,
+  std::printf("  engine (%s): %.3f s wall, %.3f s CPU (best of %zu)\n", semantics, t.engineWall,
               t.engineCpu, t.ratios.size());
   std::string rounds;
   for (double r : t.ratios) {
