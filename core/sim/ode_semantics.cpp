@@ -1,5 +1,6 @@
 #include "core/sim/ode_semantics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -44,6 +45,7 @@ class ModelSystem final : public OdeSystem {
 
   std::size_t size() const override { return vars_.size(); }
   bool derivative(double t, const double* y, double* dydt) override {
+    if (solve_) return solveLoop(t, y, dydt);
     for (int k = 0; k < sweeps_; ++k) {
       status_ = evalDerivatives(m_, s_, vars_, t, y, dydt);
       if (status_ != StepStatus::Ok) return false;
@@ -110,25 +112,187 @@ class ModelSystem final : public OdeSystem {
   // depend on the order of the stage evaluations. So an evaluation repeats the traversal until
   // the derivatives stop changing; the number of sweeps that takes at the restart state (at
   // most kMaxSweeps) is used for every evaluation until the next restart.
+  //
+  // When they do not settle within kMaxSweeps (equations that read each other's derivatives,
+  // as the paper's double pendulum: t_1'' reads t_2'', which reads t_1''), the sweeps are not a
+  // solution and f would depend on the previous evaluation. Then the highest derivatives (the
+  // fields an equation writes that are not themselves state variables) are the unknowns u of
+  // u = F(u), F being one traversal: solved by Newton's method from u = 0 with a
+  // difference-quotient Jacobian (exact for the linear loops of mechanics after one step, up
+  // to rounding), so f is a function of (t, y) again. (Decided here, the spec is silent: a
+  // loop through algebraic fields alone is still left to the sweeps.)
   static constexpr int kMaxSweeps = 6;
   StepStatus countSweeps(double t) {
     const std::size_t n = vars_.size();
     d0_.resize(n);
     d1_.resize(n);
     sweeps_ = 1;
+    solve_ = false;
+    bool same = false;
     StepStatus st = evalDerivatives(m_, s_, vars_, t, y0_.data(), d0_.data());
     while (st == StepStatus::Ok && sweeps_ < kMaxSweeps) {
       st = evalDerivatives(m_, s_, vars_, t, y0_.data(), d1_.data());
-      bool same = true;
+      same = true;
       for (std::size_t i = 0; i < n && same; ++i)
         same = d0_[i] == d1_[i] || (std::isnan(d0_[i]) && std::isnan(d1_[i]));
       if (same) break;
       ++sweeps_;
       d0_.swap(d1_);
     }
+    if (st != StepStatus::Ok || n == 0) return st;
+    findUnknowns();
+    if (unknowns_.empty()) return st;
+    // Settled or not, do the derivatives depend on the values the unknowns held before the
+    // traversal? (Settling at the restart state proves nothing: the paper's double pendulum
+    // released at rest settles there in one sweep and never again.) Perturb them by 1 and look:
+    // an unknown that comes back exactly perturbed is written by no equation, and is dropped.
+    const std::size_t k = unknowns_.size();
+    std::vector<double> before(k), pert(k), after(k);
+    readContinuous(s_, unknowns_, before.data());
+    // (restored as the values they were, kinds included: an integer `t' := 1` stays one)
+    std::vector<Value> saved;
+    for (const ContinuousVar& u : unknowns_) saved.push_back(s_.store().slot(u.object, u.slot));
+    auto restore = [&](bool all) {
+      for (std::size_t i = 0; i < k; ++i)
+        if (all || after[i] == pert[i])
+          s_.store().slot(unknowns_[i].object, unknowns_[i].slot) = saved[i];
+    };
+    for (std::size_t i = 0; i < k; ++i) pert[i] = before[i] + 1;
+    writeContinuous(s_, unknowns_, pert.data());
+    st = evalDerivatives(m_, s_, vars_, t, y0_.data(), d1_.data());
+    if (st != StepStatus::Ok) return st;
+    readContinuous(s_, unknowns_, after.data());
+    std::vector<ContinuousVar> written, unwritten;
+    for (std::size_t i = 0; i < k; ++i)
+      (after[i] == pert[i] ? unwritten : written).push_back(unknowns_[i]);
+    // (the derivative of a variable whose derivative field no equation writes changed by the
+    // perturbation itself: not compared)
+    bool depends = !same;
+    for (std::size_t i = 0; i < n && !depends; ++i) {
+      bool skip = false;
+      for (const ContinuousVar& u : unwritten)
+        skip = skip || (u.object == vars_[i].object && u.slot == vars_[i].derivSlot);
+      depends = !skip && !(d0_[i] == d1_[i] || (std::isnan(d0_[i]) && std::isnan(d1_[i])));
+    }
+    if (depends && !written.empty()) {
+      restore(false);
+      unknowns_ = std::move(written);
+      solve_ = true;
+      sweeps_ = 1;
+      return solveLoop(t, y0_.data(), d0_.data()) ? StepStatus::Ok : status_;
+    }
+    // The sweeps stand: the unknowns back as the sweeps left them at the restart state.
+    restore(true);
+    unknowns_.clear();
     return st;
   }
+
+  // The highest derivatives: fields x^(k) of the continuous state's derivatives that are not
+  // themselves state variables (each object's variables are contiguous in vars_).
+  void findUnknowns() {
+    unknowns_.clear();
+    for (std::size_t a = 0; a < vars_.size();) {
+      std::size_t b = a;
+      while (b < vars_.size() && vars_[b].object == vars_[a].object) ++b;
+      for (std::size_t i = a; i < b; ++i) {
+        const ContinuousVar& v = vars_[i];
+        bool state = false;
+        for (std::size_t j = a; j < b && !state; ++j) state = vars_[j].slot == v.derivSlot;
+        if (!state && v.derivSlot >= 0)
+          unknowns_.push_back({v.object, v.derivSlot, v.slot, v.element});
+      }
+      a = b;
+    }
+  }
+
+  // u = F(u) for the unknowns (above); leaves the store and dydt at the solution's traversal:
+  // for a linear loop k + 2 traversals (F(0), k columns of J, F(u) to confirm).
+  static constexpr int kMaxNewton = 8;
+  bool solveLoop(double t, const double* y, double* dydt) {
+    const std::size_t k = unknowns_.size(), n = vars_.size();
+    u_.assign(k, 0.0);
+    f_.resize(k);
+    fj_.resize(k);
+    jac_.resize(k * k);
+    d1_.resize(n);
+    auto F = [&](const std::vector<double>& u, std::vector<double>& out, double* d) {
+      writeContinuous(s_, unknowns_, u.data());
+      status_ = evalDerivatives(m_, s_, vars_, t, y, d);
+      if (status_ != StepStatus::Ok) return false;
+      readContinuous(s_, unknowns_, out.data());
+      return true;
+    };
+    for (int iter = 0; iter <= kMaxNewton; ++iter) {
+      if (!F(u_, f_, dydt)) return false;
+      double scale = 1, worst = 0;
+      for (std::size_t i = 0; i < k; ++i) {
+        scale = std::max(scale, std::fabs(u_[i]));
+        worst = std::max(worst, std::fabs(f_[i] - u_[i]));
+      }
+      if (!std::isfinite(worst)) return true;  // (NaN: the caller's NaN policy reports it)
+      if (iter > 0 && worst <= 1e-12 * scale) return true;
+      if (iter == kMaxNewton) break;
+      // J = dF/du by differences over a step of the size of u (exact for a linear loop, up to
+      // rounding), kept for the next iterations (a chord method) and renewed every third.
+      if (iter % 3 == 0) {
+        for (std::size_t j = 0; j < k; ++j) {
+          std::vector<double> uj = u_;
+          const double h = std::max(1.0, std::fabs(u_[j]));
+          uj[j] += h;
+          if (!F(uj, fj_, d1_.data())) return false;
+          for (std::size_t i = 0; i < k; ++i)
+            jac_[i * k + j] = (i == j ? 1.0 : 0.0) - (fj_[i] - f_[i]) / h;
+        }
+      }
+      std::vector<double> du(k);
+      for (std::size_t i = 0; i < k; ++i) du[i] = f_[i] - u_[i];
+      if (!solveLinear(jac_, du, k)) break;
+      for (std::size_t i = 0; i < k; ++i) u_[i] += du[i];
+    }
+    RuntimeError e;
+    e.message =
+        "the equations that read each other's derivatives have no solution here (Newton's "
+        "method on them did not converge)";
+    const ContinuousVar& v = unknowns_.front();
+    e.object = v.object;
+    e.field = s_.machine.fieldName(v.object, v.slot);
+    e.range = s_.machine.derivativeEquation(v.object, v.derivSlot);
+    setError(s_, e);
+    status_ = StepStatus::Error;
+    return false;
+  }
+  // Gaussian elimination with partial pivoting on the k x k row-major `a`; b becomes x.
+  static bool solveLinear(std::vector<double> a, std::vector<double>& b, std::size_t k) {
+    for (std::size_t c = 0; c < k; ++c) {
+      std::size_t p = c;
+      for (std::size_t r = c + 1; r < k; ++r)
+        if (std::fabs(a[r * k + c]) > std::fabs(a[p * k + c])) p = r;
+      if (!(std::fabs(a[p * k + c]) > 0)) return false;
+      if (p != c) {
+        for (std::size_t j = 0; j < k; ++j) std::swap(a[c * k + j], a[p * k + j]);
+        std::swap(b[c], b[p]);
+      }
+      for (std::size_t r = c + 1; r < k; ++r) {
+        const double f = a[r * k + c] / a[c * k + c];
+        for (std::size_t j = c; j < k; ++j) a[r * k + j] -= f * a[c * k + j];
+        b[r] -= f * b[c];
+      }
+    }
+    for (std::size_t c = k; c-- > 0;) {
+      double x = b[c];
+      for (std::size_t j = c + 1; j < k; ++j) x -= a[c * k + j] * b[j];
+      b[c] = x / a[c * k + c];
+    }
+    return true;
+  }
+
   StepStatus guards(double t, const double* y) {
+    if (solve_) {
+      d1_.resize(vars_.size());
+      std::vector<double> d(vars_.size());
+      if (!solveLoop(t, y, d.data())) return status_;
+      return evalGuards(m_, s_, vars_, t, y, samples_);
+    }
     for (int k = 1; k < sweeps_; ++k) {
       const StepStatus st = evalDerivatives(m_, s_, vars_, t, y, d1_.data());
       if (st != StepStatus::Ok) return st;
@@ -136,6 +300,10 @@ class ModelSystem final : public OdeSystem {
     return evalGuards(m_, s_, vars_, t, y, samples_);
   }
   int sweeps_ = 1;
+  bool solve_ = false;  // the algebraic loop is solved (countSweeps)
+  std::vector<ContinuousVar>
+      unknowns_;  // its unknowns x^(k): {object, slot, slot of x^(k-1), element}
+  std::vector<double> u_, f_, fj_, jac_;  // Newton's iterate, F(u), F(u + h e_j), I - J
   std::vector<double> d0_, d1_;
   const CompiledModel& m_;
   State& s_;

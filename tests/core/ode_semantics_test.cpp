@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -158,6 +159,81 @@ end
     EXPECT_NEAR(r->num("#0.1", "x"), std::exp(-1.0), std::string(sem) == "rk4" ? 1e-8 : 1e-5)
         << sem;
   }
+}
+
+// Two accelerations that read each other (x'' = -x - y''/2, y'' = -y - x''/2, the shape of the
+// paper's double pendulum): the traversal alone never settles (each sweep shrinks the error by
+// 4), so the evaluation solves the loop; the exact solution is two normal modes,
+// x = (cos(w1 t) + cos(w2 t))/2, y = (cos(w1 t) - cos(w2 t))/2, w1 = sqrt(2/3), w2 = sqrt(2).
+// The right-hand sides ran as kernels (the report's derivative lanes).
+TEST(OdeSemantics, DerivativesThatReadEachOtherAreSolved) {
+  const char* model = R"(class Main(simulator)
+  private x := 1; y := 0; x' := 0; y' := 0; x'' := 0; y'' := 0 end
+  simulator.endTime := 2;
+  x'' = -x - 0.5*y'';
+  y'' = -y - 0.5*x''
+end
+)";
+  const double w1 = std::sqrt(2.0 / 3.0), w2 = std::sqrt(2.0);
+  for (const char* sem : {"rk4", "dopri45", "bdf"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << ": " << r->errorText();
+    const double t = r->time(), tol = std::string(sem) == "rk4" ? 1e-8 : 1e-4;
+    EXPECT_NEAR(r->num("#0", "x"), 0.5 * (std::cos(w1 * t) + std::cos(w2 * t)), tol) << sem;
+    EXPECT_NEAR(r->num("#0", "y"), 0.5 * (std::cos(w1 * t) - std::cos(w2 * t)), tol) << sem;
+    EXPECT_NEAR(r->num("#0", "x''"), (-r->num("#0", "x") + 0.5 * r->num("#0", "y")) / 0.75, 1e-9)
+        << sem;
+    const std::string report = r->sim->state().machine.kernelReport();
+    EXPECT_NE(report.find("Main derivatives: "), std::string::npos) << report;
+    EXPECT_EQ(report.find("Main derivatives: not compiled"), std::string::npos) << report;
+  }
+}
+
+// The paper's double pendulum (examples/double_pendulum.acm's equations, released with both
+// arms horizontal) under rk4 against classic RK4 on the same equations solved as a 2x2 system
+// by hand: the loop between t_1'' and t_2'' is solved, not swept (the sweeps settled at the
+// release and then lagged: t_1'' was 0.17 % off at 0.5 s).
+TEST(OdeSemantics, PaperDoublePendulumMatchesTheSolvedSystem) {
+  const char* model = R"(class P(m_1, m_2, L_1, L_2)
+  private t_1 := 0; t_2 := 0; t_1' := 0; t_2' := 0; t_1'' := 0; t_2'' := 0; g := 9.81 end
+  t_1'' = (m_2*L_2*(t_2''*cos(t_1-t_2) + t_2'^2*sin(t_1-t_2)) + (m_1+m_2)*g*cos(t_1))
+          *(-1)/((m_1+m_2)*L_1);
+  t_2'' = (m_2*L_1*(t_1''*cos(t_1-t_2) - t_1'^2*sin(t_1-t_2)) + m_2*g*cos(t_2))*(-1)/(m_2*L_2)
+end
+class Main(simulator)
+  private d := create P(1, 1, 1, 1) end
+  simulator.timeStep := 0.001;
+  simulator.endTime := 0.5
+end
+)";
+  auto f = [](const std::array<double, 4>& y) {
+    const double g = 9.81, c = std::cos(y[0] - y[1]), s = std::sin(y[0] - y[1]);
+    const double p = (y[3] * y[3] * s + 2 * g * std::cos(y[0])) * -0.5, q = c * -0.5;
+    const double r = -(-y[2] * y[2] * s + g * std::cos(y[1])), sa = -c;
+    const double a = (p + q * r) / (1 - q * sa);
+    return std::array<double, 4>{y[2], y[3], a, r + sa * a};
+  };
+  std::array<double, 4> y{0, 0, 0, 0};
+  const double h = 0.001;
+  for (int i = 0; i < 500; ++i) {
+    auto k1 = f(y), y2 = y, y3 = y, y4 = y;
+    for (int j = 0; j < 4; ++j) y2[j] = y[j] + h / 2 * k1[j];
+    auto k2 = f(y2);
+    for (int j = 0; j < 4; ++j) y3[j] = y[j] + h / 2 * k2[j];
+    auto k3 = f(y3);
+    for (int j = 0; j < 4; ++j) y4[j] = y[j] + h * k3[j];
+    auto k4 = f(y4);
+    for (int j = 0; j < 4; ++j) y[j] = y[j] + h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+  }
+  auto r = run(model, "rk4");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  EXPECT_NEAR(r->num("#0.1", "t_1"), y[0], 1e-12);
+  EXPECT_NEAR(r->num("#0.1", "t_2"), y[1], 1e-12);
+  EXPECT_NEAR(r->num("#0.1", "t_1'"), y[2], 1e-11);
+  EXPECT_NEAR(r->num("#0.1", "t_1''"), f(y)[2], 1e-10);
+  const std::string report = r->sim->state().machine.kernelReport();
+  EXPECT_NE(report.find("P derivatives: "), std::string::npos) << report;
+  EXPECT_EQ(report.find("P derivatives: not compiled"), std::string::npos) << report;
 }
 
 // A pendulum with dopri45 keeps its energy within the tolerance's reach over 10 s.
