@@ -56,6 +56,10 @@ FrameBuilder::FrameBuilder(const CompiledModel& model, std::string objDirectory)
     assignmentsFor(model, c, "_3D", r.shape);
     assignmentsFor(model, c, "_3DView", r.view);
     ranges_.push_back(std::move(r));
+    // As a row is drawn: the simulator has no shapes, only Main's `_3DView` is the camera.
+    const bool main = static_cast<int32_t>(ranges_.size() - 1) == model.mainClass;
+    shapeSlot_.push_back(c.isSimulator ? kNoSlot : slotOf(model, c, "_3D"));
+    viewSlot_.push_back(main ? slotOf(model, c, "_3DView") : kNoSlot);
   }
   ctx_.objDirectory = objDirectory_;
 }
@@ -77,24 +81,29 @@ SourceRange FrameBuilder::bestRange(const std::vector<Assignment>& as, const Val
   return best->range;
 }
 
-bool FrameBuilder::one(const Value& v, uint32_t storeIndex, const std::string& id,
-                       const std::string& cls, double time, Scene& out, Diagnostic& diag) {
+bool FrameBuilder::one(const Value& v, uint32_t storeIndex, const IdText& id, int ci, double time,
+                       Scene& out, Diagnostic& diag) {
   ctx_.time = time;
-  const int ci = model_.classIndex(cls);
   ctx_.range = assignmentRange(ci, false);
-  ctx_.objectName = "object " + id + " : " + cls;
+  ctx_.objectName.clear();
   if (appendShapes(v, storeIndex, ctx_, out.shapes, diag)) return true;
+  // Invalid: again with the object's name for the message (the valid path formats nothing).
+  const std::string cls = ci >= 0 ? model_.classes[static_cast<size_t>(ci)].name : "?";
+  ctx_.objectName = "object " + id() + " : " + cls;
+  appendShapes(v, storeIndex, ctx_, out.shapes, diag);
   if (ci >= 0 && static_cast<size_t>(ci) < ranges_.size())
     diag.range = bestRange(ranges_[ci].shape, v);
   return false;
 }
 
-bool FrameBuilder::view(const Value& v, const std::string& id, double time, Scene& out,
+bool FrameBuilder::view(const Value& v, const IdText& id, double time, Scene& out,
                         Diagnostic& diag) {
   ctx_.time = time;
   ctx_.range = assignmentRange(model_.mainClass, true);
-  ctx_.objectName = "object " + id + " : Main";
+  ctx_.objectName.clear();
   if (parseView(v, ctx_, out.camera, diag)) return true;
+  ctx_.objectName = "object " + id() + " : Main";
+  parseView(v, ctx_, out.camera, diag);
   if (model_.mainClass >= 0 && static_cast<size_t>(model_.mainClass) < ranges_.size())
     diag.range = bestRange(ranges_[model_.mainClass].view, v);
   return false;
@@ -105,14 +114,49 @@ bool FrameBuilder::build(const sim::RowView& row, Scene& out, Diagnostic& diag) 
   out.clear();
   out.showAxes = axes;
   out.time = row.time();
+  const Store& st = row.store();
   for (size_t i = 0; i < row.objectCount(); ++i) {
-    const std::string& cls = row.className(i);
-    if (cls == "Simulator") continue;
-    if (const Value* v = row.field(i, "_3D"))
-      if (!one(*v, row.objectIndex(i), row.objectId(i), cls, row.time(), out, diag)) return false;
-    if (cls == "Main")
-      if (const Value* v = row.field(i, "_3DView"))
-        if (!view(*v, row.objectId(i), row.time(), out, diag)) return false;
+    const uint32_t o = row.objectIndex(i);
+    const int32_t ci = st.objects[o].cls;
+    const IdText id = [&row, o] { return row.idOf(o); };
+    if (const int32_t slot = shapeSlot_[static_cast<size_t>(ci)]; slot >= 0)
+      if (!one(st.slot(o, slot), o, id, ci, row.time(), out, diag)) return false;
+    if (const int32_t slot = viewSlot_[static_cast<size_t>(ci)]; slot >= 0)
+      if (!view(st.slot(o, slot), id, row.time(), out, diag)) return false;
+  }
+  return true;
+}
+
+bool FrameBuilder::check(const sim::RowView& row, Diagnostic& diag) {
+  const Store& st = row.store();
+  for (size_t i = 0; i < row.objectCount(); ++i) {
+    const uint32_t o = row.objectIndex(i);
+    const int32_t ci = st.objects[o].cls;
+    const int32_t shapeSlot = shapeSlot_[static_cast<size_t>(ci)];
+    const int32_t viewSlot = viewSlot_[static_cast<size_t>(ci)];
+    if (shapeSlot < 0 && viewSlot < 0) continue;
+    const IdText id = [&row, o] { return row.idOf(o); };
+    auto changed = [o](std::vector<Value>& last, const Value& v) {
+      if (last.size() <= o) last.resize(o + 1, Value::none());
+      return !Value::sameBits(last[o], v);
+    };
+    if (shapeSlot >= 0) {
+      const Value& v = st.slot(o, shapeSlot);
+      if (changed(lastShape_, v)) {
+        ++checkedValues_;
+        scratch_.shapes.clear();
+        if (!one(v, o, id, ci, row.time(), scratch_, diag)) return false;
+        lastShape_[o] = v;
+      }
+    }
+    if (viewSlot >= 0) {
+      const Value& v = st.slot(o, viewSlot);
+      if (changed(lastView_, v)) {
+        ++checkedValues_;
+        if (!view(v, id, row.time(), scratch_, diag)) return false;
+        lastView_[o] = v;
+      }
+    }
   }
   return true;
 }
@@ -127,10 +171,15 @@ bool FrameBuilder::build(const sim::Trace& trace, size_t row, Scene& out, Diagno
     if (row < o.firstRow || row >= o.endRow || o.className == "Simulator") continue;
     if (o.column3D >= 0)
       if (const Value* v = trace.value(row, static_cast<size_t>(o.column3D)))
-        if (!one(*v, o.storeIndex, o.id, o.className, out.time, out, diag)) return false;
+        if (!one(
+                *v, o.storeIndex, [&o] { return o.id; }, model_.classIndex(o.className), out.time,
+                out, diag))
+          return false;
     if (o.column3DView >= 0 && o.className == "Main")
       if (const Value* v = trace.value(row, static_cast<size_t>(o.column3DView)))
-        if (!view(*v, o.id, out.time, out, diag)) return false;
+        if (!view(
+                *v, [&o] { return o.id; }, out.time, out, diag))
+          return false;
   }
   return true;
 }

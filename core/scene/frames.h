@@ -5,6 +5,7 @@
 // Works on a streaming row (acumen-cli render) and on a stored Trace (the IDE's 3D view).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,14 @@ class FrameBuilder {
   // first invalid `_3D` / `_3DView`.
   bool build(const sim::RowView& row, Scene& out, Diagnostic& diag);
   bool build(const sim::Trace& trace, size_t row, Scene& out, Diagnostic& diag);
+  // Validates the `_3D` and `_3DView` values of `row` by build()'s rules without keeping the
+  // frame (`acumen-cli run --check-3d`). A value that is, bit for bit, the last one this object
+  // passed with is not checked again (a `_3D` that never changes is checked once, and an
+  // unchanged vector is recognised by its shared storage in O(1)): whether a value is valid
+  // depends on the value alone, not on the time or the object.
+  bool check(const sim::RowView& row, Diagnostic& diag);
+  // How many `_3D`/`_3DView` values check() validated (the rest were unchanged): its test.
+  size_t checkedValues() const { return checkedValues_; }
 
   // Where a class assigns `_3D` (or `_3DView`): the first such assignment in its body, else its
   // declaration in the private section; empty when the class has no such field. An error is
@@ -44,9 +53,17 @@ class FrameBuilder {
   std::string objDirectory_;
   std::vector<ClassRanges> ranges_;
   SceneContext ctx_;
-  bool one(const Value& v, uint32_t storeIndex, const std::string& id, const std::string& cls,
-           double time, Scene& out, Diagnostic& diag);
-  bool view(const Value& v, const std::string& id, double time, Scene& out, Diagnostic& diag);
+  // `id` makes the object's id for a message: it is formatted only when the value is invalid.
+  using IdText = std::function<std::string()>;
+  bool one(const Value& v, uint32_t storeIndex, const IdText& id, int classIndex, double time,
+           Scene& out, Diagnostic& diag);
+  bool view(const Value& v, const IdText& id, double time, Scene& out, Diagnostic& diag);
+  // check(): the `_3D` and `_3DView` slot of each class (kNoSlot: none), the values last found
+  // valid per store index, and a scratch frame.
+  std::vector<int32_t> shapeSlot_, viewSlot_;
+  std::vector<Value> lastShape_, lastView_;
+  Scene scratch_;
+  size_t checkedValues_ = 0;
 };
 
 }  // namespace acumen::scene
