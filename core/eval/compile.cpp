@@ -399,7 +399,7 @@ class Compiler {
     scope_.clear();
     nextLocal_ = 0;
     for (const ResolvedInit& ri : rc.inits) {
-      c.inits.push_back({ri.slot, expr(*ri.value)});
+      c.inits.push_back({ri.slot, expr(ri.expr())});
       c.initRanges.push_back(ri.range);
     }
     stmts(rc.body, c.body);

@@ -77,17 +77,19 @@ enum class ExprKind : uint8_t {
 struct Expr;
 using ExprPtr = std::unique_ptr<Expr>;
 
+// The small members first, so that no padding is left between them: 144 bytes (a 10^5-entry
+// `_3D` literal is 1.5 million of these; issue 17).
 struct Expr {
   ExprKind kind;
+  BinOp op = BinOp::Add;
+  bool bval = false;
+  int32_t ival = 0;
   SourceRange range;
-  Name name;                // Var, Call, TypeOf, Field (the field), Sum (index), Create (class)
+  double dval = 0.0;
+  Name name;  // Var, Call, TypeOf, Field (the field), Sum (index), Create (class)
+  std::vector<ExprPtr> args;
   std::vector<Name> names;  // Let: bound names
   std::string text;         // StringLit contents; FloatLit spelling
-  int32_t ival = 0;
-  double dval = 0.0;
-  bool bval = false;
-  BinOp op = BinOp::Add;
-  std::vector<ExprPtr> args;
 
   Expr(ExprKind k, SourceRange r) : kind(k), range(r) {}
   ExprPtr clone() const;

@@ -18,6 +18,7 @@
 
 #include "core/lang/lexer.h"
 #include "core/lang/parser.h"
+#include "core/support/limits.h"
 
 namespace acumen::parse_detail {
 
@@ -350,7 +351,7 @@ class Parser {
       if (p.depth_ >= p.opts_.maxDepth) {
         p.error(DiagKind::NestingTooDeep, p.errorRange(),
                 "expression nested too deeply (more than " + std::to_string(p.opts_.maxDepth) +
-                    " levels, option max-nesting-depth)");
+                    " levels; " + limitSetting("max-nesting-depth") + ")");
         throw ParseAbort{};
       }
       ++p.depth_;
@@ -831,6 +832,8 @@ class Parser {
       } while (accept(Tok::Comma));
       if (!at(closer)) fail(std::string("',' or '") + tokenSpelling(closer) + "'");
       take();
+      // push_back leaves up to twice the room needed (a vector of five: room for eight).
+      if (args.capacity() > args.size()) args.shrink_to_fit();
     }
   }
 

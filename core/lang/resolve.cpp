@@ -46,6 +46,23 @@ const char* const kEnclosureParams2015[] = {"dynSetType",
 const char* const kConstants[] = {"pi",    "red",    "green", "blue",   "white",
                                   "black", "yellow", "cyan",  "magenta"};
 
+// Numbers, strings, booleans and vectors of them: expr() would return an exact copy.
+bool isLiteralTree(const Expr& e) {
+  switch (e.kind) {
+    case ExprKind::IntLit:
+    case ExprKind::FloatLit:
+    case ExprKind::StringLit:
+    case ExprKind::BoolLit:
+      return true;
+    case ExprKind::Vector:
+      for (const ExprPtr& a : e.args)
+        if (!isLiteralTree(*a)) return false;
+      return true;
+    default:
+      return false;
+  }
+}
+
 ExprPtr mk(ExprKind k, SourceRange r) {
   return std::make_unique<Expr>(k, r);
 }
@@ -724,7 +741,11 @@ class Resolver {
     }
     initScope_ = true;
     for (const PrivateInit& pi : c.privates) {
-      ResolvedInit ri{slot(cls, pi.name), pi.range, expr(*pi.value)};
+      ResolvedInit ri{slot(cls, pi.name), pi.range, nullptr};
+      if (isLiteralTree(*pi.value))
+        ri.literal = pi.value.get();
+      else
+        ri.value = expr(*pi.value);
       rc.inits.push_back(std::move(ri));
     }
     initScope_ = false;

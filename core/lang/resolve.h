@@ -31,7 +31,12 @@ inline constexpr const char* kDerivativeNotation = "'";
 struct ResolvedInit {
   int slot;  // field slot written by this initialiser
   SourceRange range;
-  ExprPtr value;  // desugared; may be a Create expression
+  ExprPtr value;  // desugared; may be a Create expression; null when `literal` is set
+  // A literal tree (numbers, strings, booleans and vectors of them) is its own desugared form:
+  // it is read from the program, which outlives the ResolvedProgram (as ResolvedClass::decl
+  // does), instead of copied, so a 10^5-entry `_3D` literal is held once, not twice.
+  const Expr* literal = nullptr;
+  const Expr& expr() const { return value ? *value : *literal; }
 };
 
 // One step of an appended integration chain: fields[target] =[i] fields[source].
