@@ -12,6 +12,9 @@
 namespace acumen {
 struct FrontEndOptions;
 }
+namespace acumen::sim {
+struct LimitInfo;
+}
 
 namespace acumen::cli {
 
@@ -40,6 +43,12 @@ std::string findHelper(const std::string& name, std::string* looked = nullptr);
 // A count limit: an integer from 1 to `max` (written 1000000 or 1e6); nan, inf, fractions
 // and values beyond `max` are refused instead of wrapping around.
 bool parseCount(const std::string& s, double max, uint64_t& out);
+
+// "1e6" for 1000000, "4e9" for 4000000000: the largest value of a limit in a usage error.
+std::string limitMaxText(uint64_t max);
+// The run limit (core/sim/limits.h) that `arg` ("--max-objects") sets, or null; the front
+// end's limits are read by frontEndLimitOption.
+const sim::LimitInfo* runLimitFlag(const std::string& arg);
 
 // The front end's limits (core/README.md "Limits"), options of check and run. When args[i]
 // is --max-nesting-depth or --max-expansion-nodes, reads its value (args[++i]) into

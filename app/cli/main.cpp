@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/cli/command.h"
+#include "core/sim/limits.h"
 #include "core/sim/pipeline.h"
 
 namespace acumen::cli {
@@ -33,21 +34,31 @@ bool parseCount(const std::string& s, double max, uint64_t& out) {
   return true;
 }
 
+std::string limitMaxText(uint64_t max) {
+  int exponent = 0;
+  while (max >= 10 && max % 10 == 0) max /= 10, ++exponent;
+  return std::to_string(max) + (exponent ? "e" + std::to_string(exponent) : std::string());
+}
+
+const sim::LimitInfo* runLimitFlag(const std::string& arg) {
+  if (arg.rfind("--", 0) != 0) return nullptr;
+  const sim::LimitInfo* l = sim::findLimit(std::string_view(arg).substr(2));
+  return l && !l->frontEnd ? l : nullptr;
+}
+
 int frontEndLimitOption(const std::vector<std::string>& args, size_t& i, const char* command,
                         FrontEndOptions& options) {
   const std::string& a = args[i];
-  if (a != "--max-nesting-depth" && a != "--max-expansion-nodes") return -1;
-  const double max = a == "--max-nesting-depth" ? 1e6 : 1e9;
+  const sim::LimitInfo* l =
+      a.rfind("--", 0) == 0 ? sim::findLimit(std::string_view(a).substr(2)) : nullptr;
+  if (!l || !l->frontEnd) return -1;
   uint64_t n = 0;
   const std::string v = i + 1 < args.size() ? args[++i] : std::string();
-  if (!parseCount(v, max, n))
+  if (!parseCount(v, static_cast<double>(l->max), n))
     return usageError(std::string(command) + ": " + a + " needs a whole number from 1 to " +
-                      (a == "--max-nesting-depth" ? "1e6" : "1e9") +
-                      (v.empty() ? std::string() : ", not " + v));
-  if (a == "--max-nesting-depth")
-    options.maxNestingDepth = static_cast<unsigned>(n);
-  else
-    options.maxExpansionNodes = static_cast<size_t>(n);
+                      limitMaxText(l->max) + (v.empty() ? std::string() : ", not " + v));
+  sim::RunLimits unused;
+  l->set(options, unused, n);
   return 0;
 }
 

@@ -21,6 +21,7 @@
 #include "app/engine_environment.h"
 #include "core/scene/frames.h"
 #include "core/sim/hypotheses.h"
+#include "core/sim/limits.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/semantics_reference.h"
 #include "core/sim/simulation.h"
@@ -109,8 +110,9 @@ class CheckedTrace : public sim::RowListener {
 };
 
 // `_3D` and `_3DView` validated on every output row with the renderer's own rules
-// (scene::FrameBuilder), so `run` does not pass a scene that `render` rejects. The first invalid
-// value is kept; in error mode it also stops the run.
+// (scene::FrameBuilder::check: a value unchanged since it last passed is not checked again),
+// so `run` does not pass a scene that `render` rejects. The first invalid value is kept; in
+// error mode it also stops the run.
 class SceneCheck : public sim::RowListener {
  public:
   SceneCheck(const CompiledModel& m, std::string objDir, bool stop)
@@ -120,7 +122,7 @@ class SceneCheck : public sim::RowListener {
   }
   void onRow(const sim::RowView& row) override {
     if (failed_) return;
-    if (builder_.build(row, scene_, diag_)) return;
+    if (builder_.check(row, diag_)) return;
     failed_ = true;
     if (stop_) gInterrupted.store(true);
   }
@@ -129,7 +131,6 @@ class SceneCheck : public sim::RowListener {
 
  private:
   scene::FrameBuilder builder_;
-  scene::Scene scene_;
   Diagnostic diag_;
   bool stop_;
   bool failed_ = false;
@@ -339,27 +340,14 @@ int runRun(const std::vector<std::string>& args) {
         opts.engine.engine = EngineOptions::Engine::Kernels;
     } else if (a == "--stats") {
       stats = true;
-    } else if (a == "--max-discrete-steps" || a == "--max-objects" || a == "--max-time-steps" ||
-               a == "--max-object-depth" || a == "--max-vector-length") {
-      // Object ids are 32-bit; step counts stop at 10^15 (far beyond any run that ends).
-      double max = a == "--max-objects"         ? 4e9
-                   : a == "--max-object-depth"  ? 1e6
-                   : a == "--max-vector-length" ? 1e12
-                                                : 1e15;
+    } else if (const sim::LimitInfo* limit = runLimitFlag(a)) {
+      // The run limits of core/sim/limits.h (the front end's were read above).
       uint64_t n;
-      if (!value(v) || !parseCount(v, max, n))
-        return usageError("run: " + a + " needs a whole number from 1 to " + formatDouble(max) +
-                          (v.empty() ? std::string() : ", not " + v));
-      if (a == "--max-objects")
-        opts.limits.maxLiveObjects = static_cast<size_t>(n);
-      else if (a == "--max-object-depth")
-        opts.limits.maxObjectDepth = static_cast<size_t>(n);
-      else if (a == "--max-vector-length")
-        opts.limits.maxVectorLength = static_cast<size_t>(n);
-      else if (a == "--max-time-steps")
-        opts.limits.maxTimeSteps = n;
-      else
-        opts.limits.maxDiscreteSteps = n;
+      if (!value(v) || !parseCount(v, static_cast<double>(limit->max), n))
+        return usageError("run: " + a + " needs a whole number from 1 to " +
+                          limitMaxText(limit->max) + (v.empty() ? std::string() : ", not " + v));
+      FrontEndOptions unused;
+      limit->set(unused, opts.limits, n);
     } else if (a.size() > 1 && a[0] == '-') {
       return usageError("run: unknown option '" + a + "'");
     } else if (file.empty()) {

@@ -18,6 +18,7 @@
 
 #include "app/ide/engine_session.h"
 #include "app/ide/event_log.h"
+#include "app/ide/limits_dialog.h"
 
 namespace acumen::ide {
 namespace {
@@ -278,6 +279,7 @@ std::unique_ptr<EngineSession> EngineSession::create(const QString& text, const 
   for (const QString& v : initialValues) request.initialValues.push_back(v.toStdString());
   request.semantics = sim::registry().find(semanticsId.toStdString());  // null: the default
   request.simulation.engine = app::engineOptionsFromEnvironment();
+  applyLimitSettings(request.frontEnd, request.simulation.limits);  // Model > Limits...
   // `print` (DIALECT-2015 5.3) goes to the console (the CLI writes it on stderr).
   if (print)
     request.simulation.engine.print = [print](const std::string& t) {

@@ -41,6 +41,7 @@
 #include "app/ide/find_bar.h"
 #include "app/ide/help_window.h"
 #include "app/ide/highlighter.h"
+#include "app/ide/limits_dialog.h"
 #include "app/ide/model_checker.h"
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
@@ -368,6 +369,10 @@ void MainWindow::createMenus() {
   model->addAction(m_resetAct);
   model->addSeparator();
   model->addAction(m_sweepAct);
+  // The bounds of core/sim/limits.h for every run, check and sweep (kept in QSettings).
+  QAction* limits = model->addAction(tr("&Limits..."), this, [this] { LimitsDialog(this).exec(); });
+  limits->setObjectName(QStringLiteral("limitsAction"));
+  limits->setStatusTip(tr("Set the bounds on objects, steps, vectors and nesting a run may reach"));
 
   m_semanticsMenu = menuBar()->addMenu(tr("&Semantics"));
   m_semanticsGroup = new QActionGroup(this);

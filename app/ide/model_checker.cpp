@@ -6,6 +6,7 @@
 #include "core/sim/semantics.h"
 #include "core/support/source.h"
 
+#include "app/ide/limits_dialog.h"
 #include "app/ide/model_checker.h"
 #include "app/ide/text_positions.h"
 
@@ -39,10 +40,16 @@ QStringList completionWords() {
 CheckResult checkModel(const QString& text, const QString& fileName) {
   CheckResult out;
   QByteArray utf8 = text.toUtf8();
-  // The same front end as `acumen-cli check` and a run: parse, symbolic pass, resolve.
-  CheckedProgram checked = check(std::make_shared<const SourceFile>(
-      fileName.isEmpty() ? std::string("[Untitled]") : fileName.toStdString(),
-      std::string(utf8.constData(), static_cast<size_t>(utf8.size()))));
+  // The same front end as `acumen-cli check` and a run: parse, symbolic pass, resolve, with
+  // the nesting and expansion limits of Model > Limits... (as a run has them).
+  FrontEndOptions options;
+  sim::RunLimits unusedRunLimits;
+  applyLimitSettings(options, unusedRunLimits);
+  CheckedProgram checked =
+      check(std::make_shared<const SourceFile>(
+                fileName.isEmpty() ? std::string("[Untitled]") : fileName.toStdString(),
+                std::string(utf8.constData(), static_cast<size_t>(utf8.size()))),
+            options);
   const SourceFile& file = *checked.file;
   Utf8Index index(text, utf8);
   for (const Diagnostic& d : checked.diags.all()) {

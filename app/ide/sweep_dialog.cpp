@@ -4,6 +4,7 @@
 #include "core/sim/sweep.h"
 #include "core/support/source.h"
 
+#include "app/ide/limits_dialog.h"
 #include "app/ide/sweep_dialog.h"
 #include "app/plot/sweep_charts.h"
 
@@ -99,7 +100,10 @@ SweepDialog::SweepDialog(const QString& text, const QString& fileName, const QSt
   SourceFile source(fileName.toStdString(),
                     std::string(utf8.constData(), static_cast<size_t>(utf8.size())));
   Diagnostics diags;
-  std::optional<CompiledModel> model = compile(source, diags);
+  FrontEndOptions options;  // the limits of Model > Limits... (the runs take theirs in start)
+  sim::RunLimits unusedRunLimits;
+  applyLimitSettings(options, unusedRunLimits);
+  std::optional<CompiledModel> model = compile(source, diags, options);
   if (!model) {
     setStatus(tr("The model has errors; fix them in the editor first.\n%1")
                   .arg(q(renderDiagnostics(source, diags.all()))),
@@ -391,6 +395,8 @@ bool SweepDialog::start() {
   ro.semantics = sim::registry().find(m_semanticsId.toStdString());
   if (!ro.semantics) ro.semantics = &chooseSemantics(*m_model, nullptr);
   ro.threads = static_cast<unsigned>(m_threads->value());
+  FrontEndOptions unusedFrontEnd;
+  applyLimitSettings(unusedFrontEnd, ro.simulation.limits);  // Model > Limits...
   ro.cancel = &m_cancel;
   ro.series = m_series.get();
   ro.onResult = [this](const sim::RunResult& r) {

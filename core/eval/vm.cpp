@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/support/limits.h"
+
 namespace acumen {
 
 namespace {
@@ -35,7 +37,7 @@ void Machine::checkVectorSize(const ValueVec& elems, SourceRange r) {
     n += e.isVector() ? leafCount(e, maxVectorLength - std::min(n, maxVectorLength)) : 1;
     if (n > maxVectorLength)
       fail("vector with more than " + std::to_string(maxVectorLength) +
-               " values, nested vectors included (the limit: run option max-vector-length)",
+               " values, nested vectors included (" + limitSetting("max-vector-length") + ")",
            r);
   }
 }
@@ -968,12 +970,12 @@ Value Machine::instantiate(int32_t cls, ValueVec args, SourceRange range, int32_
              ", got " + std::to_string(args.size()) + ")",
          range);
   if (store.liveCount >= maxLiveObjects)
-    fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) +
-             ", run option max-objects); is an object created in every discrete step?",
+    fail("too many live objects (the limit is " + std::to_string(maxLiveObjects) + "; " +
+             limitSetting("max-objects") + "); is an object created in every discrete step?",
          range);
   if (store.objects[self_].depth >= maxObjectDepth)
-    fail("objects nested more than " + std::to_string(maxObjectDepth) +
-             " deep (run option max-object-depth); does each " + ci.name + " create another one?",
+    fail("objects nested more than " + std::to_string(maxObjectDepth) + " deep (" +
+             limitSetting("max-object-depth") + "); does each " + ci.name + " create another one?",
          range);
   if (createDepth_ >= kMaxCreateDepth)
     fail("objects created inside private sections are nested more than " +

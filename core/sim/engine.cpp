@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/support/limits.h"
+
 namespace acumen::sim {
 
 void setError(State& s, const RuntimeError& e) {
@@ -99,7 +101,8 @@ StepStatus discreteStep(const CompiledModel& m, State& s) {
     RuntimeError e;
     e.message = "the discrete phase does not reach a fixed point at time " +
                 formatDouble(s.time()) + " after " + std::to_string(s.limits.maxDiscreteSteps) +
-                " discrete steps (run option max-discrete-steps); still changing: " + fields;
+                " discrete steps (" + limitSetting("max-discrete-steps") +
+                "); still changing: " + fields;
     e.object = M.pending.empty() ? kNoObject : M.pending.front().obj;
     if (!M.pending.empty()) {
       e.range = M.pending.front().range;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/sim/engine.h"
+#include "core/support/limits.h"
 
 namespace acumen::sim {
 
@@ -164,9 +165,8 @@ bool Simulation::checkTime() {
                      "reaching simulator.endTime = " + formatDouble(e) + " from time " +
                          formatDouble(t) + " with simulator.timeStep = " + formatDouble(h) +
                          " needs " + count + " more steps, beyond the limit of " +
-                         std::to_string(limit) +
-                         " continuous steps per run (run option max-time-steps, "
-                         "--max-time-steps)");
+                         std::to_string(limit) + " continuous steps per run (" +
+                         limitSetting("max-time-steps") + ")");
   }
   return true;
 }
@@ -321,8 +321,8 @@ void Simulation::outOfMemory() {
   RuntimeError err;
   err.message =
       "out of memory: the model needs more memory than this machine has (a vector or a "
-      "number of objects growing without bound? see the run options max-objects and "
-      "max-vector-length)";
+      "number of objects growing without bound? see the limits max-objects and "
+      "max-vector-length: --max-objects, --max-vector-length, or Model > Limits... in the IDE)";
   setError(*state_, err);
   end(RunStatus::Error);
 }

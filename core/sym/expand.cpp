@@ -14,6 +14,7 @@
 
 #include "core/lang/functions.h"
 #include "core/lang/resolve.h"
+#include "core/support/limits.h"
 #include "core/sym/diff.h"
 #include "core/sym/emit.h"
 #include "core/sym/expr.h"
@@ -781,7 +782,8 @@ bool ClassExpander::checkBudget(SourceRange range) {
     budgetReported_ = true;
     diags_.error(DiagKind::ExpansionTooLarge, range,
                  "symbolic expansion too large: more than " + std::to_string(g_.maxNodes()) +
-                     " expression nodes in class " + cls_.name + " (option max-expansion-nodes)");
+                     " expression nodes in class " + cls_.name + " (" +
+                     limitSetting("max-expansion-nodes") + ")");
   }
   return false;
 }

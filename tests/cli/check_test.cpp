@@ -178,8 +178,9 @@ TEST(CliCheck, FrontEndLimitsAreOptionsNamedInTheirMessages) {
   Result deep = run("check --max-nesting-depth 5 " + quoted(nest));
   EXPECT_EQ(deep.code, 1);
   EXPECT_NE(deep.err.find(nest.string() +
-                          ":3:11: error: expression nested too deeply (more than 5 levels, "
-                          "option max-nesting-depth)"),
+                          ":3:11: error: expression nested too deeply (more than 5 levels; "
+                          "limit max-nesting-depth: --max-nesting-depth, or Model > "
+                          "Limits... in the IDE)"),
             std::string::npos)
       << deep.err;
   // A deeper limit accepts what the default refuses (1200 parentheses).
@@ -198,7 +199,8 @@ TEST(CliCheck, FrontEndLimitsAreOptionsNamedInTheirMessages) {
     EXPECT_EQ(big.code, 1) << cmd;
     EXPECT_NE(big.err.find(sym.string() +
                            ":3:7: error: symbolic expansion too large: more than 5 expression "
-                           "nodes in class Main (option max-expansion-nodes)"),
+                           "nodes in class Main (limit max-expansion-nodes: "
+                           "--max-expansion-nodes, or Model > Limits... in the IDE)"),
               std::string::npos)
         << cmd << big.err;
   }

@@ -221,7 +221,8 @@ TEST(Robust, ObjectChainCreatingAtOneInstantStopsAtTheDepthLimit) {
   Result r = cli("run " + p);
   double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("objects nested more than 1000 deep (run option max-object-depth)"),
+  EXPECT_NE(r.err.find("objects nested more than 1000 deep (limit max-object-depth: "
+                       "--max-object-depth, or Model > Limits... in the IDE)"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("chain.acm:1:"), std::string::npos) << r.err;
@@ -236,7 +237,9 @@ TEST(Robust, LiveObjectLimitNamesItsOption) {
                         "class Main(simulator) private end create B() end\n");
   Result r = cli("run " + p + " --max-objects 50");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("run option max-objects"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("limit max-objects: --max-objects, or Model > Limits... in the IDE"),
+            std::string::npos)
+      << r.err;
 }
 
 // --- trace output --------------------------------------------------------------------------
@@ -285,7 +288,9 @@ TEST(Robust, DoublingVectorStopsAtTheVectorLimit) {
     Result r = cli("run " + p);
     EXPECT_EQ(r.code, 1) << op << "\n" << r.err;
     EXPECT_NE(r.err.find("vector with more than 1000000 values"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("run option max-vector-length"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("limit max-vector-length: --max-vector-length, or Model > Limits..."),
+              std::string::npos)
+        << r.err;
     Result small = cli("run " + p + " --max-vector-length 64");
     EXPECT_NE(small.err.find("more than 64 values"), std::string::npos) << small.err;
   }

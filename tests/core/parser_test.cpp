@@ -447,7 +447,8 @@ TEST(ParserLimits, DeepParenthesesGiveADiagnostic) {
   ASSERT_EQ(p->result.errors, 1u);
   EXPECT_EQ(p->diags.all()[0].kind, DiagKind::NestingTooDeep);
   EXPECT_EQ(p->diags.all()[0].message,
-            "expression nested too deeply (more than 1000 levels, option max-nesting-depth)");
+            "expression nested too deeply (more than 1000 levels; limit max-nesting-depth: "
+            "--max-nesting-depth, or Model > Limits... in the IDE)");
   EXPECT_EQ(p->result.program.classes.size(), 1u);
 }
 
@@ -486,7 +487,8 @@ TEST(ParserLimits, DepthIsConfigurable) {
   ParseOptions o;
   o.maxDepth = 10;
   EXPECT_EQ(ex("((((((((((((1))))))))))))", o),
-            "ERROR: expression nested too deeply (more than 10 levels, option max-nesting-depth)");
+            "ERROR: expression nested too deeply (more than 10 levels; limit max-nesting-depth: "
+            "--max-nesting-depth, or Model > Limits... in the IDE)");
   EXPECT_EQ(ex("((1))", o), "1");
 }
 

@@ -236,7 +236,8 @@ TEST(Traditional, LiveObjectBound) {
   o.limits.maxLiveObjects = 100;
   auto r = run("class Main(simulator)\n  create A()\nend\nclass A() end\n", "traditional", o);
   ASSERT_EQ(r->status, sim::RunStatus::Error);
-  EXPECT_NE(r->errorText().find("too many live objects (the limit is 100, run option max-objects)"),
+  EXPECT_NE(r->errorText().find("too many live objects (the limit is 100; limit max-objects: "
+                                "--max-objects, or Model > Limits... in the IDE)"),
             std::string::npos)
       << r->errorText();
 }
