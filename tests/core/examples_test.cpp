@@ -1,7 +1,10 @@
 // Every model in examples/ runs to its end time; physics checks on the paper's models.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "tests/core/sim_helpers.h"
@@ -135,4 +138,74 @@ TEST(Examples, QuadcopterHoverHoldsItsHeight) {
       EXPECT_NEAR(at(t, row, P, 2), 1.5, 0.015) << t.time(row);
     }
   }
+}
+
+// Every example under every semantics (1 s of each), with the kernel report (the one
+// `acumen-cli run --stats` prints): the table of lanes and of objects the interpreter ran is
+// printed for the record; the classes listed below run with no fallback in the steady state
+// (at most 1 % of their lanes: the first evaluation, while an initial `x'' := 0` is still an
+// integer), and the semantics that keep kernels off report nothing. The rest fall back today
+// (`_3D` bodies, `lagrange` expansions, integers written by equations, `create`, ...).
+TEST(Examples, KernelFallbacksUnderEverySemantics) {
+  namespace fs = std::filesystem;
+  struct Expect {
+    const char *file, *cls;
+  };
+  const Expect steady[] = {{"double_pendulum.acm", "double_pendulum"},
+                           {"display_bar.acm", "Main"},
+                           {"mass_1d.acm", "Main"},
+                           {"example_1bb.acm", "mass_1d"},
+                           {"example_3.acm", "mass"},
+                           {"force_controller_pid.acm", "mass"}};
+  const std::regex line(R"((\S+) (discrete|continuous|derivatives): (\d+) lanes, (\d+) run by)");
+  const std::regex off(R"((\S+) (discrete|continuous|derivatives): not compiled, (\d+) run by)");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(std::string(ACUMEN_SOURCE_DIR) + "/examples"))
+    if (e.path().extension() == ".acm") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  size_t checked = 0;
+  for (const fs::path& path : files) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string file = path.filename().string();
+    for (const auto& sem : sim::registry().all()) {
+      const std::string id = sem->info().id;
+      sim::SimulationOptions o;
+      o.endTime = 1.0;
+      auto r = run(ss.str(), id, o);
+      if (!r->sim) continue;
+      const std::string report = r->sim->state().machine.kernelReport();
+      uint64_t lanes = 0, fallback = 0;
+      std::string offClasses;
+      std::istringstream rs(report);
+      for (std::string l; std::getline(rs, l);) {
+        std::smatch m;
+        if (std::regex_search(l, m, line)) {
+          const uint64_t run = std::stoull(m[3]), failed = std::stoull(m[4]);
+          lanes += run;
+          fallback += failed;
+          for (const Expect& e : steady) {
+            if (file != e.file || m[1] != e.cls || m[2] == "discrete") continue;
+            EXPECT_GT(run, 0u) << file << " " << id << "\n" << report;
+            EXPECT_LE(failed * 100, run) << file << " " << id << "\n" << report;
+            ++checked;
+          }
+        } else if (std::regex_search(l, m, off)) {
+          fallback += std::stoull(m[3]);
+          offClasses += " " + m[1].str() + "/" + m[2].str();
+        }
+      }
+      const bool kernelsOff = id == "forward-euler" || id == "sequential-2012" ||
+                              id == "reference-2014" || id == "reference-2015";
+      if (kernelsOff) {
+        EXPECT_EQ(report, "") << file << " " << id;
+      }
+      std::printf("%-34s %-16s %s lanes %8llu, run by the interpreter %8llu%s%s\n", file.c_str(),
+                  id.c_str(), r->status == sim::RunStatus::Finished ? "ok   " : "error",
+                  static_cast<unsigned long long>(lanes), static_cast<unsigned long long>(fallback),
+                  offClasses.empty() ? "" : "; not compiled:", offClasses.c_str());
+    }
+  }
+  EXPECT_EQ(checked, 6u * 4u);  // every listed class under the four kernel semantics
 }
