@@ -1,5 +1,7 @@
 #include "render/scene_graph.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include <osg/BlendFunc>
@@ -78,13 +80,18 @@ void applyCamera(osg::Camera& cam, const scene::Camera& c, int width, int height
   cam.setViewport(0, 0, width, height);
 }
 
+// How a shape is blended: not at all, as 2013's "transparent", or as a ghost (opacity < 1).
+namespace {
+enum class Blend : uint8_t { Opaque, Transparent, Ghost };
+}  // namespace
+
 struct SceneGraph::Slot {
   osg::ref_ptr<osg::MatrixTransform> xf;
   osg::ref_ptr<osg::Material> material;
   osg::Node* child = nullptr;  // what xf shows now (owned by the factory or by xf)
   ShapeKind kind = ShapeKind::Sphere;
   std::string text;  // Text content / OBJ path the child was built from
-  bool transparent = false;
+  Blend blend = Blend::Opaque;
   bool fresh = true;
   uint64_t seen = 0;
 };
@@ -124,8 +131,17 @@ osg::ref_ptr<osg::Group> makeLights(osg::StateSet* ss) {
   return g;
 }
 
-void setTransparent(osg::StateSet* ss, bool on) {
-  if (on) {
+void setBlend(osg::StateSet* ss, Blend b) {
+  if (b == Blend::Ghost) {
+    // A ghost keeps the solid's look (smooth, front faces) but is blended and writes no depth,
+    // so the solid shapes and other ghosts show through it.
+    ss->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+    ss->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
+    ss->removeAttribute(osg::StateAttribute::SHADEMODEL);
+    ss->removeAttribute(osg::StateAttribute::LIGHTMODEL);
+    ss->removeMode(GL_CULL_FACE);
+    ss->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+  } else if (b == Blend::Transparent) {
     // 2013: transparency 0.9, both faces, flat shading (10.6).
     ss->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
     ss->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
@@ -257,10 +273,12 @@ void SceneGraph::updateSlot(Slot& slot, const scene::Shape& s) {
 
   // OBJ keeps its file's materials: the entry's colour and "transparent" are ignored (10.4).
   const bool useMaterial = s.kind != ShapeKind::OBJ;
-  const bool transparent = useMaterial && s.transparent;
+  const float a = !useMaterial ? 1.0f : s.transparent ? 0.1f : std::clamp(s.opacity, 0.0f, 1.0f);
+  const Blend blend = !useMaterial || a >= 1.0f ? Blend::Opaque
+                      : s.transparent           ? Blend::Transparent
+                                                : Blend::Ghost;
   osg::StateSet* ss = slot.xf->getOrCreateStateSet();
   if (useMaterial) {
-    const float a = transparent ? 0.1f : 1.0f;
     const osg::Vec4 c(float(s.colour[0]), float(s.colour[1]), float(s.colour[2]), a);
     slot.material->setDiffuse(osg::Material::FRONT_AND_BACK, c);
     slot.material->setAmbient(osg::Material::FRONT_AND_BACK, c);
@@ -270,8 +288,8 @@ void SceneGraph::updateSlot(Slot& slot, const scene::Shape& s) {
   } else if (ss->getAttribute(osg::StateAttribute::MATERIAL)) {
     ss->removeAttribute(osg::StateAttribute::MATERIAL);
   }
-  if (slot.fresh || transparent != slot.transparent) setTransparent(ss, transparent);
-  slot.transparent = transparent;
+  if (slot.fresh || blend != slot.blend) setBlend(ss, blend);
+  slot.blend = blend;
   slot.fresh = false;
 }
 

@@ -5,7 +5,8 @@
 # ~0.1 s and 67 MB).
 include(GNUInstallDirs)
 file(GLOB ACUMEN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM ACUMEN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp)
+list(REMOVE_ITEM ACUMEN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/render_serve.cpp)
 
 add_executable(acumen-cli ${ACUMEN_CLI_SOURCES})
 acumen_set_warnings(acumen-cli)
@@ -18,7 +19,8 @@ file(RELATIVE_PATH ACUMEN_RENDER_HELPER_REL
 target_compile_definitions(acumen-cli PRIVATE ACUMEN_RENDER_HELPER_REL="${ACUMEN_RENDER_HELPER_REL}")
 
 if(ACUMEN_BUILD_RENDER)
-  add_executable(acumen-cli-render main.cpp render.cpp)
+  # render_serve.cpp: `acumen-cli-render serve`, the IDE's software 3D path (OSMesa frames over a pipe).
+  add_executable(acumen-cli-render main.cpp render.cpp render_serve.cpp)
   acumen_set_warnings(acumen-cli-render)
   target_link_libraries(acumen-cli-render PRIVATE acumen::render acumen::core)
   # Building acumen-cli builds its renderer too, so `acumen-cli render` works in the build tree.

@@ -77,7 +77,8 @@ static void printHelp() {
   std::cout << "Usage: acumen-cli COMMAND [ARGS...]\n\n"
                "Acumen in C++ " ACUMEN_VERSION
                ": check, simulate and render Acumen (2013) models.\n\nCommands:\n";
-  for (const auto& c : list) std::cout << "  " << c.synopsis << "\n";
+  for (const auto& c : list)
+    if (!c.synopsis.empty()) std::cout << "  " << c.synopsis << "\n";  // empty: internal
   std::cout << "\nOptions:\n  --help     show this help\n  --version  show the version\n"
                "\nExit status: 0 success, 1 error in a model, 2 usage error.\n";
 }

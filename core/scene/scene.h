@@ -48,6 +48,9 @@ struct Shape {
   Vec3 colour{1, 1, 1};  // each component clamped to [0, 1] (10.6)
   Vec3 angles{0, 0, 0};  // [ax, ay, az] radians, as written; see shapeRotation()
   bool transparent = false;
+  // 1 for every `_3D` shape. Below 1: drawn blended at this opacity (the IDE's ghosted copies
+  // of compared runs, issue 14); "transparent" (10.4) still means 0.1.
+  float opacity = 1.0f;
   // Text: the shown text (QUIRK-12 applied; at most kMaxTextCharacters, see below). OBJ: the
   // resolved path of the file to load.
   std::string text;
