@@ -1,6 +1,7 @@
 # Benchmarks: separate executables that print ratios against hand-written C++ loops.
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/ide_responsiveness_bench.cpp)
+list(REMOVE_ITEM BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/ide_responsiveness_bench.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/scene_view_fps_bench.cpp)
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -20,4 +21,9 @@ if(TARGET acumen_ide_lib)
   target_link_libraries(ide_responsiveness_bench PRIVATE acumen_ide_lib)
   target_compile_definitions(ide_responsiveness_bench PRIVATE
     ACUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The 3D view's frame rate, OpenGL surface against the software image path (xvfb-run).
+  add_executable(scene_view_fps_bench scene_view_fps_bench.cpp)
+  acumen_set_warnings(scene_view_fps_bench)
+  target_link_libraries(scene_view_fps_bench PRIVATE acumen_ide_lib)
+  target_compile_definitions(scene_view_fps_bench PRIVATE ACUMEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

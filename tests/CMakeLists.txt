@@ -14,6 +14,14 @@ option(ACUMEN_BUILD_RENDER_TESTS "Build the render/ tests" ON)
 if(ACUMEN_BUILD_RENDER AND ACUMEN_BUILD_RENDER_TESTS)
   acumen_tests_in(render render acumen::render)
 endif()
+# The build split of issue 14: OSMesa first in acumen-cli-render, absent from the IDE.
+if(ACUMEN_BUILD_RENDER AND ACUMEN_BUILD_IDE)
+  add_test(NAME render_link_order
+           COMMAND ${CMAKE_COMMAND} -DIDE=$<TARGET_FILE:acumen>
+                   -DRENDERER=$<TARGET_FILE:acumen-cli-render>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/render/link_order.cmake)
+  set_tests_properties(render_link_order PROPERTIES LABELS render)
+endif()
 
 # Command-line tests run the real acumen-cli binary.
 file(GLOB CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)

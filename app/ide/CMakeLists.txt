@@ -16,8 +16,18 @@ include(GNUInstallDirs)
 file(RELATIVE_PATH ACUMEN_DATA_REL "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
      "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/acumen")
 target_compile_definitions(acumen_ide_lib PRIVATE ACUMEN_DATA_REL="${ACUMEN_DATA_REL}")
+# The scene graph only, never acumen::render: that links OSMesa, whose GL entry points would
+# shadow the system's libGL that the QOpenGLWidget draws with (render/CMakeLists.txt). The
+# software 3D path runs OSMesa in the helper acumen-cli-render (scene_surface.h), found beside
+# the IDE, at the installed libexec path, or in this build tree.
 target_link_libraries(acumen_ide_lib PUBLIC Qt6::Widgets Qt6::Charts Qt6::OpenGLWidgets Qt6::OpenGL
-                      Qt6::Concurrent Qt6::Svg acumen_plot acumen::render acumen::core)
+                      Qt6::Concurrent Qt6::Svg acumen_plot acumen::scene_graph acumen::core)
+file(RELATIVE_PATH ACUMEN_IDE_RENDER_HELPER_REL "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBEXECDIR}/acumen")
+target_compile_definitions(acumen_ide_lib PRIVATE
+  ACUMEN_RENDER_HELPER_REL="${ACUMEN_IDE_RENDER_HELPER_REL}"
+  ACUMEN_BUILD_RENDER_HELPER="$<TARGET_FILE:acumen-cli-render>")
+add_dependencies(acumen_ide_lib acumen-cli-render)
 
 add_executable(acumen main.cpp)
 acumen_set_warnings(acumen)

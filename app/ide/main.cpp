@@ -38,6 +38,10 @@ struct CommandLine {
   QCommandLineOption size{QStringLiteral("size"),
                           QStringLiteral("Window size for --screenshot (default: the screen's)."),
                           QStringLiteral("WxH")};
+  QCommandLineOption software3d{
+      QStringLiteral("software-3d"),
+      QStringLiteral("Draw the 3D view with the software renderer (OSMesa, in the helper "
+                     "acumen-cli-render) instead of the desktop's OpenGL.")};
 
   CommandLine() {
     parser.setApplicationDescription(QStringLiteral("Acumen: modelling and simulation IDE"));
@@ -45,7 +49,7 @@ struct CommandLine {
     parser.addVersionOption();
     parser.addPositionalArgument(QStringLiteral("file"),
                                  QStringLiteral("The model to open (.acm)."));
-    parser.addOptions({run, semantics, shot, at, size});
+    parser.addOptions({run, semantics, shot, at, size, software3d});
   }
 };
 
@@ -120,6 +124,8 @@ int main(int argc, char** argv) {
     }
   }
   if (scripted) qputenv("ACUMEN_NO_DIALOGS", "1");
+  if (cli.isSet(line.software3d))
+    acumen::ide::SceneView::setDefaultRenderer(acumen::ide::Renderer::Software);
 
   MainWindow window;
   window.setScripted(scripted);

@@ -864,6 +864,8 @@ bool MainWindow::compareWith(const QStringList& ids) {
     auto* r = new RunController(this);
     const QString id = ids[k];
     connect(r, &RunController::rowsAppended, m_plot, &PlotView::refresh);
+    connect(r, &RunController::rowsAppended, m_scene, [this] { m_scene->ghostsChanged(false); });
+    connect(r, &RunController::finished, m_scene, [this] { m_scene->ghostsChanged(true); });
     connect(r, &RunController::stateChanged, this, &MainWindow::updateRunState);
     connect(r, &RunController::finished, this, [this, r, id] { onCompareRunFinished(r, id); });
     connect(r, &RunController::message, m_console,
@@ -874,6 +876,10 @@ bool MainWindow::compareWith(const QStringList& ids) {
   for (int k = 0; k < m_compareRunners.size(); ++k)
     others.push_back({ids[k + 1], m_compareRunners[k]});
   m_plot->setComparison(ids[0], others);
+  QVector<SceneView::Ghost> ghosts;  // the 3D view: the other runs as ghosted copies
+  for (int k = 0; k < m_compareRunners.size(); ++k)
+    ghosts.push_back({ids[k + 1], PlotView::runColour(k + 1), m_compareRunners[k]});
+  m_scene->setComparison(ids[0], PlotView::runColour(0), ghosts);
   updateSemanticsLabel();
   m_console->log(tr("Comparing %1: the next runs run the model under each at once; the plot "
                     "draws them in one colour each.")
@@ -884,6 +890,7 @@ bool MainWindow::compareWith(const QStringList& ids) {
 void MainWindow::endComparison() {
   if (m_compareIds.isEmpty()) return;
   m_plot->setComparison(QString(), {});
+  m_scene->setComparison(QString(), QColor(), {});
   for (RunController* r : m_compareRunners) {
     r->stopAndWait();
     r->deleteLater();

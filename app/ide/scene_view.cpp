@@ -24,162 +24,122 @@
 #include <algorithm>
 #include <cmath>
 
-#include <osg/MatrixTransform>
+#include <QStackedLayout>
 
 #include "app/ide/icons.h"
 #include "app/ide/run_controller.h"
 #include "core/scene/frame_time.h"
-#include "render/offscreen.h"
-#include "render/scene_graph.h"
 
 namespace acumen::ide {
 namespace {
 
 constexpr double kSpeeds[] = {0.1, 0.25, 0.5, 1, 2, 4, 10};
 constexpr int kTickMs = 33;
+Renderer g_defaultRenderer = Renderer::Auto;
+
+QString placeholderText(const QString& error) {
+  return error.isEmpty()
+             ? SceneView::tr("No 3D frames yet.\nGive an object a _3D field and press Run.")
+             : error;
+}
 
 }  // namespace
 
-// --- SceneCanvas -----------------------------------------------------------------------------
-
-SceneCanvas::SceneCanvas(SceneView* owner) : QWidget(owner), m_owner(owner) {
-  setMinimumSize(160, 120);
-  setAttribute(Qt::WA_OpaquePaintEvent);
-  setCursor(Qt::OpenHandCursor);
-  setFocusPolicy(Qt::StrongFocus);
-  setToolTip(
-      tr("Drag: orbit   Right or Shift drag: pan   Wheel: zoom   Double-click or Home: fit"));
+Renderer SceneView::defaultRenderer() {
+  return g_defaultRenderer;
+}
+void SceneView::setDefaultRenderer(Renderer r) {
+  g_defaultRenderer = r;
 }
 
-SceneCanvas::~SceneCanvas() {
-  if (m_user) m_user->unref();
-}
+// --- the mouse: orbit, pan, zoom (the same on either surface) -------------------------------
 
-size_t SceneCanvas::shapeCount() const {
-  return m_graph ? m_graph->shapeCount() : 0;
-}
-
-void SceneCanvas::resetCamera() {
-  m_yaw = m_pitch = m_dolly = m_panX = m_panY = 0;
-}
-
-QImage SceneCanvas::draw(const scene::Scene& s, QSize size, const scene::Framing& fit,
-                         std::string* error) {
-  size = size.expandedTo(QSize(16, 16));
-  if (!m_renderer || m_renderer->width() != size.width() || m_renderer->height() != size.height()) {
-    // A new context for a new size; the graph's GL objects belong to the old one, so the
-    // graph is rebuilt as well (cheap: it is refilled from the scene below).
-    if (m_user) m_user->unref();
-    m_user = nullptr;
-    m_graph.reset();
-    m_renderer = std::make_unique<render::OffscreenRenderer>(size.width(), size.height());
-    if (!m_renderer->ok()) {
-      if (error) *error = m_renderer->error();
-      m_renderer.reset();
-      return {};
+bool SceneView::eventFilter(QObject* o, QEvent* e) {
+  if (o != m_surface->widget()) return QWidget::eventFilter(o, e);
+  QWidget* w = m_surface->widget();
+  switch (e->type()) {
+    case QEvent::MouseButtonPress: {
+      auto* me = static_cast<QMouseEvent*>(e);
+      m_last = me->position().toPoint();
+      m_pan = me->button() == Qt::RightButton || me->button() == Qt::MiddleButton ||
+              (me->modifiers() & Qt::ShiftModifier);
+      w->setCursor(Qt::ClosedHandCursor);
+      return true;
     }
-    m_graph = std::make_unique<render::SceneGraph>();
-    m_user = new osg::MatrixTransform;
-    m_user->ref();
-    m_user->addChild(m_graph->root());
-    m_extent = scene::Framing{};
+    case QEvent::MouseMove: {
+      auto* me = static_cast<QMouseEvent*>(e);
+      if (!me->buttons()) return false;
+      QPoint d = me->position().toPoint() - m_last;
+      m_last = me->position().toPoint();
+      if (m_pan) {
+        // World units per pixel in the plane of the orbit centre (45 degrees across the width).
+        double dist = m_surface->eyeDistance();
+        double scale =
+            2 * std::max(1e-9, dist - m_orbit.dolly) * 0.41421356 / std::max(1, w->width());
+        m_orbit.panX += d.x() * scale;
+        m_orbit.panY -= d.y() * scale;
+      } else {
+        m_orbit.yaw += d.x() * 0.01;
+        m_orbit.pitch = std::clamp(m_orbit.pitch + d.y() * 0.01, -1.5, 1.5);
+      }
+      m_userMoved = true;
+      renderFrame();
+      return true;
+    }
+    case QEvent::MouseButtonRelease:
+      w->setCursor(Qt::OpenHandCursor);
+      return true;
+    case QEvent::Wheel: {
+      // Moves the world toward the eye (dolly); stops short of passing through the orbit centre.
+      auto* we = static_cast<QWheelEvent*>(e);
+      double step = we->angleDelta().y() / 120.0 * 0.15;
+      double dist = m_surface->eyeDistance();
+      m_orbit.dolly = std::clamp(m_orbit.dolly + step * std::max(0.05 * dist, dist - m_orbit.dolly),
+                                 -50.0 * dist, 0.97 * dist);
+      m_userMoved = true;
+      renderFrame();
+      return true;
+    }
+    case QEvent::MouseButtonDblClick:
+      resetCamera();
+      return true;
+    default:
+      return false;
   }
-  if (!m_graph->update(s) && error && !m_graph->warnings().empty())
-    *error = m_graph->warnings().back();
-  m_graph->setAxesVisible(s.showAxes);
-  m_graph->setGridVisible(m_owner->gridVisible());
-  if (fit.ok != m_extent.ok || fit.centre != m_extent.centre || fit.radius != m_extent.radius) {
-    m_graph->setExtent(fit);
-    m_extent = fit;
-  }
-  // The user's orbit, pan and zoom act on the world, seen by the frame's own camera; the orbit
-  // turns about the framed centre (the origin for `_3DView` cameras, as in 2013).
-  const bool fitted = fit.ok && !s.camera.custom;
-  const double aspect = double(size.width()) / size.height();
-  scene::CameraPose pose = scene::cameraPose(s.camera);
-  osg::Vec3d right(pose.right[0], pose.right[1], pose.right[2]);
-  osg::Vec3d up(pose.up[0], pose.up[1], pose.up[2]);
-  osg::Vec3d back(pose.back[0], pose.back[1], pose.back[2]);
-  osg::Vec3d pivot =
-      fitted ? osg::Vec3d(fit.centre[0], fit.centre[1], fit.centre[2]) : osg::Vec3d();
-  m_distance = fitted ? render::fitDistance(fit, aspect)
-                      : osg::Vec3d(pose.eye[0], pose.eye[1], pose.eye[2]).length();
-  osg::Matrixd m = osg::Matrixd::translate(-pivot) *
-                   osg::Matrixd::rotate(m_yaw, osg::Vec3d(0, 0, 1)) *
-                   osg::Matrixd::rotate(m_pitch, right) * osg::Matrixd::translate(pivot) *
-                   osg::Matrixd::translate(right * m_panX + up * m_panY + back * m_dolly);
-  m_user->setMatrix(m);
-  const render::Image& img = m_renderer->render(m_user, s.camera, &fit);
-  // RGBX: the frame is opaque; blended translucent shapes leave alpha < 1 in the buffer,
-  // which must not let stale widget contents show through.
-  QImage out(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBX8888);
-  return out.copy();
-}
-
-void SceneCanvas::paintEvent(QPaintEvent*) {
-  QPainter p(this);
-  if (m_image.isNull()) {
-    p.fillRect(rect(), QColor(0xcc, 0xcc, 0xcc));
-    p.setPen(QColor(0x50, 0x50, 0x50));
-    QString text = m_owner->m_error.isEmpty()
-                       ? tr("No 3D frames yet.\nGive an object a _3D field and press Run.")
-                       : m_owner->m_error;
-    p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, text);
-    return;
-  }
-  p.drawImage(rect(), m_image);
-}
-
-void SceneCanvas::resizeEvent(QResizeEvent*) {
-  if (m_owner->hasFrames()) QTimer::singleShot(0, m_owner, [o = m_owner] { o->renderFrame(); });
-}
-
-void SceneCanvas::mousePressEvent(QMouseEvent* e) {
-  m_last = e->position().toPoint();
-  m_pan = e->button() == Qt::RightButton || e->button() == Qt::MiddleButton ||
-          (e->modifiers() & Qt::ShiftModifier);
-  setCursor(Qt::ClosedHandCursor);
-}
-
-void SceneCanvas::mouseMoveEvent(QMouseEvent* e) {
-  if (!e->buttons()) return;
-  QPoint d = e->position().toPoint() - m_last;
-  m_last = e->position().toPoint();
-  if (m_pan) {
-    // World units per pixel in the plane of the orbit centre (45 degrees across the width).
-    double scale = 2 * std::max(1e-9, m_distance - m_dolly) * 0.41421356 / std::max(1, width());
-    m_panX += d.x() * scale;
-    m_panY -= d.y() * scale;
-  } else {
-    m_yaw += d.x() * 0.01;
-    m_pitch = std::clamp(m_pitch + d.y() * 0.01, -1.5, 1.5);
-  }
-  m_owner->m_userMoved = true;
-  m_owner->renderFrame();
-}
-
-void SceneCanvas::mouseReleaseEvent(QMouseEvent*) {
-  setCursor(Qt::OpenHandCursor);
-}
-
-void SceneCanvas::wheelEvent(QWheelEvent* e) {
-  // Moves the world toward the eye (dolly); stops short of passing through the orbit centre.
-  double step = e->angleDelta().y() / 120.0 * 0.15;
-  double dist = m_distance;
-  m_dolly =
-      std::clamp(m_dolly + step * std::max(0.05 * dist, dist - m_dolly), -50.0 * dist, 0.97 * dist);
-  m_owner->m_userMoved = true;
-  m_owner->renderFrame();
-}
-
-void SceneCanvas::mouseDoubleClickEvent(QMouseEvent*) {
-  m_owner->resetCamera();
 }
 
 // --- SceneView -------------------------------------------------------------------------------
 
-SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), m_runner(runner) {
-  m_canvas = new SceneCanvas(this);
+SceneView::SceneView(RunController* runner, QWidget* parent, Renderer renderer)
+    : QWidget(parent), m_runner(runner) {
+  m_renderer = chooseRenderer(renderer, &m_rendererWhy);
+  if (m_renderer == Renderer::OpenGL) m_rendererWhy.clear();
+  m_surface = makeSurface(m_renderer, this);
+  QWidget* canvas = m_surface->widget();
+  canvas->setCursor(Qt::OpenHandCursor);
+  canvas->setFocusPolicy(Qt::StrongFocus);
+  canvas->setToolTip(
+      tr("Drag: orbit   Right or Shift drag: pan   Wheel: zoom   Double-click or Home: fit"));
+  canvas->installEventFilter(this);
+  auto* placeholder = new QLabel;
+  placeholder->setAlignment(Qt::AlignCenter);
+  placeholder->setWordWrap(true);
+  placeholder->setAutoFillBackground(true);
+  placeholder->setStyleSheet(QStringLiteral("background: #cccccc; color: #505050"));
+  placeholder->setMinimumSize(160, 120);
+  m_placeholder = placeholder;
+  m_legend = new QLabel(canvas);
+  m_legend->setObjectName(QStringLiteral("compareLegend"));
+  m_legend->setStyleSheet(QStringLiteral(
+      "background: rgba(255, 255, 255, 200); border: 1px solid #a0a0a0; padding: 3px"));
+  m_legend->move(8, 8);
+  m_legend->hide();
+  m_ghostTimer = new QTimer(this);
+  m_ghostTimer->setSingleShot(true);
+  m_ghostTimer->setInterval(100);
+  connect(m_ghostTimer, &QTimer::timeout, this, [this] {
+    if (!isPlaying()) renderFrame();
+  });
   m_slider = new QSlider(Qt::Horizontal);
   m_slider->setRange(0, 0);
   m_slider->setToolTip(tr("Drag to move to any frame"));
@@ -237,7 +197,10 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(2);
-  layout->addWidget(m_canvas, 1);
+  m_stack = new QStackedLayout;
+  m_stack->addWidget(m_placeholder);
+  m_stack->addWidget(canvas);
+  layout->addLayout(m_stack, 1);
   layout->addLayout(bar);
   layout->addWidget(m_info);
 
@@ -262,6 +225,18 @@ SceneView::SceneView(RunController* runner, QWidget* parent) : QWidget(parent), 
   connect(m_axes, &QCheckBox::toggled, this, [this] { renderFrame(); });
   connect(m_grid, &QCheckBox::toggled, this, [this] { renderFrame(); });
   updateLabels();
+  m_placeholder->setText(placeholderText(m_error));
+  if (!m_rendererWhy.isEmpty() && renderer != Renderer::Software) {
+    m_info->setText(tr("No usable OpenGL (%1): the 3D view draws with the software renderer "
+                       "(OSMesa), more slowly.")
+                        .arg(m_rendererWhy));
+  }
+}
+
+QString SceneView::rendererDescription() const {
+  QString d = m_surface->description();
+  if (d.isEmpty()) d = m_renderer == Renderer::OpenGL ? tr("OpenGL") : tr("software (OSMesa)");
+  return m_rendererWhy.isEmpty() ? d : tr("%1; %2").arg(d, m_rendererWhy);
 }
 
 SceneView::~SceneView() = default;
@@ -270,7 +245,7 @@ bool SceneView::hasFrames() const {
   return m_frames > 0;
 }
 size_t SceneView::shapeCount() const {
-  return m_canvas->shapeCount();
+  return m_drawn ? m_surface->shapeCount() : 0;
 }
 bool SceneView::isPlaying() const {
   return m_timer->isActive();
@@ -282,13 +257,13 @@ void SceneView::reset() {
   m_frame = 0;
   m_position = 0;
   m_error.clear();
-  m_canvas->m_image = QImage();
+  m_drawn = false;
   m_slider->setRange(0, 0);
   m_fit = scene::Framing{};
   m_userMoved = false;
-  m_canvas->resetCamera();
+  m_orbit = Orbit{};
   refresh();
-  m_canvas->update();
+  if (!m_drawn) showPlaceholder();
 }
 
 void SceneView::refresh() {
@@ -306,7 +281,7 @@ void SceneView::refresh() {
   if (frames < m_frames) {  // results were cleared
     m_frame = 0;
     m_position = 0;
-    m_canvas->m_image = QImage();
+    m_drawn = false;
   }
   m_frames = frames;
   m_endTime = t1 - t0;
@@ -317,8 +292,8 @@ void SceneView::refresh() {
   if (frames == 0 || m_fit.ok || m_fit.why.empty())
     m_info->setText(frames ? tr("%1 frames").arg(frames) : QString());
   if (first) updateFraming();  // the first frames framed at once; all of them at the end
-  if (first || (frames > 0 && m_canvas->m_image.isNull())) renderFrame();
-  if (frames == 0) m_canvas->update();
+  if (first || (frames > 0 && !m_drawn)) renderFrame();
+  if (frames == 0) showPlaceholder();
   updateLabels();
 }
 
@@ -336,6 +311,10 @@ void SceneView::updateFraming() {
     RunData::Reader r(m_runner->data());
     if (!r) return;
     b = r->sceneBounds();
+  }
+  for (const Ghost& g : m_ghosts) {  // the compared runs share the view: frame them all
+    RunData::Reader r(g.runner->data());
+    if (r && r->hasScene()) b.add(r->sceneBounds());
   }
   m_fit = scene::framingOf(b);
   if (!m_fit.ok) {
@@ -389,16 +368,16 @@ void SceneView::renderFrame() {
     QString msg = QString::fromStdString(error);
     if (msg != m_error && !msg.isEmpty()) emit sceneError(msg);
     m_error = msg;
-    m_canvas->m_image = QImage();
-    m_canvas->update();
+    m_drawn = false;
+    showPlaceholder();
     return;
   }
   m_scene.showAxes = m_axes->isChecked();
-  QSize px = m_canvas->size() * m_canvas->devicePixelRatioF();
-  std::string renderError;
-  m_canvas->m_image = m_canvas->draw(m_scene, px, m_fit, &renderError);
-  if (m_canvas->m_image.isNull()) m_error = QString::fromStdString(renderError);
-  m_canvas->update();
+  addGhosts();
+  m_surface->showFrame(FrameSpec{m_scene, m_fit, m_orbit, m_grid->isChecked()});
+  m_drawn = true;
+  m_error = m_surface->error();
+  if (m_stack->currentIndex() != 1) m_stack->setCurrentIndex(1);
   updateLabels();
   emit timeChanged(m_time);
 }
@@ -424,7 +403,7 @@ void SceneView::setSpeed(double factor) {
 }
 
 void SceneView::resetCamera() {
-  m_canvas->resetCamera();
+  m_orbit = Orbit{};
   m_userMoved = false;
   updateFraming();
   renderFrame();
@@ -457,15 +436,16 @@ void SceneView::updateLabels() {
 }
 
 QImage SceneView::currentImage() const {
-  return m_canvas->image();
+  return m_drawn ? m_surface->grab() : QImage();
 }
 
 void SceneView::exportFrame() {
-  if (m_canvas->image().isNull()) return;
+  QImage image = currentImage();
+  if (image.isNull()) return;
   QString path = QFileDialog::getSaveFileName(this, tr("Export frame"),
                                               QStringLiteral("frame_%1.png").arg(m_time, 0, 'f', 2),
                                               tr("PNG images (*.png)"));
-  if (!path.isEmpty() && !m_canvas->image().save(path, "PNG"))
+  if (!path.isEmpty() && !image.save(path, "PNG"))
     QMessageBox::warning(this, tr("Acumen"), tr("Cannot write %1").arg(path));
 }
 
@@ -507,8 +487,9 @@ int SceneView::exportFrames(const QString& dir, double fps, bool video, QString*
     seekTime(t0 + k / fps);
     QString file =
         QDir(dir).filePath(QStringLiteral("frame_%1.png").arg(k, 5, 10, QLatin1Char('0')));
-    if (m_canvas->image().isNull() || !m_canvas->image().save(file, "PNG")) {
-      why = m_canvas->image().isNull() ? m_error : tr("cannot write %1").arg(file);
+    const QImage image = currentImage();
+    if (image.isNull() || !image.save(file, "PNG")) {
+      why = image.isNull() ? m_error : tr("cannot write %1").arg(file);
       break;
     }
     ++written;
@@ -577,6 +558,81 @@ void SceneView::exportAll() {
                                  .arg(n)
                                  .arg(dir)
                                  .arg(video->isChecked() ? tr(" and video.mp4") : QString()));
+}
+
+void SceneView::showPlaceholder() {
+  m_placeholder->setText(placeholderText(m_error));
+  m_stack->setCurrentIndex(0);
+}
+
+// --- Compare with...: the other runs as ghosts ----------------------------------------------
+
+void SceneView::setComparison(const QString& primaryLabel, const QColor& primaryColour,
+                              const QVector<Ghost>& ghosts) {
+  m_primaryLabel = primaryLabel;
+  m_primaryColour = primaryColour;
+  m_ghosts = ghosts;
+  updateLegend();
+  if (m_frames > 0) {
+    if (!m_userMoved) updateFraming();
+    renderFrame();
+  }
+}
+
+void SceneView::ghostsChanged(bool finished) {
+  if (m_ghosts.isEmpty()) return;
+  if (finished && !m_userMoved && m_frames > 0) updateFraming();
+  m_ghostTimer->start();
+}
+
+void SceneView::updateLegend() {
+  if (m_ghosts.isEmpty()) {
+    m_legend->hide();
+    return;
+  }
+  auto swatch = [](const QColor& c) {
+    return QStringLiteral("<span style=\"color:%1\">&#9632;</span>").arg(c.name());
+  };
+  QString html = swatch(m_primaryColour) +
+                 QStringLiteral(" <b>%1</b> %2").arg(m_primaryLabel.toHtmlEscaped(), tr("solid"));
+  for (const Ghost& g : m_ghosts)
+    html += QStringLiteral("<br>") + swatch(g.colour) +
+            QStringLiteral(" <b>%1</b> %2").arg(g.label.toHtmlEscaped(), tr("ghost"));
+  m_legend->setText(html);
+  m_legend->adjustSize();
+  m_legend->show();
+  m_legend->raise();
+}
+
+// Each compared run's frame at the main run's time joins the scene: the same shapes, tinted
+// toward the run's colour and blended, under object keys of their own (the high bits name the
+// run, so a ghost never takes the node of a main-run shape).
+void SceneView::addGhosts() {
+  m_ghostShapes = 0;
+  scene::Scene other;
+  std::string error;
+  for (int k = 0; k < m_ghosts.size() && k < 15; ++k) {
+    const Ghost& g = m_ghosts[k];
+    RunData::Reader r(g.runner->data());
+    if (!r || !r->hasScene() || r->rowCount() == 0) continue;
+    const int rows = r->rowCount();
+    const double first = r->time(0), last = r->time(rows - 1);
+    const double step = rows > 1 ? (last - first) / (rows - 1) : 0;
+    if (m_time > last + 0.5 * step + 1e-12) continue;  // that run ended before this time
+    const auto row = static_cast<int>(scene::nearestRow(
+        static_cast<size_t>(rows), m_time, [&](size_t i) { return r->time(static_cast<int>(i)); }));
+    if (!r->sceneAt(row, other, &error)) continue;
+    const uint32_t tag = static_cast<uint32_t>(k + 1) << 27;
+    const double tint[3] = {g.colour.redF(), g.colour.greenF(), g.colour.blueF()};
+    for (scene::Shape sh : other.shapes) {
+      sh.id.object = (sh.id.object & ((1u << 27) - 1)) | tag;
+      for (int c = 0; c < 3; ++c)
+        sh.colour[c] = (1 - kGhostTint) * sh.colour[c] + kGhostTint * tint[c];
+      sh.opacity = kGhostOpacity;
+      m_scene.shapes.push_back(std::move(sh));
+      ++m_ghostShapes;
+    }
+  }
 }
 
 }  // namespace acumen::ide

@@ -1,16 +1,21 @@
-// The _3D tab (spec 10.9, 11.10): the frame of the current output row drawn by the same render
-// layer as the CLI (render/scene_graph.h + render/offscreen.h, OSMesa), shown in a widget, with
+// The _3D tab (spec 10.9, 11.10): the frame of the current output row drawn by the same scene
+// graph as the CLI (render/scene_graph.h) on a SceneSurface (scene_surface.h: the desktop's
+// OpenGL in a QOpenGLWidget, or OSMesa images where there is no GL), with
 // orbit (left drag), pan (right or Shift drag), zoom (wheel), Fit (Home), and a playback bar:
 // play/pause, stop, speed 0.1x-10x, loop, axes, grid, a slider that scrubs to any frame, time
 // label, export of the current frame (PNG) and of frames at a chosen rate (PNGs and a video).
-// Without `_3DView` the camera frames everything the run shows (issue 14).
+// Without `_3DView` the camera frames everything the run shows (issue 14). While comparing
+// semantics the other runs are drawn as ghosted copies in the same scene (setComparison).
 #pragma once
 
+#include <QColor>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QVector>
 #include <QWidget>
 #include <memory>
 
+#include "app/ide/scene_surface.h"
 #include "core/scene/bounds.h"
 #include "core/scene/scene.h"
 
@@ -18,26 +23,24 @@ class QCheckBox;
 class QComboBox;
 class QLabel;
 class QSlider;
+class QStackedLayout;
 class QTimer;
 class QToolButton;
-
-namespace acumen::render {
-class OffscreenRenderer;
-class SceneGraph;
-}  // namespace acumen::render
-namespace osg {
-class MatrixTransform;
-}
 
 namespace acumen::ide {
 
 class RunController;
-class SceneCanvas;
 
 class SceneView : public QWidget {
   Q_OBJECT
  public:
-  explicit SceneView(RunController* runner, QWidget* parent = nullptr);
+  // `renderer`: Auto picks OpenGL when the system has it, else the software path with a
+  // message under the view (see lastError/rendererDescription).
+  explicit SceneView(RunController* runner, QWidget* parent = nullptr,
+                     Renderer renderer = defaultRenderer());
+  // The renderer new views use (main.cpp sets Software for --software-3d).
+  static Renderer defaultRenderer();
+  static void setDefaultRenderer(Renderer r);
   ~SceneView() override;
 
   void reset();        // a new run
@@ -68,17 +71,42 @@ class SceneView : public QWidget {
   // The frame as drawn now (what Export PNG writes). Empty if nothing could be drawn.
   QImage currentImage() const;
   QString lastError() const { return m_error; }
-  size_t shapeCount() const;
-  SceneCanvas* canvas() const { return m_canvas; }
+  size_t shapeCount() const;  // shapes drawn, ghosts included
+  QWidget* canvas() const { return m_surface->widget(); }
   QSlider* slider() const { return m_slider; }
+  bool usesOpenGL() const { return m_renderer == Renderer::OpenGL; }
+  // "OpenGL 4.5 ...: llvmpipe ..." or "software (OSMesa ...)", and why when it fell back.
+  QString rendererDescription() const;
+
+  // Compare with... (issue 14 item 4): the runs of the other semantics drawn in the same scene
+  // as ghosted copies (translucent, tinted in the run's plot colour) at the main run's time
+  // cursor, with a legend over the view. A run that ended early (an error) shows no ghost past
+  // its last row. An empty list ends the comparison.
+  struct Ghost {
+    QString label;
+    QColor colour;
+    const RunController* runner = nullptr;
+  };
+  void setComparison(const QString& primaryLabel, const QColor& primaryColour,
+                     const QVector<Ghost>& ghosts);
+  int ghostCount() const { return static_cast<int>(m_ghosts.size()); }
+  QLabel* legend() const { return m_legend; }
+  // A compared run has new rows or ended: redraw (coalesced) and, at its end, frame again.
+  void ghostsChanged(bool finished);
+  // How a ghost's shapes are drawn: the colour mixed toward the run's colour, and blended.
+  static constexpr double kGhostTint = 0.75;
+  static constexpr float kGhostOpacity = 0.55f;
 
  signals:
   void timeChanged(double t);
   void sceneError(const QString& message);
 
  private:
-  friend class SceneCanvas;
+  bool eventFilter(QObject* o, QEvent* e) override;
   void renderFrame();
+  void addGhosts();
+  void updateLegend();
+  void showPlaceholder();
   void advance();
   void updateLabels();
   void updateFraming();
@@ -86,7 +114,12 @@ class SceneView : public QWidget {
   void exportAll();
 
   RunController* m_runner;
-  SceneCanvas* m_canvas;
+  Renderer m_renderer;
+  QString m_rendererWhy;    // why the software path is used; empty for OpenGL
+  SceneSurface* m_surface;  // owned by its widget, a child of this view
+  QLabel* m_placeholder;    // "No 3D frames yet" or the error, in place of the surface
+  QStackedLayout* m_stack;
+  QLabel* m_legend;
   QSlider* m_slider;
   QToolButton* m_playButton;
   QComboBox* m_speedBox;
@@ -107,42 +140,15 @@ class SceneView : public QWidget {
   scene::Scene m_scene;
   scene::Framing m_fit;
   bool m_userMoved = false;  // orbit/pan/zoom since the last fit: the end of a run keeps it
-};
-
-// Draws the image and turns mouse drags into camera moves.
-class SceneCanvas : public QWidget {
-  Q_OBJECT
- public:
-  explicit SceneCanvas(SceneView* owner);
-  ~SceneCanvas() override;
-  QImage draw(const scene::Scene& s, QSize size, const scene::Framing& fit, std::string* error);
-  void resetCamera();
-  const QImage& image() const { return m_image; }
-  size_t shapeCount() const;
-
- protected:
-  void paintEvent(QPaintEvent*) override;
-  void resizeEvent(QResizeEvent*) override;
-  void mousePressEvent(QMouseEvent* e) override;
-  void mouseMoveEvent(QMouseEvent* e) override;
-  void mouseReleaseEvent(QMouseEvent*) override;
-  void wheelEvent(QWheelEvent* e) override;
-  void mouseDoubleClickEvent(QMouseEvent*) override;
-
- private:
-  friend class SceneView;
-  SceneView* m_owner;
-  std::unique_ptr<render::OffscreenRenderer> m_renderer;
-  std::unique_ptr<render::SceneGraph> m_graph;
-  osg::MatrixTransform* m_user = nullptr;  // owned by the OSG graph (ref-counted)
-  QImage m_image;
+  bool m_drawn = false;      // a frame is on the surface
+  Orbit m_orbit;
   QPoint m_last;
-  Qt::MouseButtons m_buttons;
   bool m_pan = false;
-  double m_yaw = 0, m_pitch = 0, m_dolly = 0;
-  double m_panX = 0, m_panY = 0;  // world units
-  double m_distance = 6.9;        // eye to orbit centre in the last frame drawn
-  scene::Framing m_extent;        // what the axes and the grid were last sized for
+  QString m_primaryLabel;
+  QColor m_primaryColour;
+  QVector<Ghost> m_ghosts;
+  size_t m_ghostShapes = 0;
+  QTimer* m_ghostTimer;
 };
 
 }  // namespace acumen::ide
