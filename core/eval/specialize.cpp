@@ -284,7 +284,8 @@ ResolvedProgram cloneResolved(const ResolvedProgram& program) {
     c.fields = rc.fields;
     c.fieldRanges = rc.fieldRanges;
     c.paramCount = rc.paramCount;
-    for (const ResolvedInit& i : rc.inits) c.inits.push_back({i.slot, i.range, i.value->clone()});
+    for (const ResolvedInit& i : rc.inits)  // a literal stays shared with the program
+      c.inits.push_back({i.slot, i.range, i.value ? i.value->clone() : nullptr, i.literal});
     c.body = cloneAll(rc.body);
     c.body2012 = cloneAll(rc.body2012);
     c.integrations = rc.integrations;
