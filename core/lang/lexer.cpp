@@ -783,6 +783,15 @@ LexState lexLine(std::string_view line, LexState in, std::vector<Token>& out,
   return LexState{s.inBlockComment};
 }
 
+void lexEach(std::string_view text, const LexOptions& opts,
+             const std::function<bool(const Token&)>& f) {
+  Scanner s(text, opts, nullptr);
+  s.lineMode = true;
+  Token t;
+  while (s.next(t))
+    if (!f(t)) return;
+}
+
 std::vector<Token> tokenize(std::string_view text, Diagnostics& diags, const LexOptions& opts) {
   std::vector<Token> out;
   out.reserve(text.size() / 2 + 1);  // an upper bound for models; untouched pages cost nothing

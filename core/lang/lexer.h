@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -39,6 +40,11 @@ struct LexState {
 // of the line, to be passed in for the next line.
 LexState lexLine(std::string_view line, LexState in, std::vector<Token>& out,
                  const LexOptions& opts = {});
+
+// Lexes `text` as lexLine() does, handing each token to `f` until `f` returns false: for a
+// reader that needs only the first tokens (the file header), without a vector of all of them.
+void lexEach(std::string_view text, const LexOptions& opts,
+             const std::function<bool(const Token&)>& f);
 
 // Lexes a whole file. The result always ends with one EndOfFile token whose range is empty
 // and sits at the end of the text.

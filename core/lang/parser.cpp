@@ -49,50 +49,45 @@ namespace {
 // means 2013, `model` or the end of the file 2015. Anything else: the first `class` or `model`
 // anywhere decides (the parser reports the stray token either way).
 FileHeader scanHeader(const SourceFile& file) {
+  // Streamed (lexEach): the header is usually decided by the first tokens, and the file may be
+  // 16 MiB of them (check reads the header again while the parse tree is alive).
   FileHeader h;
-  std::vector<Token> toks;
   LexOptions lo;
   lo.dialect2015 = true;
-  lexLine(file.text(), LexState{}, toks, lo);
-  size_t i = 0;
-  auto skipComments = [&] {
-    while (i < toks.size() && toks[i].kind == Tok::Comment) ++i;
-  };
   auto isClass = [&](const Token& t) {
     return t.kind == Tok::Ident && file.slice(t.range) == "class";
   };
-  for (;;) {
-    skipComments();
-    if (i >= toks.size()) return h;
-    Tok k = toks[i].kind;
-    if (k != Tok::HashSemantics && k != Tok::HashInclude) break;
-    Directive d;
-    d.kind = k == Tok::HashSemantics ? Directive::Semantics : Directive::Include;
-    d.range = toks[i].range;
-    ++i;
-    skipComments();
-    if (i < toks.size() && toks[i].kind == Tok::StringLit) {
-      std::string_view text = file.slice(toks[i].range);
-      text.remove_prefix(1);
-      if (!(toks[i].flags & TokUnterminated) && !text.empty()) text.remove_suffix(1);
-      d.text = std::string(text);
-      d.range.end = toks[i].range.end;
-      ++i;
+  enum class At { Directives, DirectiveText, Anywhere } at = At::Directives;
+  Directive d;
+  lexEach(file.text(), lo, [&](const Token& t) {
+    if (t.kind == Tok::Comment) return true;
+    if (at == At::DirectiveText) {
+      at = At::Directives;
+      if (t.kind == Tok::StringLit) {
+        std::string_view text = file.slice(t.range);
+        text.remove_prefix(1);
+        if (!(t.flags & TokUnterminated) && !text.empty()) text.remove_suffix(1);
+        d.text = std::string(text);
+        d.range.end = t.range.end;
+        h.directives.push_back(std::move(d));
+        return true;
+      }
+      h.directives.push_back(std::move(d));
     }
-    h.directives.push_back(std::move(d));
-  }
-  if (isClass(toks[i])) {
-    h.dialect = Dialect::Acumen2013;
-    return h;
-  }
-  if (toks[i].kind == Tok::KwModel) return h;
-  for (; i < toks.size(); ++i) {
-    if (toks[i].kind == Tok::KwModel) return h;
-    if (isClass(toks[i])) {
-      h.dialect = Dialect::Acumen2013;
-      return h;
+    if (at == At::Directives) {
+      if (t.kind == Tok::HashSemantics || t.kind == Tok::HashInclude) {
+        d = Directive{};
+        d.kind = t.kind == Tok::HashSemantics ? Directive::Semantics : Directive::Include;
+        d.range = t.range;
+        at = At::DirectiveText;
+        return true;
+      }
+      at = At::Anywhere;  // the first other token, then any: the first class or model decides
     }
-  }
+    if (isClass(t)) h.dialect = Dialect::Acumen2013;
+    return !isClass(t) && t.kind != Tok::KwModel;
+  });
+  if (at == At::DirectiveText) h.directives.push_back(std::move(d));
   return h;
 }
 

@@ -7,8 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "tests/cli/cli_support.h"
+#include "tests/sanitizers.h"
 
 namespace fs = std::filesystem;
 
@@ -76,6 +82,51 @@ TEST(Scale, RunTimeIsLinearInTheFieldCountOfAClass) {
   ASSERT_EQ(j.code, 0) << j.err;
   EXPECT_LT(s, 25 * kSlowdown);
   fs::remove(kTmp / "fields.json");
+}
+
+// --- 10^5 literal `_3D` entries ----------------------------------------------------------------
+
+// The peak resident memory of `acumen-cli ARGS...` in bytes (wait4 reports the child's own).
+long peakBytes(const std::vector<std::string>& args, int& exitCode) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(ACUMEN_CLI)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!std::freopen("/dev/null", "w", stdout)) _exit(126);
+    execv(ACUMEN_CLI, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  wait4(pid, &status, 0, &ru);
+  exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return ru.ru_maxrss * 1024L;
+}
+
+TEST(Scale, ALargeLiteral3DIsCheckedInLittleMemoryPerEntry) {
+  // Before: the resolver copied the parse tree of a literal, each node took 160 bytes, and the
+  // file header was read by lexing the whole file into a vector while the tree was alive:
+  // 5.7 KB per entry (568 MB for 10^5). Now the literal is held once, in 144-byte nodes, and
+  // the header is read from the first tokens.
+  ACUMEN_SKIP_TIMED_UNDER_SANITIZERS();  // ASan's shadow memory and quarantine inflate the RSS
+  const int n = 100000;
+  std::string model = "class Main(simulator)\n  private _3D := [";
+  for (int i = 0; i < n; ++i)
+    model += (i ? ", " : "") + std::string("[\"Sphere\", [") + std::to_string(i) +
+             ", 0, 0], 0.1, [1, 0, 0], [0, 0, 0]]";
+  model += "] end\n  simulator.endTime := 0.1\nend\n";
+  const fs::path p = kTmp / "literal3d.acm";
+  std::ofstream(p, std::ios::binary) << model;
+  int code = -1;
+  const long bytes = peakBytes({"check", p.string()}, code);
+  ASSERT_EQ(code, 0);
+  const double perEntry = static_cast<double>(bytes) / n;
+  std::printf("check: %.0f bytes per literal _3D entry (%ld MB peak)\n", perEntry, bytes >> 20);
+  EXPECT_LT(perEntry, 4000);  // 3350 measured (10^5 entries: 335 MB)
+  // And it runs: the one value is the scene of every row.
+  EXPECT_EQ(peakBytes({"run", p.string(), "--max-vector-length", "10000000"}, code) > 0, true);
+  EXPECT_EQ(code, 0);
 }
 
 // --- `_3D` checked during run ------------------------------------------------------------------
