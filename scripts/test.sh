@@ -11,7 +11,7 @@ bash scripts/test-install.sh build
 # preset (clang, ASan + UBSan, -O1 -gline-tables-only, lld, libFuzzer coverage) builds the
 # engine, the CLI, the core and CLI tests and the fuzz targets (no IDE, no render layer); it
 # runs those tests (timed ones skip themselves under ASan), replays every stored fuzz input and
-# fuzzes each target (ACUMEN_FUZZ_SECONDS = 30 s per target, the stored inputs included).
+# fuzzes each target (ACUMEN_FUZZ_SECONDS = 20 s per target, the stored inputs included).
 # Every sanitizer report fails the run.
 # ACUMEN_SANITIZERS=0 skips the stage (a quick local run).
 if [ "${ACUMEN_SANITIZERS:-1}" = 1 ]; then

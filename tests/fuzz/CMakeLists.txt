@@ -6,7 +6,8 @@
 # corpus in the build folder until ACUMEN_FUZZ_SECONDS have passed in all (the stored-input
 # pass always completes, even when it takes longer). One pass over the stored inputs, not two:
 # under ASan it is most of the cost.
-set(ACUMEN_FUZZ_SECONDS 30 CACHE STRING "seconds per fuzz target in CTest, stored inputs included")
+# 20 s each: about a minute in all, as issue 17 asks (it was 30 s, 1.5 min in all).
+set(ACUMEN_FUZZ_SECONDS 20 CACHE STRING "seconds per fuzz target in CTest, stored inputs included")
 set(ACUMEN_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # The models of the project are seeds of the two model targets (read only; new inputs go to
 # the scratch corpus). Not tests/data/sym: its expansion-budget case takes 5 s even in a
