@@ -63,10 +63,10 @@ std::unique_ptr<sim::Simulation> runSideBySide(HandLoop&& hand, const CompiledMo
     double c1 = cpuSeconds();
     sim::SimulationOptions options;
     options.engine = app::engineOptionsFromEnvironment();  // ACUMEN_NO_KERNELS and the others
-    const sim::Semantics* sem =
-        semantics ? sim::registry().find(semantics) : &sim::registry().defaultSemantics();
+    const std::string id = semantics ? semantics : sim::registry().defaultSemantics().info().id;
+    const sim::Semantics* sem = sim::registry().find(id);
     if (!sem) {
-      std::fprintf(stderr, "no semantics %s\n", semantics);
+      std::fprintf(stderr, "no semantics %s\n", id.c_str());
       return nullptr;
     }
     simulation = std::make_unique<sim::Simulation>(model, *sem, options);

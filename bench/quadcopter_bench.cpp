@@ -15,7 +15,7 @@
 
 using namespace acumen;
 
-// %g: the end time (`quadcopter_bench END` for shorter, profiling runs; default 20 s).
+// %s, %g, %s: Main's _3D (with `3d`), the end time (`quadcopter_bench END [3d]`; default 20 s).
 static const char* kModel = R"(
 class QuadCopter(P,phi,theta,psi)
 private
@@ -76,7 +76,7 @@ end
 class Main(simulator)
   private
     quad := create QuadCopter([0,0,0], 0, 0, 0);
-    z := 0; zd := 0; e := 0; ei := 0; ei' := 0; u := 0; w := 0
+    z := 0; zd := 0; e := 0; ei := 0; ei' := 0; u := 0; w := 0%s
   end
   simulator.timeStep := 0.0001;
   simulator.endTime := %g;
@@ -90,9 +90,16 @@ class Main(simulator)
   else
     w = 0.0
   end;
-  quad.w1 = w; quad.w2 = w; quad.w3 = w; quad.w4 = w
+  quad.w1 = w; quad.w2 = w; quad.w3 = w; quad.w4 = w%s
 end
 )";
+
+// `quadcopter_bench END 3d`: Main also draws the body, a box at P turned by the body angles.
+static const char* k3DPrivate = "; _3D := []";
+static const char* k3DBody =
+    ";\n  _3D = [[\"Box\", quad.P, [0.16, 0.16, 0.05], [0.2, 0.2, 0.25],"
+    " [quad.phi, -quad.theta, quad.psi]]]";
+static bool k3D = false;
 
 static double kEnd = 20.0;
 
@@ -112,6 +119,7 @@ struct Hand {
          Ct = 0, Tt = 0;
   // Main
   double z = 0, zd = 0, e = 0, ei = 0, eid = 0, u = 0, w = 0;
+  double box[6] = {0, 0, 0, 0, 0, 0};  // with 3d: the box's position and angles (Main's _3D)
   double time = 0;
 };
 
@@ -130,6 +138,7 @@ static void inc(double& x, double d, double h) {
   x = x + p;
 }
 
+template <bool draw>
 static Hand handLoop() {
   Hand s;
   const double h = 0.0001;
@@ -145,6 +154,10 @@ static Hand handLoop() {
     else
       s.w = 0.0;
     s.w1 = s.w, s.w2 = s.w, s.w3 = s.w, s.w4 = s.w;
+    if (draw) {
+      s.box[0] = s.P[0], s.box[1] = s.P[1], s.box[2] = s.P[2];
+      s.box[3] = s.phi, s.box[4] = -s.theta, s.box[5] = s.psi;
+    }
     inc(s.ei, s.eid, h);
     // The QuadCopter's body.
     s.T = s.k * (((sq(s.w1) + sq(s.w2)) + sq(s.w3)) + sq(s.w4));
@@ -191,18 +204,20 @@ static Hand handLoop() {
 
 int main(int argc, char** argv) {
   if (argc > 1) kEnd = std::atof(argv[1]);
+  if (argc > 2) k3D = std::strcmp(argv[2], "3d") == 0;
   if (!(kEnd > 0)) {
-    std::fprintf(stderr, "usage: quadcopter_bench [END_TIME]\n");
+    std::fprintf(stderr, "usage: quadcopter_bench [END_TIME [3d]]\n");
     return 2;
   }
   static char text[8192];
-  std::snprintf(text, sizeof text, kModel, kEnd);
+  std::snprintf(text, sizeof text, kModel, k3D ? k3DPrivate : "", kEnd, k3D ? k3DBody : "");
   SourceFile file("quadcopter_bench.acm", text);
   auto model = bench::compileModel(file);
   if (!model) return 1;
   Hand hand;
   bench::Times times;
-  auto run = bench::runSideBySide([&] { hand = handLoop(); }, *model, times);
+  auto run = bench::runSideBySide([&] { hand = k3D ? handLoop<true>() : handLoop<false>(); },
+                                  *model, times);
   if (!run) return 1;
   const sim::Simulation& simulation = *run;
   const Store& store = simulation.state().store();
@@ -237,8 +252,21 @@ int main(int argc, char** argv) {
   check("w1", f("w1"), hand.w1);
   check("T", f("T"), hand.T);
   check("time", simulation.time(), hand.time);
-  std::printf("quadcopter + PID hover: h = 1e-4, %g s (%.0f steps), final height %.6f\n", kEnd,
-              kEnd / 1e-4, hand.P[2]);
+  if (k3D) {
+    const ClassInfo& mc = model->classes[static_cast<size_t>(store.objects[0].cls)];
+    for (size_t k = 0; k < mc.fields.size(); ++k) {
+      if (mc.fields[k].str() != "_3D") continue;
+      const Value& box = store.slot(0, static_cast<int32_t>(k)).elems()[0];
+      for (int i = 0; i < 3; ++i) {
+        check("_3D position", box.elems()[1].elems()[static_cast<size_t>(i)].asDouble(),
+              hand.box[i]);
+        check("_3D angle", box.elems()[4].elems()[static_cast<size_t>(i)].asDouble(),
+              hand.box[3 + i]);
+      }
+    }
+  }
+  std::printf("quadcopter + PID hover%s: h = 1e-4, %g s (%.0f steps), final height %.6f\n",
+              k3D ? " + _3D" : "", kEnd, kEnd / 1e-4, hand.P[2]);
   bench::printTimes(times);
   std::printf("  final states bit-identical: %s\n", bad == 0 ? "yes" : "NO");
   return bad == 0 ? 0 : 1;
