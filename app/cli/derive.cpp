@@ -47,147 +47,25 @@ struct Format {
   bool matrix = true, solved = true, latex = false, json = false, share = true;
 };
 
-// The blocks of a derived system: for `subject to`, A = [[M, J^T], [J, 0]] and the right
-// side [f; gamma] are shown as M, J, f and gamma (the J^T block is J transposed).
-struct Blocks {
-  size_t N = 0, n = 0, m = 0;  // all unknowns, coordinates, constraints
-  explicit Blocks(const sym::DerivedSystem& d)
-      : N(d.unknowns.size()),
-        n(d.unknowns.size() - d.constraints.size()),
-        m(d.constraints.size()) {}
-  // Rows [r0, r1) and columns [c0, c1) of the row-major N*N strings.
-  std::vector<std::vector<std::string>> sub(const std::vector<std::string>& a, size_t r0, size_t r1,
-                                            size_t c0, size_t c1) const {
-    std::vector<std::vector<std::string>> out;
-    for (size_t i = r0; i < r1; ++i) {
-      out.emplace_back(a.begin() + static_cast<long>(i * N + c0),
-                       a.begin() + static_cast<long>(i * N + c1));
-    }
-    return out;
-  }
-};
-
-std::string header(const SourceFile& src, const sym::DerivedSystem& d) {
+std::string where(const SourceFile& src, const sym::DerivedSystem& d) {
   LineCol lc = src.lineCol(d.range.begin);
-  std::string s = "class " + d.className + ", " + src.name() + ":" + std::to_string(lc.line) + ":" +
-                  std::to_string(lc.column) + ": ";
-  Blocks b(d);
-  if (b.m > 0) {
-    s += std::to_string(b.n) + (b.n == 1 ? " coordinate" : " coordinates") + " and " +
-         std::to_string(b.m) + (b.m == 1 ? " constraint" : " constraints") + ", unknowns";
-    for (size_t j = 0; j < b.N; ++j) s += (j ? ", " : " ") + d.unknowns[j].str();
-    std::string w2 = sym::formatNumber(2 * sym::kBaumgarteRate, true),
-                ww = sym::formatNumber(sym::kBaumgarteRate * sym::kBaumgarteRate, true);
-    return s +
-           ":\n//   M(q) q'' + J(q)^T lambda = f(q, q'),  J(q) q'' = gamma(q, q') = -J' q'  (J = "
-           "dc/dq;\n" +
-           "//   the engine adds the Baumgarte terms -" + w2 + " J q' - " + ww +
-           " c to gamma, so that " + "c'' + " + w2 + " c' + " + ww + " c = 0)";
-  }
-  size_t n = d.unknowns.size();
-  s += std::to_string(n) + (n == 1 ? " equation" : " equations") + " linear in";
-  for (size_t j = 0; j < n; ++j) s += (j ? ", " : " ") + d.unknowns[j].str();
-  return s + (d.lagrange ? ", M(q) q'' = f(q, q')" : ", M u = f");
+  return src.name() + ":" + std::to_string(lc.line) + ":" + std::to_string(lc.column);
 }
 
-void printMatrix(const std::string& name, const std::vector<std::vector<std::string>>& rows) {
-  std::cout << name << " = [";
-  std::string indent(name.size() + 4, ' ');
-  for (size_t i = 0; i < rows.size(); ++i) {
-    std::cout << (i ? ",\n" + indent + "[" : "[");
-    for (size_t j = 0; j < rows[i].size(); ++j) std::cout << (j ? ", " : "") << rows[i][j];
-    std::cout << "]";
-  }
-  std::cout << "];\n";
-}
-
-void printVector(const std::string& name, const std::vector<std::string>& v, size_t i0, size_t i1,
-                 bool last) {
-  std::cout << name << " = [";
-  std::string indent(name.size() + 4, ' ');
-  for (size_t i = i0; i < i1; ++i) std::cout << (i > i0 ? ",\n" + indent : "") << v[i];
-  std::cout << "]" << (last ? "" : ";") << "\n";
-}
-
-void printAcumen(const SourceFile& src, const sym::DerivedSystem& d, const Format& f) {
+void printListing(const SourceFile& src, const sym::DerivedSystem& d, const Format& f) {
   sym::PresentOptions po;
-  po.share = f.share;
+  po.notation = f.latex ? sym::Notation::Latex : sym::Notation::Acumen;
+  po.share = f.share && !f.latex;  // a formula is read whole
   po.matrix = f.matrix;
   po.solved = f.solved;
-  sym::SystemText t = sym::present(d, po);
-  Blocks b(d);
-  size_t n = d.unknowns.size();
-  bool solvedToo = f.solved && !t.accel.empty();
-  std::cout << "// " << header(src, d) << "\n";
-  for (const sym::Definition& def : t.definitions)
-    std::cout << def.name << " = " << def.text << ";\n";
-  if (f.matrix) {
-    if (b.m > 0) printVector("c", t.constraints, 0, b.m, false);
-    printMatrix("M", b.sub(t.mass, 0, b.n, 0, b.n));
-    if (b.m > 0) printMatrix("J", b.sub(t.mass, b.n, b.N, 0, b.n));
-    printVector("f", t.forcing, 0, b.n, b.m == 0 && !solvedToo);
-    if (b.m > 0) printVector("gamma", t.forcing, b.n, b.N, !solvedToo);
-  }
-  if (solvedToo) {
-    if (f.matrix) std::cout << "// solved:\n";
-    for (size_t j = 0; j < n; ++j)
-      std::cout << t.unknowns[j] << " = " << t.accel[j] << (j + 1 < n ? ";" : "") << "\n";
-  } else if (f.solved && !f.matrix) {
-    std::cout << "// " << n
-              << " unknowns: no closed form printed (a coupled block of more than 3)\n";
-  }
-}
-
-std::string latexMatrix(const std::vector<std::vector<std::string>>& rows) {
-  std::string m = "\\begin{pmatrix} ";
-  for (size_t i = 0; i < rows.size(); ++i) {
-    if (i) m += " \\\\ ";
-    for (size_t j = 0; j < rows[i].size(); ++j) m += (j ? " & " : "") + rows[i][j];
-  }
-  return m + " \\end{pmatrix}";
-}
-
-std::vector<std::vector<std::string>> column(const std::vector<std::string>& v, size_t i0,
-                                             size_t i1) {
-  std::vector<std::vector<std::string>> out;
-  for (size_t i = i0; i < i1; ++i) out.push_back({v[i]});
-  return out;
-}
-
-void printLatex(const SourceFile& src, const sym::DerivedSystem& d, const Format& f) {
-  sym::PresentOptions po;
-  po.notation = sym::Notation::Latex;
-  po.share = false;  // a formula is read whole
-  po.matrix = f.matrix;
-  po.solved = f.solved;
-  sym::SystemText t = sym::present(d, po);
-  Blocks b(d);
-  std::string h = header(src, d);
-  for (size_t p = h.find('\n'); p != std::string::npos; p = h.find('\n', p + 1))
-    h.replace(p, 3, "\n% ");
-  std::cout << "% " << h << "\n\\begin{align*}\n";
-  std::vector<std::string> lines;
-  if (f.matrix) {
-    if (b.m > 0) lines.push_back("c &= " + latexMatrix(column(t.constraints, 0, b.m)) + " = 0");
-    lines.push_back("M &= " + latexMatrix(b.sub(t.mass, 0, b.n, 0, b.n)));
-    if (b.m > 0) lines.push_back("J &= " + latexMatrix(b.sub(t.mass, b.n, b.N, 0, b.n)));
-    lines.push_back("f &= " + latexMatrix(column(t.forcing, 0, b.n)));
-    if (b.m > 0) lines.push_back("\\gamma &= " + latexMatrix(column(t.forcing, b.n, b.N)));
-  }
-  if (f.solved) {
-    for (size_t j = 0; j < t.accel.size(); ++j)
-      lines.push_back(t.unknowns[j] + " &= " + t.accel[j]);
-  }
-  for (size_t k = 0; k < lines.size(); ++k)
-    std::cout << "  " << lines[k] << (k + 1 < lines.size() ? " \\\\" : "") << "\n";
-  std::cout << "\\end{align*}\n";
+  std::cout << sym::listing(d, where(src, d), po);
 }
 
 nlohmann::json toJson(const SourceFile& src, const sym::DerivedSystem& d) {
   sym::PresentOptions po;
   po.share = false;  // self-contained strings for tools
   sym::SystemText t = sym::present(d, po);
-  Blocks b(d);
+  sym::Blocks b(d);
   LineCol lc = src.lineCol(d.range.begin);
   nlohmann::json j;
   j["class"] = d.className;
@@ -264,11 +142,7 @@ int runDerive(const std::vector<std::string>& args) {
   }
   for (size_t k = 0; k < derived.size(); ++k) {
     if (k) std::cout << "\n";
-    if (fmt.latex) {
-      printLatex(src, derived[k], fmt);
-    } else {
-      printAcumen(src, derived[k], fmt);
-    }
+    printListing(src, derived[k], fmt);
   }
   return 0;
 }

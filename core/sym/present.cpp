@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 
 #include "core/sym/emit.h"
@@ -287,6 +288,144 @@ std::vector<std::pair<NodeId, std::string>> chooseDefinitions(const Graph& g,
   return out;
 }
 
+// The roots present() prints with these options.
+std::vector<NodeId> printedRoots(const DerivedSystem& d, const PresentOptions& options) {
+  std::vector<NodeId> roots;
+  if (options.matrix) {
+    roots.insert(roots.end(), d.mass.begin(), d.mass.end());
+    roots.insert(roots.end(), d.forcing.begin(), d.forcing.end());
+    roots.insert(roots.end(), d.constraints.begin(), d.constraints.end());
+  }
+  if (options.solved) roots.insert(roots.end(), d.accel.begin(), d.accel.end());
+  return roots;
+}
+
+// Operations of `n` written out as an operand, a named node being a leaf.
+double namedTreeCost(const Graph& g, NodeId n, const std::set<NodeId>& named,
+                     std::unordered_map<NodeId, double>& memo) {
+  if (named.count(n)) return 0;
+  auto it = memo.find(n);
+  if (it != memo.end()) return it->second;
+  const Node& nd = g.node(n);
+  int arity = nd.op == Op::Ext ? 0 : opInfo(nd.op).arity;
+  double c = arity == 0 ? 0 : 1;
+  if (arity >= 1) c += namedTreeCost(g, nd.a, named, memo);
+  if (arity == 2) c += namedTreeCost(g, nd.b, named, memo);
+  return memo[n] = c;
+}
+
+std::string header(const DerivedSystem& d, const std::string& where) {
+  std::string s = "class " + d.className + ", " + where + ": ";
+  Blocks b(d);
+  if (b.m > 0) {
+    s += std::to_string(b.n) + (b.n == 1 ? " coordinate" : " coordinates") + " and " +
+         std::to_string(b.m) + (b.m == 1 ? " constraint" : " constraints") + ", unknowns";
+    for (size_t j = 0; j < b.N; ++j) s += (j ? ", " : " ") + d.unknowns[j].str();
+    std::string w2 = formatNumber(2 * kBaumgarteRate, true),
+                ww = formatNumber(kBaumgarteRate * kBaumgarteRate, true);
+    return s +
+           ":\n//   M(q) q'' + J(q)^T lambda = f(q, q'),  J(q) q'' = gamma(q, q') = -J' q'  (J = "
+           "dc/dq;\n" +
+           "//   the engine adds the Baumgarte terms -" + w2 + " J q' - " + ww +
+           " c to gamma, so that " + "c'' + " + w2 + " c' + " + ww + " c = 0)";
+  }
+  size_t n = d.unknowns.size();
+  s += std::to_string(n) + (n == 1 ? " equation" : " equations") + " linear in";
+  for (size_t j = 0; j < n; ++j) s += (j ? ", " : " ") + d.unknowns[j].str();
+  return s + (d.lagrange ? ", M(q) q'' = f(q, q')" : ", M u = f");
+}
+
+void printMatrix(std::ostream& os, const std::string& name,
+                 const std::vector<std::vector<std::string>>& rows) {
+  os << name << " = [";
+  std::string indent(name.size() + 4, ' ');
+  for (size_t i = 0; i < rows.size(); ++i) {
+    os << (i ? ",\n" + indent + "[" : "[");
+    for (size_t j = 0; j < rows[i].size(); ++j) os << (j ? ", " : "") << rows[i][j];
+    os << "]";
+  }
+  os << "];\n";
+}
+
+void printVector(std::ostream& os, const std::string& name, const std::vector<std::string>& v,
+                 size_t i0, size_t i1, bool last) {
+  os << name << " = [";
+  std::string indent(name.size() + 4, ' ');
+  for (size_t i = i0; i < i1; ++i) os << (i > i0 ? ",\n" + indent : "") << v[i];
+  os << "]" << (last ? "" : ";") << "\n";
+}
+
+std::string acumenListing(const DerivedSystem& d, const std::string& where,
+                          const PresentOptions& po) {
+  SystemText t = present(d, po);
+  Blocks b(d);
+  size_t n = d.unknowns.size();
+  bool solvedToo = po.solved && !t.accel.empty();
+  std::ostringstream os;
+  os << "// " << header(d, where) << "\n";
+  for (const Definition& def : t.definitions) os << def.name << " = " << def.text << ";\n";
+  if (po.matrix) {
+    if (b.m > 0) printVector(os, "c", t.constraints, 0, b.m, false);
+    printMatrix(os, "M", b.sub(t.mass, 0, b.n, 0, b.n));
+    if (b.m > 0) printMatrix(os, "J", b.sub(t.mass, b.n, b.N, 0, b.n));
+    printVector(os, "f", t.forcing, 0, b.n, b.m == 0 && !solvedToo);
+    if (b.m > 0) printVector(os, "gamma", t.forcing, b.n, b.N, !solvedToo);
+  }
+  if (solvedToo) {
+    if (po.matrix) os << "// solved:\n";
+    for (size_t j = 0; j < n; ++j)
+      os << t.unknowns[j] << " = " << t.accel[j] << (j + 1 < n ? ";" : "") << "\n";
+  } else if (po.solved && !po.matrix) {
+    os << "// " << n << " unknowns: no closed form printed (a coupled block of more than 3)\n";
+  }
+  return os.str();
+}
+
+std::string latexMatrix(const std::vector<std::vector<std::string>>& rows) {
+  std::string m = "\\begin{pmatrix} ";
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (i) m += " \\\\ ";
+    for (size_t j = 0; j < rows[i].size(); ++j) m += (j ? " & " : "") + rows[i][j];
+  }
+  return m + " \\end{pmatrix}";
+}
+
+std::vector<std::vector<std::string>> column(const std::vector<std::string>& v, size_t i0,
+                                             size_t i1) {
+  std::vector<std::vector<std::string>> out;
+  for (size_t i = i0; i < i1; ++i) out.push_back({v[i]});
+  return out;
+}
+
+std::string latexListing(const DerivedSystem& d, const std::string& where,
+                         const PresentOptions& po) {
+  SystemText t = present(d, po);
+  Blocks b(d);
+  std::string h = header(d, where);
+  for (size_t p = h.find('\n'); p != std::string::npos; p = h.find('\n', p + 1))
+    h.replace(p, 3, "\n% ");
+  std::ostringstream os;
+  os << "% " << h << "\n\\begin{align*}\n";
+  std::vector<std::string> lines;
+  for (const Definition& def : t.definitions)
+    lines.push_back(latexWord(def.name) + " &= " + def.text);
+  if (po.matrix) {
+    if (b.m > 0) lines.push_back("c &= " + latexMatrix(column(t.constraints, 0, b.m)) + " = 0");
+    lines.push_back("M &= " + latexMatrix(b.sub(t.mass, 0, b.n, 0, b.n)));
+    if (b.m > 0) lines.push_back("J &= " + latexMatrix(b.sub(t.mass, b.n, b.N, 0, b.n)));
+    lines.push_back("f &= " + latexMatrix(column(t.forcing, 0, b.n)));
+    if (b.m > 0) lines.push_back("\\gamma &= " + latexMatrix(column(t.forcing, b.n, b.N)));
+  }
+  if (po.solved) {
+    for (size_t j = 0; j < t.accel.size(); ++j)
+      lines.push_back(t.unknowns[j] + " &= " + t.accel[j]);
+  }
+  for (size_t k = 0; k < lines.size(); ++k)
+    os << "  " << lines[k] << (k + 1 < lines.size() ? " \\\\" : "") << "\n";
+  os << "\\end{align*}\n";
+  return os.str();
+}
+
 }  // namespace
 
 std::string latexName(const Name& name, int index) {
@@ -333,13 +472,7 @@ SystemText present(const DerivedSystem& d, const PresentOptions& options) {
   }
   if (!d.graph) return out;
   const Graph& g = *d.graph;
-  std::vector<NodeId> roots;
-  if (options.matrix) {
-    roots.insert(roots.end(), d.mass.begin(), d.mass.end());
-    roots.insert(roots.end(), d.forcing.begin(), d.forcing.end());
-    roots.insert(roots.end(), d.constraints.begin(), d.constraints.end());
-  }
-  if (options.solved) roots.insert(roots.end(), d.accel.begin(), d.accel.end());
+  std::vector<NodeId> roots = printedRoots(d, options);
   std::unordered_map<NodeId, std::string> names;
   if (options.share) {
     for (auto& [n, name] : chooseDefinitions(g, roots)) {
@@ -358,6 +491,33 @@ SystemText present(const DerivedSystem& d, const PresentOptions& options) {
     for (NodeId n : d.accel) out.accel.push_back(p.print(n));
   }
   return out;
+}
+
+double printedOperations(const DerivedSystem& d, const PresentOptions& options) {
+  if (!d.graph) return 0;
+  const Graph& g = *d.graph;
+  std::vector<NodeId> roots = printedRoots(d, options);
+  std::set<NodeId> named;
+  std::unordered_map<NodeId, double> memo;
+  double total = 0;
+  if (options.share) {
+    for (auto& [n, name] : chooseDefinitions(g, roots)) named.insert(n);
+    for (NodeId n : named) {  // each definition's right side, written once
+      const Node& nd = g.node(n);
+      int arity = nd.op == Op::Ext ? 0 : opInfo(nd.op).arity;
+      total += arity == 0 ? 0 : 1;
+      if (arity >= 1) total += namedTreeCost(g, nd.a, named, memo);
+      if (arity == 2) total += namedTreeCost(g, nd.b, named, memo);
+    }
+  }
+  for (NodeId r : roots) total += namedTreeCost(g, r, named, memo);
+  return total;
+}
+
+std::string listing(const DerivedSystem& d, const std::string& where,
+                    const PresentOptions& options) {
+  return options.notation == Notation::Latex ? latexListing(d, where, options)
+                                             : acumenListing(d, where, options);
 }
 
 }  // namespace acumen::sym

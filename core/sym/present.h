@@ -36,10 +36,44 @@ struct SystemText {
   std::vector<std::string> constraints;    // c_k of `subject to` (with options.matrix)
 };
 
+// The blocks of a derived system: for `subject to`, A = [[M, J^T], [J, 0]] and the right
+// side [f; gamma] are shown as M, J, f and gamma (the J^T block is J transposed).
+struct Blocks {
+  size_t N = 0, n = 0, m = 0;  // all unknowns, coordinates, constraints
+  explicit Blocks(const DerivedSystem& d)
+      : N(d.unknowns.size()),
+        n(d.unknowns.size() - d.constraints.size()),
+        m(d.constraints.size()) {}
+  // Rows [r0, r1) and columns [c0, c1) of the row-major N*N strings.
+  std::vector<std::vector<std::string>> sub(const std::vector<std::string>& a, size_t r0, size_t r1,
+                                            size_t c0, size_t c1) const {
+    std::vector<std::vector<std::string>> out;
+    for (size_t i = r0; i < r1; ++i) {
+      out.emplace_back(a.begin() + static_cast<long>(i * N + c0),
+                       a.begin() + static_cast<long>(i * N + c1));
+    }
+    return out;
+  }
+};
+
 SystemText present(const DerivedSystem& d, const PresentOptions& options);
 
 // One node, written out in full.
 std::string formatNode(const Graph& g, NodeId n, Notation notation);
+
+// Operations a reader meets in what present() prints with these options: every occurrence of
+// a shared node counted, a definition that options.share names counted once. Known before
+// printing, in time linear in the graph, so a derive whose written-out form is huge can be
+// shown by its size instead (the IDE's Derived equations pane).
+double printedOperations(const DerivedSystem& d, const PresentOptions& options);
+
+// What `acumen-cli derive` prints for one system: a comment naming the class, `where`
+// ("file:line:col") and the kind of system, then M and f (with `subject to` also c, J and
+// gamma) and the solved unknowns, in Acumen notation (definitions first, statements ending in
+// `;`) or, with Notation::Latex, one amsmath align* environment (pmatrix). The IDE's "copy as
+// Acumen" and "copy as LaTeX" copy exactly this.
+std::string listing(const DerivedSystem& d, const std::string& where,
+                    const PresentOptions& options);
 
 // A name in LaTeX: Greek names as letters (theta1 -> \theta_{1}), trailing digits or `_x`
 // as subscripts, primes as dots (t1'' -> \ddot{t}_{1}), other long names upright.
