@@ -206,7 +206,9 @@ PlotView::PlotView(RunController* runner, QWidget* parent) : QWidget(parent), m_
   connect(zin, &QToolButton::clicked, this, [this] { m_canvas->zoomBy(1 / 1.5); });
   connect(zout, &QToolButton::clicked, this, [this] { m_canvas->zoomBy(1.5); });
   connect(m_canvas, &PlotCanvas::hoverText, m_readout, [this](const QString& t) {
-    m_readout->setText(t.isEmpty() ? tr("Hover over the plot to read values") : t);
+    m_readout->setText(!t.isEmpty()              ? t
+                       : !m_choiceText.isEmpty() ? m_choiceText
+                                                 : tr("Hover over the plot to read values"));
   });
 }
 
@@ -305,12 +307,14 @@ void PlotView::applyDefaultChoice(const TraceAccess& t) {
             .arg(state.size())
             .arg(changing.size())
             .arg(listedObjects ? tr(", and the %1 that _plot names").arg(named.size()) : QString());
+  m_choiceText = text;
   m_readout->setText(text);
   syncSeries(t);
 }
 
 void PlotView::clearAll() {
   m_autoChecks = true;
+  m_choiceText.clear();
   m_columnsChosen = 0;
   m_ranges.clear();
   m_updatingChecks = true;
@@ -599,7 +603,22 @@ void PlotView::onItemChanged(QStandardItem* item) {
   m_updatingChecks = false;
   RunData::Reader r(m_runner->data());
   if (r) syncSeries(*r.get());
+  describeUserChoice();
   m_canvas->update();
+}
+
+// Once the user ticks or unticks, the readout describes the user's choice, not the default.
+void PlotView::describeUserChoice() {
+  int ticked = 0;
+  for (QStandardItem* leaf : std::as_const(m_columnItems))
+    ticked += leaf->checkState() == Qt::Checked;
+  m_choiceText =
+      ticked == 0
+          ? tr("%1 variables: none ticked; tick variables in the tree to plot "
+               "them")
+                .arg(m_columnItems.size())
+          : tr("%1 variables: showing the %2 you ticked").arg(m_columnItems.size()).arg(ticked);
+  m_readout->setText(m_choiceText);
 }
 
 void PlotView::setChecked(int column, bool on) {

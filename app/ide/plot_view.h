@@ -109,6 +109,7 @@ class PlotView : public QWidget {
   void syncSeries(const TraceAccess& t);
   void fillSeries(const TraceAccess& t, Series& s, int fromRow, int toRow);
   void onItemChanged(QStandardItem* item);
+  void describeUserChoice();
   void propagateDown(QStandardItem* item, Qt::CheckState state);
   void propagateUp(QStandardItem* item);
   void refreshOthers();
@@ -127,6 +128,7 @@ class PlotView : public QWidget {
   QTreeView* m_tree;
   PlotCanvas* m_canvas;
   QLabel* m_readout;
+  QString m_choiceText;  // what the readout says about the choice when nobody hovers
   QCheckBox* m_overlay;
   QCheckBox* m_enabled;
   QCheckBox* m_diffBox;

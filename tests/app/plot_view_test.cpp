@@ -153,6 +153,22 @@ class PlotViewTest : public QObject {
     QVERIFY(!pv->isDefaultChoice());
     QCOMPARE(pv->seriesNames().size(), 3);
     QCOMPARE(pv->seriesNames().last(), QStringLiteral("(#0.1 : Ball).bounces"));
+    // The readout describes the user's choice now, not the default one.
+    QString total = pv->readout()->text().section(' ', 0, 0);
+    QCOMPARE(pv->readout()->text(),
+             QStringLiteral("%1 variables: showing the 3 you ticked").arg(total));
+    for (int i = 0; i < m->rowCount(); ++i)
+      for (int k = 0; k < m->item(i)->rowCount(); ++k) {
+        QStandardItem* f = m->item(i)->child(k);
+        if (f->text() == QStringLiteral("h") || f->text() == QStringLiteral("h'"))
+          f->setCheckState(Qt::Unchecked);
+      }
+    QCOMPARE(pv->seriesNames(), QStringList{QStringLiteral("(#0.1 : Ball).bounces")});
+    QCOMPARE(pv->readout()->text(),
+             QStringLiteral("%1 variables: showing the 1 you ticked").arg(total));
+    bounces->setCheckState(Qt::Unchecked);
+    QVERIFY(pv->readout()->text().contains(QStringLiteral("none ticked")));
+    QCOMPARE(pv->seriesCount(), 0);
   }
 
   // Many strips: none is squeezed below a readable height; the canvas scrolls.
