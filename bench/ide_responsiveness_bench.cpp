@@ -1,10 +1,12 @@
 // The IDE's responsiveness, measured (the timed parts of main_window_test, which failed on a
 // loaded machine): how long Stop takes to end a running simulation (a long continuous run and a
 // discrete phase that never settles; target < 100 ms), how long a 10 MB file takes to open and
-// colour, and one keystroke in it (target < 500 ms). Needs a display: run under
+// colour, and one keystroke in it (target < 500 ms), and 10^6 events in the inspector: scroll
+// to the last and select it (< 500 ms), filter them by object (< 3 s). Needs a display: run under
 // `xvfb-run -a build/bench/ide_responsiveness_bench [ROUNDS]`. Prints each measurement; exit 1
 // when a run does not stop or the file does not open.
 #include <QApplication>
+#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QFile>
@@ -14,7 +16,11 @@
 #include <cstdio>
 #include <vector>
 
+#include <QComboBox>
+#include <QTableView>
+
 #include "app/ide/code_editor.h"
+#include "app/ide/event_inspector.h"
 #include "app/ide/main_window.h"
 #include "app/ide/run_controller.h"
 
@@ -103,5 +109,46 @@ int main(int argc, char** argv) {
   }
   report("10 MB file opened and highlighted", open, 8000);
   report("one keystroke in the 10 MB file", key, 500);
+
+  // 10^6 events in the inspector (event_inspector_test asserts that the list is virtual).
+  {
+    QString many = tmp.filePath(QStringLiteral("events.acm"));
+    QFile f(many);
+    if (!f.open(QIODevice::WriteOnly)) return 1;
+    f.write(
+        "class Main(simulator)\n  private n := 0; t := 0; t' := 1; last := -1 end\n"
+        "  t' = 1;\n  if t > last  last := t; n := n + 1 end;\n"
+        "  simulator.timeStep := 0.0001;\n  simulator.endTime := 100\nend\n");
+    f.close();
+    MainWindow w;
+    w.setScripted(true);
+    w.resize(1200, 900);
+    w.show();
+    if (!w.loadFile(many) || !w.selectSemantics(QStringLiteral("traditional"))) return 1;
+    bool done = false;
+    w.runToEnd([&](bool) { done = true; });
+    while (!done) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    EventInspector* ins = w.eventInspector();
+    std::vector<double> scroll, filter;
+    for (int r = 0; r < rounds; ++r) {
+      ins->table()->scrollToTop();
+      QCoreApplication::processEvents();
+      QElapsedTimer t;
+      t.start();
+      ins->table()->scrollToBottom();
+      ins->table()->selectRow(ins->model()->rowCount() - 1);
+      QCoreApplication::processEvents();
+      ins->table()->viewport()->repaint();
+      scroll.push_back(t.nsecsElapsed() / 1e6);
+      t.restart();
+      ins->filter()->setCurrentIndex(r % 2 ? 0
+                                           : ins->filter()->findText(QStringLiteral("#0 : Main")));
+      QCoreApplication::processEvents();
+      filter.push_back(t.nsecsElapsed() / 1e6);
+    }
+    std::printf("%d events in the inspector\n", ins->model()->rowCount());
+    report("scroll to the last event and select it", scroll, 500);
+    report("filter the events by object", filter, 3000);
+  }
   return status;
 }

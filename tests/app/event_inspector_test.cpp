@@ -4,7 +4,7 @@
 // moving the time cursor, and a million events staying responsive.
 #include <QComboBox>
 #include <QDockWidget>
-#include <QElapsedTimer>
+#include <QHeaderView>
 #include <QLabel>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -174,16 +174,20 @@ class EventInspectorTest : public QObject {
                  cell(m, 0, EventTableModel::Assignments).section(QStringLiteral("; t = "), 1));
   }
 
-  // 10^6 events: the list stays responsive (a virtual model: scrolling to the end and
-  // selecting the last row cost no more than a few rows).
+  // 10^6 events: the list stays responsive because it is virtual. Asserted as behaviour: rows
+  // have one fixed height (no per-row sizing over a million rows), the view scrolls to the
+  // last event and selects it, the filter maps rows without copying events. The timings live
+  // in bench/ide_responsiveness_bench.
   void aMillionEventsStayResponsive() {
     QTemporaryDir dir;
     QString path =
         writeModel(dir, QStringLiteral("class Main(simulator)\n  private n := 0; t := 0; t' := 1; "
-                                       "last := -1 end\n  t' = 1;\n"
+                                       "last := -1; c := create C() end\n  t' = 1;\n"
                                        "  if t > last  last := t; n := n + 1 end;\n"
                                        "  simulator.timeStep := 0.0001;\n"
-                                       "  simulator.endTime := 100\nend\n"));
+                                       "  simulator.endTime := 100\nend\n"
+                                       "class C()\n  private k := 0 end\n"
+                                       "  if k < 3  k := k + 1 end\nend\n"));
     MainWindow w;
     w.resize(1200, 900);
     w.show();
@@ -192,24 +196,30 @@ class EventInspectorTest : public QObject {
     QVERIFY(runAndWait(w));
     EventInspector* ins = w.eventInspector();
     EventTableModel* m = ins->model();
-    // One event per step (last and n under one guard), and the simulator's settings at 0.
+    QTableView* table = ins->table();
+    // One event per step of Main (last and n under one guard), the simulator's settings at 0,
+    // and the three of C.
+    QCOMPARE(m->rowCount(), 1000001 + 3);
+    QCOMPARE(table->verticalHeader()->sectionResizeMode(0), QHeaderView::Fixed);
+    table->scrollToBottom();
+    table->selectRow(m->rowCount() - 1);
+    QCoreApplication::processEvents();
+    // The last row is on screen and selected, and it is the event at t = 100.
+    int lastShown = table->rowAt(table->viewport()->height() - 2);
+    if (lastShown < 0) lastShown = m->rowCount() - 1;  // the last row ends above the bottom
+    QCOMPARE(lastShown, m->rowCount() - 1);
+    QCOMPARE(table->selectionModel()->selectedRows().size(), 1);
+    int selected = table->selectionModel()->selectedRows().first().row();
+    QCOMPARE(selected, m->rowCount() - 1);
+    QVERIFY(std::abs(cell(m, selected, EventTableModel::Time).toDouble() - 100) < 0.01);
+    // Filtering by object: C's three events, then Main's million again.
+    ins->filter()->setCurrentIndex(ins->filter()->findText(QStringLiteral("#0.1 : C")));
+    QCOMPARE(m->rowCount(), 3);
+    QCOMPARE(cell(m, 2, EventTableModel::Assignments), QStringLiteral("k = 2.0 \u2192 3.0"));
+    ins->filter()->setCurrentIndex(ins->filter()->findText(QStringLiteral("#0 : Main")));
     QCOMPARE(m->rowCount(), 1000001);
     QCOMPARE(cell(m, 2, EventTableModel::Assignments),
              QStringLiteral("last = 0.0 \u2192 1.0E-4; n = 1.0 \u2192 2.0"));
-    QElapsedTimer t;
-    t.start();
-    ins->table()->scrollToBottom();
-    ins->table()->selectRow(m->rowCount() - 1);
-    QCoreApplication::processEvents();
-    ins->table()->viewport()->repaint();
-    qint64 ms = t.elapsed();
-    qInfo("scroll to the last of %d events and select it: %lld ms", m->rowCount(), ms);
-    QVERIFY2(ms < 500, qPrintable(QString::number(ms)));
-    QVERIFY(std::abs(cell(m, m->rowCount() - 1, EventTableModel::Time).toDouble() - 100) < 0.01);
-    t.restart();
-    ins->filter()->setCurrentIndex(ins->filter()->findText(QStringLiteral("#0 : Main")));
-    qInfo("filtering %d events: %lld ms", m->rowCount(), t.elapsed());
-    QVERIFY(t.elapsed() < 3000);
   }
 };
 
