@@ -20,6 +20,10 @@ target_compile_definitions(acumen_ide_lib PRIVATE ACUMEN_DATA_REL="${ACUMEN_DATA
 # shadow the system's libGL that the QOpenGLWidget draws with (render/CMakeLists.txt). The
 # software 3D path runs OSMesa in the helper acumen-cli-render (scene_surface.h), found beside
 # the IDE, at the installed libexec path, or in this build tree.
+# The examples browser renders thumbnails with `acumen-cli render` (examples_browser.h): beside
+# the installed IDE, else the build tree's.
+target_compile_definitions(acumen_ide_lib PRIVATE ACUMEN_BUILD_CLI="$<TARGET_FILE:acumen-cli>")
+add_dependencies(acumen_ide_lib acumen-cli)
 target_link_libraries(acumen_ide_lib PUBLIC Qt6::Widgets Qt6::Charts Qt6::OpenGLWidgets Qt6::OpenGL
                       Qt6::Concurrent Qt6::Svg acumen_plot acumen::scene_graph acumen::core)
 file(RELATIVE_PATH ACUMEN_IDE_RENDER_HELPER_REL "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"

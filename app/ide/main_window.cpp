@@ -13,7 +13,9 @@
 #include <QFileInfo>
 #include <QFutureWatcher>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -36,14 +38,18 @@
 
 #include "app/ide/code_editor.h"
 #include "app/ide/console_widget.h"
+#include "app/ide/derived_pane.h"
 #include "app/ide/event_inspector.h"
+#include "app/ide/examples_browser.h"
 #include "app/ide/file_browser.h"
 #include "app/ide/find_bar.h"
 #include "app/ide/help_window.h"
 #include "app/ide/highlighter.h"
+#include "app/ide/layouts.h"
 #include "app/ide/limits_dialog.h"
 #include "app/ide/model_checker.h"
 #include "app/ide/plot_view.h"
+#include "app/ide/presentation_mode.h"
 #include "app/ide/run_controller.h"
 #include "app/ide/save_guard.h"
 #include "app/ide/scene_view.h"
@@ -227,6 +233,26 @@ void MainWindow::createWidgets() {
             m_plot->setTimeCursor(time);
           });
 
+  // Derived equations (issue 14 item 6): a dock beside the events, following each check.
+  m_derived = new DerivedPane;
+  m_derivedDock = new QDockWidget(tr("Derived Equations"), this);
+  m_derivedDock->setObjectName(QStringLiteral("derivedDock"));
+  m_derivedDock->setWidget(m_derived);
+  addDockWidget(Qt::BottomDockWidgetArea, m_derivedDock);
+  tabifyDockWidget(m_eventsDock, m_derivedDock);
+  m_eventsDock->raise();
+  connect(m_derived, &DerivedPane::statementActivated, m_editor, &CodeEditor::selectRange);
+  connect(this, &MainWindow::checked, this, [this] {
+    const CheckResult& r = m_checker->last;
+    m_derived->setSystems(r.derived, r.ok);
+    // A file with derived equations shows them once on opening.
+    if (r.ok && !r.derived.isEmpty() && m_derivedShownFor != m_currentFile) {
+      m_derivedShownFor = m_currentFile;
+      m_derivedDock->show();
+      m_derivedDock->raise();
+    }
+  });
+
   m_rightSplitter = new QSplitter(Qt::Vertical);
   m_rightSplitter->addWidget(m_results);
   m_mainSplitter = new QSplitter(Qt::Horizontal);
@@ -244,6 +270,11 @@ void MainWindow::createWidgets() {
   m_mirrorTimer->setSingleShot(true);
   m_mirrorTimer->setInterval(5000);
   connect(m_mirrorTimer, &QTimer::timeout, this, &MainWindow::mirrorBuffer);
+
+  // For instructors (issue 14 item 7): presentation mode and remembered layouts.
+  m_presentation = new PresentationMode(this, m_scene, m_results, {m_leftSplitter});
+  m_layouts = std::make_unique<LayoutStore>(
+      this, QList<QSplitter*>{m_mainSplitter, m_leftSplitter, m_rightSplitter}, m_results);
 
   connect(m_console, &ConsoleWidget::rangeActivated, m_editor, &CodeEditor::selectRange);
   connect(m_console, &ConsoleWidget::errorLogged, this, &MainWindow::flashConsoleTab);
@@ -292,6 +323,14 @@ void MainWindow::createActions() {
   m_lineNumbersAct->setCheckable(true);
   m_lineNumbersAct->setChecked(true);
   connect(m_lineNumbersAct, &QAction::toggled, m_editor, &CodeEditor::setLineNumbersVisible);
+  m_presentAct = new QAction(tr("&Presentation Mode"), this);
+  m_presentAct->setShortcut(QKeySequence(QStringLiteral("F5")));
+  m_presentAct->setCheckable(true);
+  m_presentAct->setToolTip(
+      tr("Full-screen 3D with the time and speed in large type, for a lecture hall; Esc leaves"));
+  connect(m_presentAct, &QAction::triggered, m_presentation, &PresentationMode::toggle);
+  connect(m_presentation, &PresentationMode::changed, m_presentAct, &QAction::setChecked);
+  addAction(m_presentAct);  // F5 works while the menu bar is hidden
   m_splitSceneAct = new QAction(tr("3D View &Beside the Plot"), this);
   m_splitSceneAct->setCheckable(true);
   m_splitSceneAct->setToolTip(tr("Show the 3D view under the Plot/Table tabs, to watch both"));
@@ -318,6 +357,7 @@ void MainWindow::createMenus() {
   file->addAction(m_openAct);
   m_recentMenu = file->addMenu(tr("Open &Recent"));
   for (QAction* a : m_recentActs) m_recentMenu->addAction(a);
+  file->addAction(tr("E&xamples..."), this, [this] { openExamplesBrowser(); });
   file->addAction(m_saveAct);
   file->addAction(m_saveAsAct);
   file->addSeparator();
@@ -361,6 +401,12 @@ void MainWindow::createMenus() {
   view->addAction(m_lineNumbersAct);
   view->addAction(m_splitSceneAct);
   view->addAction(m_eventsDock->toggleViewAction());
+  view->addAction(m_derivedDock->toggleViewAction());
+  view->addSeparator();
+  view->addAction(m_presentAct);
+  m_layoutsMenu = view->addMenu(tr("&Layouts"));
+  connect(m_layoutsMenu, &QMenu::aboutToShow, this, &MainWindow::updateLayoutsMenu);
+  updateLayoutsMenu();
 
   QMenu* model = menuBar()->addMenu(tr("&Model"));
   model->addAction(m_runAct);
@@ -474,17 +520,17 @@ void MainWindow::readSettings() {
     resize(1024, 768);
   }
   restoreGeometry(s.value(QStringLiteral("geometry")).toByteArray());
-  restoreState(s.value(QStringLiteral("windowState")).toByteArray());
-  if (!m_mainSplitter->restoreState(s.value(QStringLiteral("mainSplitter")).toByteArray()))
+  m_splitSceneAct->setChecked(s.value(QStringLiteral("sceneBesidePlot"), false).toBool());
+  // The layout of the last session (docks, splitters, the result tab), else the defaults.
+  if (!m_layouts->apply(s.value(QStringLiteral("layout")).toByteArray())) {
     m_mainSplitter->setSizes({width() * 45 / 100, width() * 55 / 100});
-  if (!m_leftSplitter->restoreState(s.value(QStringLiteral("leftSplitter")).toByteArray()))
     m_leftSplitter->setSizes({height() * 7 / 10, height() * 3 / 10});
+  }
   QFont f = m_editor->font();
   f.setPointSize(
       s.value(QStringLiteral("editor/pointSize"), CodeEditor::kDefaultPointSize).toInt());
   m_editor->setFont(f);
   m_lineNumbersAct->setChecked(s.value(QStringLiteral("editor/lineNumbers"), true).toBool());
-  m_splitSceneAct->setChecked(s.value(QStringLiteral("sceneBesidePlot"), false).toBool());
   QString sem = s.value(QStringLiteral("semantics")).toString();
   if (!sem.isEmpty()) selectSemantics(sem);
   updateRecentActions();
@@ -493,13 +539,45 @@ void MainWindow::readSettings() {
 void MainWindow::writeSettings() {
   QSettings s;
   s.setValue(QStringLiteral("geometry"), saveGeometry());
-  s.setValue(QStringLiteral("windowState"), saveState());
-  s.setValue(QStringLiteral("mainSplitter"), m_mainSplitter->saveState());
-  s.setValue(QStringLiteral("leftSplitter"), m_leftSplitter->saveState());
+  if (m_presentation->active()) m_presentation->leave();  // remember the working layout
+  s.setValue(QStringLiteral("layout"), m_layouts->capture());
   s.setValue(QStringLiteral("editor/pointSize"), m_editor->pointSize());
   s.setValue(QStringLiteral("editor/lineNumbers"), m_lineNumbersAct->isChecked());
   s.setValue(QStringLiteral("sceneBesidePlot"), m_splitSceneAct->isChecked());
   s.setValue(QStringLiteral("semantics"), semanticsId());
+}
+
+ExamplesBrowser* MainWindow::openExamplesBrowser() {
+  if (!m_examplesBrowser) {
+    m_examplesBrowser = new ExamplesBrowser(m_files->root(), this);
+    m_examplesBrowser->setAttribute(Qt::WA_DeleteOnClose);
+    connect(m_examplesBrowser, &ExamplesBrowser::exampleChosen, this, [this](const QString& p) {
+      if (p != m_currentFile) openFile(p);
+    });
+  }
+  m_examplesBrowser->show();
+  m_examplesBrowser->raise();
+  return m_examplesBrowser;
+}
+
+void MainWindow::updateLayoutsMenu() {
+  m_layoutsMenu->clear();
+  m_layoutsMenu->addAction(tr("&Save Layout As..."), this, [this] {
+    bool ok = false;
+    QString name = QInputDialog::getText(this, tr("Save Layout"),
+                                         tr("Name of this arrangement of panes (e.g. Lecture):"),
+                                         QLineEdit::Normal, QString(), &ok)
+                       .trimmed();
+    if (ok && !name.isEmpty()) m_layouts->save(name);
+  });
+  QStringList names = m_layouts->names();
+  if (names.isEmpty()) return;
+  m_layoutsMenu->addSeparator();
+  for (const QString& name : names)
+    m_layoutsMenu->addAction(name, this, [this, name] { m_layouts->restore(name); });
+  QMenu* remove = m_layoutsMenu->addMenu(tr("&Remove"));
+  for (const QString& name : names)
+    remove->addAction(name, this, [this, name] { m_layouts->remove(name); });
 }
 
 void MainWindow::updateRecentActions() {
@@ -866,6 +944,7 @@ bool MainWindow::compareWith(const QStringList& ids) {
     connect(r, &RunController::rowsAppended, m_plot, &PlotView::refresh);
     connect(r, &RunController::rowsAppended, m_scene, [this] { m_scene->ghostsChanged(false); });
     connect(r, &RunController::finished, m_scene, [this] { m_scene->ghostsChanged(true); });
+    connect(r, &RunController::rowsAppended, m_table, &TableView::refresh);
     connect(r, &RunController::stateChanged, this, &MainWindow::updateRunState);
     connect(r, &RunController::finished, this, [this, r, id] { onCompareRunFinished(r, id); });
     connect(r, &RunController::message, m_console,
@@ -880,6 +959,7 @@ bool MainWindow::compareWith(const QStringList& ids) {
   for (int k = 0; k < m_compareRunners.size(); ++k)
     ghosts.push_back({ids[k + 1], PlotView::runColour(k + 1), m_compareRunners[k]});
   m_scene->setComparison(ids[0], PlotView::runColour(0), ghosts);
+  m_table->setComparison(ids[0], others);
   updateSemanticsLabel();
   m_console->log(tr("Comparing %1: the next runs run the model under each at once; the plot "
                     "draws them in one colour each.")
@@ -891,6 +971,7 @@ void MainWindow::endComparison() {
   if (m_compareIds.isEmpty()) return;
   m_plot->setComparison(QString(), {});
   m_scene->setComparison(QString(), QColor(), {});
+  m_table->setComparison(QString(), {});
   for (RunController* r : m_compareRunners) {
     r->stopAndWait();
     r->deleteLater();
@@ -960,6 +1041,7 @@ void MainWindow::onCompareRunFinished(RunController* runner, const QString& id) 
                                     .arg(out.seconds, 0, 'f', 3));
   }
   m_plot->runFinished();
+  m_table->refresh();
   updateRunState();
 }
 

@@ -24,6 +24,10 @@ class QToolButton;
 namespace acumen::ide {
 
 class CodeEditor;
+class ExamplesBrowser;
+class LayoutStore;
+class PresentationMode;
+class DerivedPane;
 class EventInspector;
 class ConsoleWidget;
 class FileBrowser;
@@ -74,6 +78,11 @@ class MainWindow : public QMainWindow {
   TableView* tableView() const { return m_table; }
   SceneView* sceneView() const { return m_scene; }
   EventInspector* eventInspector() const { return m_events; }
+  DerivedPane* derivedPane() const { return m_derived; }
+  PresentationMode* presentation() const { return m_presentation; }
+  LayoutStore* layouts() const { return m_layouts.get(); }
+  QAction* presentationAction() const { return m_presentAct; }
+  QDockWidget* derivedDock() const { return m_derivedDock; }
   QTabWidget* resultTabs() const { return m_results; }
   RunController* runner() const { return m_runner; }
   QMenu* semanticsMenu() const { return m_semanticsMenu; }
@@ -106,6 +115,8 @@ class MainWindow : public QMainWindow {
   void reset();
   // Model > Sweep...: the sweep dialog over the editor's text (sweep_dialog.h).
   SweepDialog* openSweep();
+  // File > Examples...: the examples browser with thumbnails (examples_browser.h).
+  ExamplesBrowser* openExamplesBrowser();
   // One run of a sweep opened again: the editor's model with NAME=VALUE initial values.
   void runWithInitialValues(const QStringList& initialValues, const QString& label);
 
@@ -130,6 +141,7 @@ class MainWindow : public QMainWindow {
   void setCurrentFile(const QString& path);
   void updateTitle();
   void updateRecentActions();
+  void updateLayoutsMenu();
   void updateRunState();
   void startRun(bool stepOnly, const QStringList& initialValues = {});
   void scheduleCheck();
@@ -155,6 +167,14 @@ class MainWindow : public QMainWindow {
   SceneView* m_scene = nullptr;
   EventInspector* m_events = nullptr;
   QDockWidget* m_eventsDock = nullptr;
+  DerivedPane* m_derived = nullptr;
+  QDockWidget* m_derivedDock = nullptr;
+  PresentationMode* m_presentation = nullptr;
+  std::unique_ptr<LayoutStore> m_layouts;
+  QAction* m_presentAct = nullptr;
+  QMenu* m_layoutsMenu = nullptr;
+  QPointer<ExamplesBrowser> m_examplesBrowser;
+  QString m_derivedShownFor;  // the file whose derived equations raised the pane
   QTabWidget* m_leftTabs = nullptr;
   QTabWidget* m_results = nullptr;
   QSplitter* m_mainSplitter = nullptr;

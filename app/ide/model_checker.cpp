@@ -45,6 +45,7 @@ CheckResult checkModel(const QString& text, const QString& fileName) {
   FrontEndOptions options;
   sim::RunLimits unusedRunLimits;
   applyLimitSettings(options, unusedRunLimits);
+  options.collectDerived = true;  // the Derived equations pane shows what this check derived
   CheckedProgram checked =
       check(std::make_shared<const SourceFile>(
                 fileName.isEmpty() ? std::string("[Untitled]") : fileName.toStdString(),
@@ -65,6 +66,9 @@ CheckResult checkModel(const QString& text, const QString& fileName) {
     out.fileSemanticsId = QString::fromStdString(s->info().id);
     out.fileSemanticsName = QString::fromStdString(s->info().displayName);
   }
+  out.ok = checked.ok();
+  for (const sym::DerivedSystem& d : checked.derived)
+    out.derived.push_back(derivedInfo(d, file, index));
   for (const ClassDecl& c : checked.program.classes) {
     ClassInfo info;
     info.name = QString::fromStdString(c.name);

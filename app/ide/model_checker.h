@@ -8,6 +8,7 @@
 #include <QVector>
 
 #include "app/ide/code_editor.h"
+#include "app/ide/derived_equations.h"
 
 namespace acumen::ide {
 
@@ -28,6 +29,10 @@ struct CheckResult {
   // chooseSemantics: its #semantics line, else the dialect's default); empty when none.
   QString fileSemanticsId;
   QString fileSemanticsName;
+  // The systems derived from implicit/lagrange (the Derived equations pane); only a check
+  // without errors derives (`ok`).
+  QVector<DerivedInfo> derived;
+  bool ok = false;
 };
 
 // Thread-safe: no state.

@@ -9,14 +9,17 @@
 #include <QLabel>
 #include <QMenu>
 #include <QTabWidget>
+#include <QTableView>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <algorithm>
 
 #include "app/ide/console_widget.h"
+#include "app/ide/grouped_header.h"
 #include "app/ide/main_window.h"
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
+#include "app/ide/table_view.h"
 
 using namespace acumen::ide;
 
@@ -161,6 +164,80 @@ class CompareTest : public QObject {
     img = plot->canvas()->grab().toImage();
     QVERIFY(pixelsOf(img, d->rect, PlotView::runColour(1)) > 100);
     saveShot(plot, QStringLiteral("compare_bouncing_ball_differences"));
+  }
+
+  // The table: a column group per run, each with its own time column, under a header band
+  // that spans the group, names its semantics and carries its plot colour.
+  void theTableGetsAColumnGroupPerRun() {
+    MainWindow w;
+    w.resize(1500, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.loadFile(example("bouncing_ball.acm")));
+    QVERIFY(w.compareWith({QStringLiteral("traditional"), QStringLiteral("dopri45")}));
+    QVERIFY(runAll(w));
+    w.resultTabs()->setCurrentWidget(w.tableView());
+    TraceTableModel* m = w.tableView()->model();
+    int n0 = 0, n1 = 0, rows0 = 0, rows1 = 0;
+    double last1 = 0;
+    {
+      RunData::Reader r(w.runner()->data());
+      n0 = r->columnCount();
+      rows0 = r->rowCount();
+    }
+    {
+      RunData::Reader r(w.compareRunners()[0]->data());
+      n1 = r->columnCount();
+      rows1 = r->rowCount();
+      last1 = r->time(rows1 - 1);
+    }
+    QCOMPARE(m->columnCount(), 1 + n0 + 1 + n1);
+    QCOMPARE(m->rowCount(), std::max(rows0, rows1));
+    QVERIFY(rows1 > rows0);  // dopri45's located impacts
+    QCOMPARE(m->headerData(0, Qt::Horizontal, Qt::DisplayRole).toString(), QStringLiteral("time"));
+    QCOMPARE(m->headerData(1 + n0, Qt::Horizontal, Qt::DisplayRole).toString(),
+             QStringLiteral("time"));
+    QCOMPARE(m->headerData(1 + n0 + 1, Qt::Horizontal, Qt::DisplayRole),
+             m->headerData(1, Qt::Horizontal, Qt::DisplayRole));
+    // Each run's own times and values; the shorter run's cells end with its rows.
+    QCOMPARE(m->data(m->index(rows1 - 1, 1 + n0), Qt::DisplayRole).toString(),
+             QString::number(last1, 'g', 10));
+    QVERIFY(m->data(m->index(rows1 - 1, 0), Qt::DisplayRole).toString().isEmpty());
+    QVERIFY(!m->data(m->index(rows0 - 1, 0), Qt::DisplayRole).toString().isEmpty());
+
+    GroupedHeader* h = w.tableView()->groupedHeader();
+    QVector<GroupedHeader::Group> groups = h->groups();
+    QCOMPARE(groups.size(), 2);
+    QCOMPARE(groups[0].label, QStringLiteral("traditional"));
+    QCOMPARE(groups[1].label, QStringLiteral("dopri45"));
+    QCOMPARE(groups[0].first, 0);
+    QCOMPARE(groups[0].last, n0);
+    QCOMPARE(groups[1].first, n0 + 1);
+    QCOMPARE(groups[1].last, n0 + n1 + 1);
+    QVERIFY(h->height() >= h->bandHeight() + h->fontMetrics().height());
+    // What is drawn: the first group's band spans its sections with its colour and label.
+    QTableView* view = w.tableView()->view();
+    view->horizontalHeader()->resizeSection(0, 90);
+    for (int c = 1; c < m->columnCount(); ++c) view->horizontalHeader()->resizeSection(c, 60);
+    QCoreApplication::processEvents();
+    groups = h->groups();
+    QImage img = h->grab().toImage();
+    QRect band0 = groups[0].band.intersected(img.rect());
+    QVERIFY(band0.width() > 200);
+    QVERIFY2(pixelsOf(img, band0, PlotView::runColour(0)) > band0.width(), "no colour band");
+    int dark = 0;
+    for (int y = band0.top(); y < band0.bottom(); ++y)
+      for (int x = band0.left(); x < band0.right(); ++x) dark += qGray(img.pixel(x, y)) < 100;
+    QVERIFY2(dark > 30, "no label in the band");
+    if (groups[1].band.left() < img.width()) {
+      QRect band1 = groups[1].band.intersected(img.rect());
+      QVERIFY(pixelsOf(img, band1, PlotView::runColour(1)) > band1.width() / 2);
+    }
+    saveShot(&w, QStringLiteral("compare_table_groups"));
+    // Ending the comparison: one run again, the row header shows the time.
+    w.endComparison();
+    QCOMPARE(m->columnCount(), n0);
+    QVERIFY(h->groups().isEmpty());
   }
 
   void aFailingRunEndsItsCurvesAndTheOtherGoesOn() {
