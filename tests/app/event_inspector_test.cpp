@@ -212,13 +212,14 @@ class EventInspectorTest : public QObject {
     int selected = table->selectionModel()->selectedRows().first().row();
     QCOMPARE(selected, m->rowCount() - 1);
     QVERIFY(std::abs(cell(m, selected, EventTableModel::Time).toDouble() - 100) < 0.01);
-    // Filtering by object: C's three events, then Main's million again.
+    // Filtering by object: C's three events, then Main's million.
     ins->filter()->setCurrentIndex(ins->filter()->findText(QStringLiteral("#0.1 : C")));
     QCOMPARE(m->rowCount(), 3);
     QCOMPARE(cell(m, 2, EventTableModel::Assignments), QStringLiteral("k = 2.0 \u2192 3.0"));
+    // Main's own: one per step (the simulator's settings at 0 are the simulator's event).
     ins->filter()->setCurrentIndex(ins->filter()->findText(QStringLiteral("#0 : Main")));
-    QCOMPARE(m->rowCount(), 1000001);
-    QCOMPARE(cell(m, 2, EventTableModel::Assignments),
+    QCOMPARE(m->rowCount(), 1000000);
+    QCOMPARE(cell(m, 1, EventTableModel::Assignments),
              QStringLiteral("last = 0.0 \u2192 1.0E-4; n = 1.0 \u2192 2.0"));
   }
 };
