@@ -86,6 +86,13 @@ class Compiler {
       c.fieldRanges.push_back({});
       intern({f, 0});
     }
+    // 2015 files: `parameters` holds the class name Parameters (DIALECT-2015 1.4, 2.6), so
+    // `create simulator.parameters()` creates the model HEAD appends to every file.
+    if (prog_.dialect == Dialect::Acumen2015) {
+      c.fields.push_back({"parameters", 0});
+      c.fieldRanges.push_back({});
+      intern({"parameters", 0});
+    }
     c.paramCount = 0;
     c.isSimulator = true;
     m_.simulatorClass = static_cast<int32_t>(m_.classes.size());
@@ -290,9 +297,13 @@ class Compiler {
         }
         return addNode(n);
       }
+      case ExprKind::HasField:  // 2015 `a?f` (Reference 2015 only, DIALECT-2015 5.4)
+        n.op = NodeOp::HasField;
+        n.a = intern(e.name);
+        n.b = expr(*e.args[0]);
+        return addNode(n);
       case ExprKind::Interval:
-      case ExprKind::HasField:  // 2015 `a?f`: the resolver rejects it (reference-2015 only)
-        break;                  // removed by the resolver
+        break;  // removed by the resolver
     }
     return constant(Value(), e.range);
   }

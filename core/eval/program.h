@@ -37,6 +37,7 @@ enum class NodeOp : uint8_t {
   Sum,       // sum nodes[a] for locals[d] in nodes[b] if nodes[c] (c < 0: no guard)
   Let,       // args are the bindings (written to locals[d + i]); body nodes[a]
   Create,    // create class d (or the class nodes[c] evaluates to, when d < 0) with args
+  HasField,  // 2015 `o?f`: whether the object nodes[b] has the field of interned name a
 };
 
 // A node whose value is a number whenever its leaves are (arithmetic over numbers), or a
@@ -191,7 +192,8 @@ enum SimSlot : int32_t {
   kSimAbsTol,
   kSimMethod,            // Reference 2014/2015: the integrator (DIALECT-2015 3.5)
   kSimHypothesisReport,  // Reference 2014/2015: the report filter (IDE only)
-  kSimSlotCount
+  kSimSlotCount,
+  kSimParameters = kSimSlotCount,  // 2015 files only: the class name Parameters (2.6)
 };
 
 struct CompiledModel {

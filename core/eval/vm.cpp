@@ -137,6 +137,12 @@ void Machine::initialStore() {
   store.slot(sim, kSimObserves + 2) = Value::real(1e-9);  // absTol
   store.slot(sim, kSimMethod) = Value::string("RungeKutta");
   store.slot(sim, kSimHypothesisReport) = Value::string("Comprehensive");
+  if (simCls.fields.size() > kSimParameters) {
+    int32_t pc = m_->classIndex("Parameters");
+    if (pc >= 0)
+      store.slot(sim, kSimParameters) =
+          Value::className(m_->classes[static_cast<size_t>(pc)].internedName);
+  }
   if (!mainCls.fields.empty()) store.slot(mainObj, 0) = Value::object(sim);
   ensureScratch();
   self_ = mainObj;
@@ -1863,6 +1869,16 @@ Value Machine::evalGeneric(int32_t ni) {
     }
     case NodeOp::Create:
       return createObject(n);
+    case NodeOp::HasField: {  // HEAD: the object's map has the name (fields and bookkeeping)
+      Value o = eval(n.b);
+      if (!o.isObject()) fail(shortText(o, store) + " is not an object", n.range);
+      uint32_t obj = o.objectIndex();
+      const ObjectRec& r = store.objects[obj];
+      int32_t slot = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(n.a)];
+      const std::string& f = m_->nameStrings[static_cast<size_t>(n.a)];
+      return Value::boolean(slot >= 0 || slot == kSlotClassName || slot == kSlotParent ||
+                            f == "type" || f == "seed1" || f == "seed2" || f == "nextChild");
+    }
   }
   return Value();
 }

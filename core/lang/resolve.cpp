@@ -349,10 +349,7 @@ class Resolver {
     auto out = mk(ExprKind::Create, e.range);
     out->name = e.name;
     if (e.text == kDynamicCreate) {  // 2015: create f.g(...), the model held by a field
-      if (initScope_)
-        error(DiagKind::NotSupported, e.range,
-              "create of a model held in a field is not supported in 'initially' by this "
-              "semantics (FIX-21; Reference 2015 only)");
+      // In `initially` only Reference 2015 can (FIX-21, checkReference2015Only).
       out->text = kDynamicCreate;
       args(e, *out);
       return out;
@@ -474,11 +471,12 @@ class Resolver {
       }
       case ExprKind::Create:
         return createExpr(e);
-      case ExprKind::HasField:
-        // FIX-27: only Reference 2015 has the field test.
-        error(DiagKind::NotSupported, e.range,
-              "the field test '?' needs reference-2015, which this tool does not run yet");
-        return expr(*e.args[0]);
+      case ExprKind::HasField: {  // only Reference 2015 has it (FIX-27, checkReference2015Only)
+        auto out = mk(ExprKind::HasField, e.range);
+        out->name = e.name;
+        args(e, *out);
+        return out;
+      }
     }
     return mk(ExprKind::IntLit, e.range);
   }
@@ -822,7 +820,42 @@ void referenceRules(const std::vector<StmtPtr>& ss, bool top, const Param* simul
   }
 }
 
+// FIX-21 and FIX-27: the constructs only Reference 2015 runs, each a positioned error.
+void only2015(const Expr& e, bool init, Diagnostics& diags) {
+  if (e.kind == ExprKind::HasField)
+    diags.error(DiagKind::NotSupported, e.range,
+                "the field test '?' is not supported by this semantics (FIX-27; Reference "
+                "2015 only: run with --semantics reference-2015)");
+  if (init && e.kind == ExprKind::Create && e.text == kDynamicCreate)
+    diags.error(DiagKind::NotSupported, e.range,
+                "create of a model held in a field is not supported in 'initially' by this "
+                "semantics (FIX-21; Reference 2015 only: run with --semantics reference-2015)");
+  for (const ExprPtr& a : e.args)
+    if (a) only2015(*a, init, diags);
+}
+
+void only2015(const std::vector<StmtPtr>& ss, Diagnostics& diags) {
+  for (const StmtPtr& s : ss) {
+    for (const ExprPtr& e : s->exprs)
+      if (e) only2015(*e, false, diags);
+    only2015(s->body, diags);
+    only2015(s->elseBody, diags);
+    for (const SwitchCase& c : s->cases) only2015(c.body, diags);
+  }
+}
+
 }  // namespace
+
+bool checkReference2015Only(const Program& program, Diagnostics& diags) {
+  size_t before = diags.errorCount();
+  if (program.dialect != Dialect::Acumen2015) return true;
+  for (const ClassDecl& c : program.classes) {
+    for (const PrivateInit& pi : c.privates)
+      if (pi.value) only2015(*pi.value, true, diags);
+    only2015(c.body, diags);
+  }
+  return diags.errorCount() == before;
+}
 
 bool checkReferenceRules(const Program& program, Diagnostics& diags) {
   size_t before = diags.errorCount();

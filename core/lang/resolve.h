@@ -83,6 +83,10 @@ uint64_t resolveWorkCounter();
 // neither check; the semantics that need it call this after resolve().)
 bool checkReferenceRules(const Program& program, Diagnostics& diags);
 
+// The 2015 constructs that only Reference 2015 runs: the field test `a?f` (FIX-27) and
+// `create f.g()` in `initially` (FIX-21), each a positioned "not supported by this semantics"
+// error. The pipeline makes this check for every other semantics (Semantics::runs2015Only).
+bool checkReference2015Only(const Program& program, Diagnostics& diags);
 // The built-in function names (core/lang/functions.h; FIX-3 reports calls of any other name).
 bool isKnownFunction(std::string_view name);
 

@@ -148,6 +148,9 @@ LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& reque
   if (semantics && semantics->referenceRules() &&
       !checkReferenceRules(checked.program, checked.diags))
     semantics = nullptr;
+  if (semantics && !semantics->runs2015Only() &&
+      !checkReference2015Only(checked.program, checked.diags))
+    semantics = nullptr;
   out.diags = std::move(checked.diags);
   if (!model) return out;
   out.model = std::make_unique<const CompiledModel>(std::move(*model));

@@ -106,6 +106,9 @@ class Semantics {
   // Runs the program after the binding-time specialization of HEAD's 2015 recorder
   // (CompiledModel::specialized, core/eval/specialize.h) when the model has one.
   virtual bool specialized() const { return false; }
+  // Runs the constructs only HEAD's Reference 2015 has (the field test `a?f`, `create f.g()`
+  // in `initially`); for the others the pipeline reports them (checkReference2015Only).
+  virtual bool runs2015Only() const { return false; }
 };
 
 class SemanticsRegistry {

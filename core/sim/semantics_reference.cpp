@@ -588,6 +588,7 @@ class Reference : public Semantics {
   bool referenceRules() const override { return true; }
   // HEAD's recorder runs BTA before Reference 2015 only (DIALECT-2015 2.1).
   bool specialized() const override { return year_ == Year::R2015; }
+  bool runs2015Only() const override { return year_ == Year::R2015; }
 
  private:
   Year year_;

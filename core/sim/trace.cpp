@@ -181,8 +181,12 @@ static nlohmann::ordered_json storeDoc(const CompiledModel& m, const Store& st, 
     for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
     std::sort(idx.begin(), idx.end(),
               [&](size_t a, size_t b) { return c.fields[a] < c.fields[b]; });
-    for (size_t k : idx)
+    for (size_t k : idx) {
+      // The simulator's `parameters` (2015 files, DIALECT-2015 2.6) is internal (4.4): it names
+      // the appended Parameters model and no recorded store shows it.
+      if (c.isSimulator && k == static_cast<size_t>(kSimParameters)) continue;
       appendDistinct(fields, c.fields[k].str(), jsonValue(st.slot(o, static_cast<int32_t>(k)), st));
+    }
     // Reference 2015 gives every object a field `type` holding its class (DIALECT-2015 3.1).
     if (typeField && !c.isSimulator && !fields.contains("type"))
       fields["type"] = {{"class", c.name}};

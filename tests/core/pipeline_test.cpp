@@ -253,6 +253,50 @@ TEST(Pipeline, ReferenceRulesApplyWhenAReferenceSemanticsIsChosen) {
   EXPECT_TRUE(load(f, r)) << load(f, r).rendered();
 }
 
+// FIX-21, FIX-27 (DIALECT-2015 2.2, 5.4): `create f.g()` in `initially` and the field test
+// `a?f` run under Reference 2015 (HEAD's own 13_Simulator_Parameters demo: the appended
+// Parameters model, created through simulator.parameters, has no field a); every other
+// semantics refuses them at load, each at its position.
+TEST(Pipeline, FieldTestsAndCreateFromAFieldInInitiallyAreReference2015Only) {
+  SourceFile f("p.acm",
+               "model Main(simulator) =\n"
+               "initially p = create simulator.parameters(), hasA = true, hasP = false\n"
+               "always hasA = p?a, hasP = p?parent, simulator.endTime += 0.1\n");
+  LoadedModel m = load(f);  // a 2015 file: reference-2015 by default
+  ASSERT_TRUE(m) << m.rendered();
+  ASSERT_EQ(m.simulation->run(), sim::RunStatus::Finished) << m.simulation->error()->message;
+  const Store& st = m.simulation->state().store();
+  const CompiledModel& cm = m.simulation->model();
+  const ClassInfo& main = cm.classes[static_cast<size_t>(cm.mainClass)];
+  auto field = [&](const char* name) {
+    int32_t slot = main.slotByName[static_cast<size_t>(cm.nameId(Name{name, 0}))];
+    return st.slot(0, slot);
+  };
+  ASSERT_TRUE(field("p").isObject());
+  uint32_t p = field("p").objectIndex();
+  EXPECT_EQ(cm.classes[static_cast<size_t>(st.objects[p].cls)].name, "Parameters");
+  EXPECT_EQ(st.idText(p), "#0.1");
+  EXPECT_FALSE(field("hasA").asBool());
+  EXPECT_TRUE(field("hasP").asBool());
+  for (const char* id : {"traditional", "reference-2014", "rk4"}) {
+    RunRequest r;
+    r.semantics = sim::registry().find(id);
+    LoadedModel refused = load(f, r);
+    EXPECT_FALSE(refused) << id;
+    std::string text = refused.rendered();
+    EXPECT_NE(text.find("p.acm:2:15: error: create of a model held in a field is not supported "
+                        "in 'initially' by this semantics (FIX-21"),
+              std::string::npos)
+        << id << "\n"
+        << text;
+    EXPECT_NE(text.find("p.acm:3:15: error: the field test '?' is not supported by this "
+                        "semantics (FIX-27"),
+              std::string::npos)
+        << id << "\n"
+        << text;
+  }
+}
+
 // DIALECT-2015 5.1: a hypothesis written in a 2015 file is compiled with the fields it reads,
 // and Reference 2015 reports it (x = t passes x < 0.5 until t = 0.5).
 TEST(Pipeline, HypothesesOfA2015FileAreCompiledAndReported) {
