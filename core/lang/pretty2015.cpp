@@ -678,10 +678,20 @@ void check2013(const Stmt& s, Diagnostics& p) {
     case StmtKind::Hypothesis:
       noSpelling2013(s.range, "'hypothesis'", p);
       break;
-    case StmtKind::Assign:
-      if (s.exprs[0]->kind == ExprKind::Call)
+    case StmtKind::Assign: {
+      ExprKind k = s.exprs[0]->kind;
+      if (k == ExprKind::Call)
         noSpelling2013(s.range, "an assignment to one element of a vector", p);
+      else if (k != ExprKind::Var && k != ExprKind::Field)  // DIALECT-2015 6.2 step 5
+        p.error(DiagKind::Other, s.exprs[0]->range,
+                std::string("an ") +
+                    (s.assign == AssignKind::Discrete ? "assignment" : "equation") +
+                    " whose left side is not a variable has no spelling in the 2013 dialect "
+                    "(its assignments need a variable on the left): write it solved for its "
+                    "unknown, or in a block 'implicit u1, ..., un  lhs = rhs; ...  end' that "
+                    "names the unknowns (acumen-cli derive shows what the 2015 rule solves for)");
       break;
+    }
     default:
       break;
   }

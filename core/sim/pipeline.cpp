@@ -52,6 +52,7 @@ CheckedProgram check(std::shared_ptr<const SourceFile> file, const FrontEndOptio
   warnUnknownSemantics(*out.file, out.diags);
   out.parsed = parsed.ok() && !out.diags.hasErrors();
   if (!out.parsed) return out;
+  out.notation2016 = sym::firstNotation2016(out.program);
   sym::ExpandOptions eo;
   eo.share = options.shareSubexpressions;
   eo.maxNodes = options.maxExpansionNodes;
@@ -151,6 +152,14 @@ LoadedModel load(std::shared_ptr<const SourceFile> file, const RunRequest& reque
   if (semantics && !semantics->runs2015Only() &&
       !checkReference2015Only(checked.program, checked.diags))
     semantics = nullptr;
+  if (semantics && semantics->symbolicDifWithoutBta() && checked.notation2016)  // FIX-20
+    checked.diags.warning(
+        DiagKind::SemanticsRule, *checked.notation2016,
+        "under " + semantics->info().displayName +
+            " the real Acumen refuses the 2016 derivative notation and undirected equations "
+            "('Support for "
+            "symbolic differentiation needs to be enabled'); this tool solves them with its "
+            "symbolic pass, as Reference 2015 would (FIX-20)");
   out.diags = std::move(checked.diags);
   if (!model) return out;
   out.model = std::make_unique<const CompiledModel>(std::move(*model));

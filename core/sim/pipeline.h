@@ -52,6 +52,8 @@ struct CheckedProgram {
   std::vector<sym::DerivedSystem> derived;  // with FrontEndOptions::collectDerived
   bool parsed = false;                      // no lexical or syntax error: the later stages ran
   bool expanded = false;                    // the symbolic pass succeeded: the resolver ran
+  // Where the 2016 derivative notation or an undirected equation is first written (FIX-20).
+  std::optional<SourceRange> notation2016;
 
   bool ok() const { return parsed && expanded && !diags.hasErrors(); }
   // Every diagnostic, clang-style (file:line:col: error: ..., source line, caret).

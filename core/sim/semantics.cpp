@@ -51,6 +51,7 @@ class Traditional : public Semantics {
     return i;
   }
   StepStatus step(const CompiledModel& m, State& s) const override { return stepTraditional(m, s); }
+  bool symbolicDifWithoutBta() const override { return true; }  // HEAD's Reference 2013
 };
 
 class ForwardEuler : public Semantics {

@@ -109,6 +109,9 @@ class Semantics {
   // Runs the constructs only HEAD's Reference 2015 has (the field test `a?f`, `create f.g()`
   // in `initially`); for the others the pipeline reports them (checkReference2015Only).
   virtual bool runs2015Only() const { return false; }
+  // The real Acumen's version of this semantics rejects the 2016 derivative notation
+  // (symbolicDifWithoutBTA); ours runs it after the symbolic pass and warns (FIX-20).
+  virtual bool symbolicDifWithoutBta() const { return false; }
 };
 
 class SemanticsRegistry {

@@ -589,6 +589,7 @@ class Reference : public Semantics {
   // HEAD's recorder runs BTA before Reference 2015 only (DIALECT-2015 2.1).
   bool specialized() const override { return year_ == Year::R2015; }
   bool runs2015Only() const override { return year_ == Year::R2015; }
+  bool symbolicDifWithoutBta() const override { return year_ == Year::R2014; }
 
  private:
   Year year_;

@@ -1912,6 +1912,39 @@ bool expandSymbolic(Program& program, Diagnostics& diags, const ExpandOptions& o
   return diags.errorCount() == before;
 }
 
+namespace {
+
+std::optional<SourceRange> notation2016In(const Expr& e) {
+  if (isNotation2016(e)) return e.range;
+  for (const ExprPtr& a : e.args)
+    if (a)
+      if (auto r = notation2016In(*a)) return r;
+  return std::nullopt;
+}
+
+std::optional<SourceRange> notation2016In(const std::vector<StmtPtr>& body) {
+  for (const StmtPtr& s : body) {
+    if (isUndirected(*s, true)) return s->exprs[0]->range;
+    for (const ExprPtr& e : s->exprs)
+      if (e)
+        if (auto r = notation2016In(*e)) return r;
+    for (const auto* b : {&s->body, &s->elseBody})
+      if (auto r = notation2016In(*b)) return r;
+    for (const SwitchCase& c : s->cases)
+      if (auto r = notation2016In(c.body)) return r;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<SourceRange> firstNotation2016(const Program& program) {
+  if (program.dialect != Dialect::Acumen2015) return std::nullopt;
+  for (const ClassDecl& c : program.classes)
+    if (auto r = notation2016In(c.body)) return r;
+  return std::nullopt;
+}
+
 }  // namespace sym
 
 bool expandSymbolic(Program& program, Diagnostics& diags) {

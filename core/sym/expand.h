@@ -11,6 +11,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,11 @@ struct ExpandOptions {
 };
 
 bool expandSymbolic(Program& program, Diagnostics& diags, const ExpandOptions& opts);
+
+// The first place of a 2015-dialect program (before expandSymbolic) written in the 2016
+// derivative notation (`(e)'`, `L'[q]`) or as an undirected equation (DIALECT-2015 6); nullopt
+// when there is none. HEAD runs these only through BTA, i.e. under Reference 2015 (FIX-20).
+std::optional<SourceRange> firstNotation2016(const Program& program);
 
 }  // namespace sym
 }  // namespace acumen

@@ -136,6 +136,21 @@ model A() = initially x = 0
     EXPECT_NE(r.err.find(want), std::string::npos) << want << "\n" << r.err;
 
   EXPECT_EQ(cli("pretty --dialect 2014 " + q(m2015)).code, 2);
+
+  // An undirected equation (DIALECT-2015 6.2) has no 2013 assignment: said at its left side.
+  auto undirected = write("undirected.acm", R"(model Main(simulator) =
+initially
+  x = 1, x' = 0, x'' = 0, k = 4
+always
+  k = 4,
+  x'' + k*x = 0
+)");
+  r = cli("pretty --dialect 2013 " + q(undirected));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.err.find("undirected.acm:6:3: error: an equation whose left side is not a variable "
+                       "has no spelling in the 2013 dialect"),
+            std::string::npos)
+      << r.err;
 }
 
 // The shapes of the 2015 _3D syntax from the 2013 vectors: a cylinder's stored (radius,

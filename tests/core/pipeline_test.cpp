@@ -5,6 +5,7 @@
 // line red); a loaded model runs bit for bit like one built stage by stage.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -294,6 +295,37 @@ TEST(Pipeline, FieldTestsAndCreateFromAFieldInInitiallyAreReference2015Only) {
               std::string::npos)
         << id << "\n"
         << text;
+  }
+}
+
+// FIX-20: an undirected equation (or the 2016 derivative notation) runs under every semantics
+// after the symbolic pass; traditional and reference-2014, which the real Acumen runs without
+// BTA, say so with a warning at the first one. x'' + k*x = 0 with k = 4: x = cos(2t).
+TEST(Pipeline, TheDerivativeNotationWarnsWhereHeadNeedsBta) {
+  SourceFile f(
+      "o.acm",
+      "model Main(simulator) =\n"
+      "initially x = 1, x' = 0, x'' = 0, k = 0\n"
+      "always k = 4, x'' + k*x = 0, simulator.timeStep += 0.001, simulator.endTime += 1\n");
+  for (const char* id : {"traditional", "reference-2014", "reference-2015", "dopri45"}) {
+    RunRequest r;
+    r.semantics = sim::registry().find(id);
+    LoadedModel m = load(f, r);
+    ASSERT_TRUE(m) << id << "\n" << m.rendered();
+    bool warns = std::string(id) == "traditional" || std::string(id) == "reference-2014";
+    std::string text = m.rendered();
+    EXPECT_EQ(text.find("o.acm:3:15: warning: under ") != std::string::npos, warns) << id << "\n"
+                                                                                    << text;
+    if (warns) {
+      EXPECT_NE(text.find("(FIX-20)"), std::string::npos) << text;
+    }
+    ASSERT_EQ(m.simulation->run(), sim::RunStatus::Finished) << id;
+    const Store& st = m.simulation->state().store();
+    const CompiledModel& cm = m.simulation->model();
+    const ClassInfo& main = cm.classes[static_cast<size_t>(cm.mainClass)];
+    int32_t x = main.slotByName[static_cast<size_t>(cm.nameId(Name{"x", 0}))];
+    double t = m.simulation->state().time();
+    EXPECT_NEAR(st.slot(0, x).asDouble(), std::cos(2 * t), 5e-3) << id << " at t = " << t;
   }
 }
 
