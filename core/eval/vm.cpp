@@ -475,11 +475,9 @@ void Machine::execStmt(const CStmt& s, Phase ph) {
     }
     case StmtOp::SolveLinear:
       if (config.collect)
-        fail(
-            "implicit equations and lagrange are not yet supported by this semantics (use "
-            "traditional)",
-            s.range);
-      if (ph == Phase::Continuous) execSolve(s);
+        collectSolve(s, ph);
+      else if (ph == Phase::Continuous)
+        execSolve(s);
       return;
   }
 }
@@ -809,6 +807,18 @@ void Machine::checkConstraints(const CStmt& s, const double* a, size_t n, size_t
 // Gaussian elimination with partial pivoting for SolveLinear (spec 14.3).
 void Machine::execSolve(const CStmt& s) {
   const size_t n = s.unknownSlots.size();
+  if (n == 0) return;
+  double u[kSolveMax];
+  solveSystem(s, u);
+  for (size_t j = 0; j < n; ++j) {
+    curField_ = s.unknownSlots[j];
+    continuousWrite(self_, s.unknownSlots[j], Value::real(u[j]), s.range);
+  }
+  curField_ = -1;
+}
+
+void Machine::solveSystem(const CStmt& s, double* u) {
+  const size_t n = s.unknownSlots.size();
   constexpr size_t kMax = kSolveMax;
   if (n == 0) return;
   if (n > kMax) fail("too many unknowns in implicit equations (at most 16)", s.range);
@@ -854,17 +864,11 @@ void Machine::execSolve(const CStmt& s) {
       for (size_t k = col; k <= n; ++k) a[r][k] = a[r][k] - f * a[col][k];
     }
   }
-  double u[kMax];
   for (size_t i = n; i-- > 0;) {
     double acc = a[i][n];
     for (size_t k = i + 1; k < n; ++k) acc = acc - a[i][k] * u[k];
     u[i] = acc / a[i][i];
   }
-  for (size_t j = 0; j < n; ++j) {
-    curField_ = s.unknownSlots[j];
-    continuousWrite(self_, s.unknownSlots[j], Value::real(u[j]), s.range);
-  }
-  curField_ = -1;
 }
 
 // --- objects -------------------------------------------------------------------------------

@@ -84,6 +84,10 @@ struct Collected {
   int32_t srcSlot;
   uint32_t env, envCount;  // the locals, in Machine::envPool
   SourceRange range;       // the statement
+  // An unknown of a collected SolveLinear (implicit, lagrange): component `component` of the
+  // solution of Machine::cSolves[solve] (expr and srcSlot unused); -1: not one.
+  int32_t solve = -1;
+  uint32_t component = 0;
 };
 
 // A creation collected by a Reference 2015 traversal: performed after it (3.3).
@@ -197,6 +201,17 @@ class Machine {
   std::vector<CollectedHypothesis> cHyps;  // of every object visited
   std::vector<CollectedCreate> cCreates;
   std::vector<Value> envPool;
+  // A SolveLinear statement (implicit, lagrange) active in this step, for one object: each of
+  // its unknowns is a collected equation (with the inline ODEs of 2.4 below it) whose value is
+  // that component of the system's solution on the store being evaluated. The solution is
+  // computed once per store and bindings (memo valid while `epoch` is the machine's).
+  struct CollectedSolve {
+    const CStmt* stmt;
+    uint64_t epoch = 0;
+    bool busy = false;
+    std::vector<double> u;
+  };
+  std::vector<CollectedSolve> cSolves;
   // The value of a collected statement's right side, evaluated after the traversal on the
   // current store (with substitution of the bound equations when bindings are on).
   Value evalCollected(const Collected& c);
@@ -428,6 +443,12 @@ class Machine {
                     const uint32_t* abs, const uint32_t* objs);
   // Collect mode (vm_collect.cpp).
   void collectAssign(const CStmt& s, Phase ph);
+  // The equation `c` (already known to be active in phase ph) and, in continuous steps, the
+  // ODEs of its inline expansion (2.4).
+  void collectEquation(const Collected& c, SourceRange targetRange, Phase ph);
+  void collectSolve(const CStmt& s, Phase ph);
+  double solveComponent(const Collected& c);  // the frame of c is set up
+  uint64_t solveEpoch_ = 1;  // bumped by every write and binding change (CollectedSolve memo)
   void collectCreate(const CStmt& s);
   uint32_t snapshotEnv();
   Value readBound(uint32_t obj, int32_t slot);
@@ -446,6 +467,8 @@ class Machine {
   void execStmt(const CStmt& s, Phase ph);
   void execAssign(const CStmt& s, Phase ph);
   void execSolve(const CStmt& s);
+  // The solution u (n = unknownSlots.size() values) of a SolveLinear on the current store.
+  void solveSystem(const CStmt& s, double* u);
   // A constrained lagrange (issue 15): once per statement and object, at its first
   // evaluation, the initial values must satisfy the constraints and their gradients must be
   // independent. `a` is the matrix being solved (row stride kSolveMax + 1).

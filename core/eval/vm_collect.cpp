@@ -67,6 +67,7 @@ void Machine::beginCollect() {
   cEquations.clear();
   cOdes.clear();
   cCreates.clear();
+  cSolves.clear();
   cHyps.clear();
   envPool.clear();
   bindClear();
@@ -125,18 +126,21 @@ void Machine::collectAssign(const CStmt& s, Phase ph) {
     if (ph == Phase::Continuous) cOdes.push_back(c);
     return;
   }
+  collectEquation(c, s.targetRange, ph);
+}
+
+void Machine::collectEquation(const Collected& c, SourceRange targetRange, Phase ph) {
   cEquations.push_back(c);
   if (ph != Phase::Continuous) return;
   // o.x^(n) = e: o.x^(n-1) =[i] e, then o.x^(k) =[i] o.x^(k+1) for k = 0 .. n-2.
-  const int32_t cls = store.objects[obj].cls;
-  const std::vector<int32_t>& lower = lowerSlots(cls, slot);
+  const int32_t cls = store.objects[c.obj].cls;
+  const std::vector<int32_t>& lower = lowerSlots(cls, c.slot);
   const size_t n = lower.size();
   for (size_t k = 0; k < n; ++k) {
     if (lower[k] == kNoSlot) {
-      const Name& f = m_->classes[static_cast<size_t>(cls)].fields[static_cast<size_t>(slot)];
+      const Name& f = m_->classes[static_cast<size_t>(cls)].fields[static_cast<size_t>(c.slot)];
       Name missing{f.id, static_cast<int>(k)};
-      located("Variable " + missing.str() + " is not declared.", s.targetRange, self_,
-              missing.str());
+      located("Variable " + missing.str() + " is not declared.", targetRange, self_, missing.str());
     }
   }
   if (n == 0) return;
@@ -147,8 +151,53 @@ void Machine::collectAssign(const CStmt& s, Phase ph) {
     ode.slot = lower[k];
     ode.expr = -1;
     ode.srcSlot = lower[k + 1];
+    ode.solve = -1;
     cOdes.push_back(ode);
   }
+}
+
+// A SolveLinear (implicit, lagrange) is a set of equations, one per unknown, active where an
+// equation would be: continuous steps (2014) or every step (2015). An unknown with primes
+// gets the inline ODEs of 2.4 (q'' = u gives q' =[i] u, q =[i] q'), so the unknowns of a
+// lagrange (the accelerations) are integrated by the step's method like any ODE.
+void Machine::collectSolve(const CStmt& s, Phase ph) {
+  if (ph == Phase::Discrete && !config.collectEquationsAlways) return;
+  if (s.unknownSlots.empty()) return;
+  const uint32_t env = snapshotEnv();
+  const uint32_t envCount = static_cast<uint32_t>(envPool.size()) - env;
+  const int32_t index = static_cast<int32_t>(cSolves.size());
+  cSolves.push_back({&s, 0, false, {}});
+  for (size_t j = 0; j < s.unknownSlots.size(); ++j) {
+    Collected c{self_, selfClass_, self_, s.unknownSlots[j], -1, -1, env, envCount, s.range};
+    c.solve = index;
+    c.component = static_cast<uint32_t>(j);
+    collectEquation(c, s.range, ph);
+  }
+}
+
+double Machine::solveComponent(const Collected& c) {
+  CollectedSolve& cs = cSolves[static_cast<size_t>(c.solve)];
+  if (cs.epoch != solveEpoch_) {
+    if (cs.busy) {
+      RuntimeError e;
+      e.message = "Algebraic loop detected while solving the implicit equations of (" +
+                  describeObject(c.self) +
+                  "): a coefficient of the system reads one of its unknowns";
+      e.range = cs.stmt->range;
+      e.object = c.self;
+      throw e;
+    }
+    cs.busy = true;
+    struct Unbusy {
+      bool& b;
+      ~Unbusy() { b = false; }
+    } unbusy{cs.busy};
+    cs.u.resize(cs.stmt->unknownSlots.size());
+    const uint64_t at = solveEpoch_;
+    solveSystem(*cs.stmt, cs.u.data());
+    cs.epoch = at == solveEpoch_ ? at : 0;  // a write meanwhile: do not keep it
+  }
+  return cs.u[c.component];
 }
 
 // Reference 2015: the class, arguments and target are evaluated now, the object made later.
@@ -229,6 +278,7 @@ Value Machine::evalCollected(const Collected& c) {
     }
   } restore{*this, savedSelf, savedBase, savedFrame, locals, savedClass, savedField};
   try {
+    if (c.solve >= 0) return Value::real(solveComponent(c));
     if (c.expr >= 0) return eval(c.expr);
     if (bindingsOn) return readBound(c.obj, c.srcSlot);
     return store.slot(c.obj, c.srcSlot);
@@ -240,12 +290,14 @@ Value Machine::evalCollected(const Collected& c) {
 // --- equations as bindings (3.4) ----------------------------------------------------------
 
 void Machine::bindClear() {
+  ++solveEpoch_;
   ++bindEpoch_;
   bindings_.clear();
   ensureScratch();
 }
 
 void Machine::bindEquation(uint32_t obj, int32_t slot, uint32_t equation) {
+  ++solveEpoch_;
   Binding b;
   b.equation = static_cast<int32_t>(equation);
   uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
@@ -260,6 +312,7 @@ void Machine::bindEquation(uint32_t obj, int32_t slot, uint32_t equation) {
 }
 
 void Machine::bindValue(uint32_t obj, int32_t slot, Value v) {
+  ++solveEpoch_;
   Binding b;
   b.fixed = std::move(v);
   uint32_t abs = store.objects[obj].base + static_cast<uint32_t>(slot);
@@ -274,6 +327,7 @@ void Machine::bindValue(uint32_t obj, int32_t slot, Value v) {
 }
 
 void Machine::bindNewStore() {
+  ++solveEpoch_;
   for (Binding& b : bindings_) {
     b.state = 0;
     b.memo = Value();
@@ -317,6 +371,7 @@ Value Machine::readBound(uint32_t obj, int32_t slot) {
 // --- writes --------------------------------------------------------------------------------
 
 void Machine::checkedWrite(uint32_t obj, int32_t slot, Value v, SourceRange r) {
+  ++solveEpoch_;
   Value& cur = store.slot(obj, slot);
   const ClassInfo& c = m_->classes[static_cast<size_t>(store.objects[obj].cls)];
   const std::string& id = c.fields[static_cast<size_t>(slot)].id;

@@ -37,9 +37,11 @@ double at(const sim::Trace& t, size_t row, int col, int element = -1) {
 
 }  // namespace
 
+// Under traditional, and under the file's own default semantics (a 2015 file: reference-2015,
+// whose run ends at a fixed point with time >= endTime, 3.3).
 TEST(Examples, EveryExampleRunsToItsEndTime) {
   namespace fs = std::filesystem;
-  size_t n = 0;
+  size_t n = 0, own = 0;
   for (const auto& e : fs::directory_iterator(std::string(ACUMEN_SOURCE_DIR) + "/examples")) {
     if (e.path().extension() != ".acm") continue;
     ++n;
@@ -50,8 +52,17 @@ TEST(Examples, EveryExampleRunsToItsEndTime) {
     ASSERT_TRUE(r->sim) << e.path();
     EXPECT_EQ(r->status, sim::RunStatus::Finished) << e.path() << ": " << r->errorText();
     EXPECT_GT(r->time(), r->sim->state().endTime()) << e.path();
+    std::string id = chooseSemantics(*r->model, nullptr).info().id;
+    if (id == "traditional") continue;
+    ++own;
+    auto d = run(ss.str(), id);
+    ASSERT_TRUE(d->sim) << e.path();
+    EXPECT_EQ(d->status, sim::RunStatus::Finished)
+        << e.path() << " " << id << ": " << d->errorText();
+    EXPECT_GE(d->time(), d->sim->state().endTime()) << e.path() << " " << id;
   }
   EXPECT_GE(n, 10u);
+  EXPECT_GE(own, 3u);  // the 2015 examples run under reference-2015
 }
 
 TEST(Examples, BouncingBallLosesEnergyAtEveryImpact) {

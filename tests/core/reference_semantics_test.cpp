@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -379,6 +381,178 @@ TEST(Reference, HypothesisReport2015) {
   auto j = nlohmann::json::parse(log->reportJson());
   EXPECT_EQ(j["results"][0]["verdict"], "FALSE");
   EXPECT_TRUE(j["results"][0]["name"].is_null());
+}
+
+// --- implicit and lagrange (L 14.3) under Reference 2014 and 2015 ---------------------------
+// A SolveLinear is one equation per unknown (3.1), each with the inline ODEs of 2.4.
+
+// 2 x'' + 2 x = 0 with x(0) = 1: the solution of the 1x1 system is x'' = -(2x)/2 = -x exactly,
+// so the run is RK4 (3.5) on x' =[i] -x, x =[i] x', operation for operation: x = cos(t) up to
+// RK4's error. 2014 writes x'' from the store before the step (3.2), 2015 on the new state.
+TEST(Reference, ImplicitOscillatorIsRk4OnCosine) {
+  const char* model =
+      "model Main(simulator) =\n"
+      "initially x = 1, x' = 0, x'' = 0\n"
+      "always\n"
+      "  simulator.timeStep+ = 0.01, simulator.endTime+ = 3,\n"
+      "  implicit x''\n"
+      "    2*x'' + 2*x = 0\n"
+      "  end\n";
+  for (const char* sem : {"reference-2014", "reference-2015"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << r->errorText() << r->diagText();
+    const bool y2015 = std::strcmp(sem, "reference-2015") == 0;
+    const double h = 0.01, h2 = h / 2, h6 = h / 6;
+    double x = 1, v = 0, t = 0, before = 1;
+    // 2014: every continuous step until time >= 3; 2015: the steps until a fixed point at
+    // time >= 3 (the same count: no discrete change after time 0).
+    while (!(t >= 3)) {
+      const double k1x = v, k1v = -x;
+      const double x2 = x + k1x * h2, v2 = v + k1v * h2;
+      const double k2x = v2, k2v = -x2;
+      const double x3 = x + k2x * h2, v3 = v + k2v * h2;
+      const double k3x = v3, k3v = -x3;
+      const double x4 = x + k3x * h, v4 = v + k3v * h;
+      const double k4x = v4, k4v = -x4;
+      before = x;
+      v = v + (((k1v + k2v * 2.0) + k3v * 2.0) + k4v) * h6;
+      x = x + (((k1x + k2x * 2.0) + k3x * 2.0) + k4x) * h6;
+      t = t + h;
+    }
+    EXPECT_TRUE(sameDouble(r->time(), t)) << sem << " " << r->time() << " " << t;
+    EXPECT_TRUE(sameDouble(r->num("#0", "x"), x)) << sem << " " << r->num("#0", "x") << " " << x;
+    EXPECT_TRUE(sameDouble(r->num("#0", "x'"), v)) << sem;
+    EXPECT_NEAR(x, std::cos(t), 1e-9);
+    EXPECT_NEAR(v, -std::sin(t), 1e-9);
+    // The equation for x'': on the new state in 2015, one step old in 2014.
+    EXPECT_TRUE(sameDouble(r->num("#0", "x''"), y2015 ? -x : -before))
+        << sem << " " << r->num("#0", "x''");
+  }
+}
+
+// 3.3: the Initial step is a discrete step that applies the equations, so Reference 2015's
+// first store already has the solved x'' (2014 and 2013 show the initial 0 there).
+TEST(Reference, ImplicitHoldsInTheFirst2015Store) {
+  auto r = start(
+      "model Main(simulator) =\n"
+      "initially x = 0.5, x' = 0, x'' = 0\n"
+      "always implicit x'' 4*x'' + x = 0 end\n",
+      "reference-2015");
+  ASSERT_TRUE(r->sim);
+  std::vector<std::pair<ResultType, double>> steps;
+  testing::Run* raw = r.get();
+  r->sim->setStepObserver([&](const sim::State& st) {
+    if (steps.size() < 2) steps.push_back({st.resultType, raw->num("#0", "x''")});
+  });
+  ASSERT_EQ(r->sim->run(), sim::RunStatus::Finished) << r->errorText();
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].first, ResultType::Discrete);  // the Initial step wrote x''
+  EXPECT_EQ(steps[0].second, -0.125);
+  EXPECT_EQ(steps[1].first, ResultType::FixedPoint);  // then nothing changes at time 0
+  EXPECT_EQ(steps[1].second, -0.125);
+}
+
+// The times of the upward zero crossings of field `f` of `id`, interpolated between rows.
+std::vector<double> upCrossings(const testing::Run& r, const std::string& id,
+                                const std::string& f) {
+  const sim::Trace& tr = r.trace;
+  std::vector<double> ups;
+  for (size_t c = 0; c < tr.columnCount(); ++c) {
+    if (tr.objects()[tr.column(c).object].id != id || tr.column(c).field != f) continue;
+    for (size_t row = 1; row < tr.rowCount(); ++row) {
+      const Value* a = tr.value(row - 1, c);
+      const Value* b = tr.value(row, c);
+      if (!a || !b || !a->isNumber() || !b->isNumber()) continue;
+      double ya = a->asDouble(), yb = b->asDouble();
+      if (ya < 0 && yb >= 0 && tr.time(row) > tr.time(row - 1))
+        ups.push_back(tr.time(row - 1) + (tr.time(row) - tr.time(row - 1)) * (-ya / (yb - ya)));
+    }
+  }
+  return ups;
+}
+
+std::string readExample(const std::string& name) {
+  std::ifstream in(std::string(ACUMEN_SOURCE_DIR) + "/examples/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// examples/lagrange_pendulum_2015.acm (l = 1 m, amplitude pi/3, h = 0.001) under its own
+// default semantics and under Reference 2014: the period is 2 pi sqrt(l/g) K, K = 1.0731820
+// (the elliptic-integral factor of pi/3), and RK4 keeps the energy E = -m g l cos(pi/3).
+TEST(Reference, LagrangePendulumPeriodAndEnergy) {
+  std::string text = readExample("lagrange_pendulum_2015.acm");
+  ASSERT_FALSE(text.empty());
+  auto probe = compileOnly(text);
+  ASSERT_TRUE(probe->model) << probe->diagText();
+  EXPECT_EQ(chooseSemantics(*probe->model, nullptr).info().id, "reference-2015");
+  for (const char* sem : {"reference-2015", "reference-2014"}) {
+    auto r = run(text, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << r->errorText() << r->diagText();
+    std::vector<double> ups = upCrossings(*r, "#0.1", "a");
+    ASSERT_GE(ups.size(), 4u) << sem;
+    double period = (ups.back() - ups.front()) / static_cast<double>(ups.size() - 1);
+    EXPECT_NEAR(period, 2 * M_PI * std::sqrt(1 / 9.81) * 1.0731820, 1e-5) << sem;
+    const double e0 = -9.81 * std::cos(M_PI / 3);
+    EXPECT_NEAR(r->num("#0.1", "E"), e0, 1e-10) << sem;
+    EXPECT_GT(r->time(), 10.0) << sem;
+  }
+}
+
+// examples/lagrange_cartesian_pendulum.acm (x, z subject to the circle of radius l = 1) under
+// Reference 2015: the constraint holds, the energy is kept, and the multiplier, solved with
+// the accelerations in every store, is the rod tension m (g cos a + l a'^2)
+// = m (-g z + x'^2 + z'^2) / l.
+TEST(Reference, ConstrainedLagrangeHoldsTheCircleAndGivesTheTension) {
+  std::string text = readExample("lagrange_cartesian_pendulum.acm");
+  ASSERT_FALSE(text.empty());
+  auto r = run(text, "reference-2015");
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText() << r->diagText();
+  double x = r->num("#0.1", "x"), z = r->num("#0.1", "z");
+  double xd = r->num("#0.1", "x'"), zd = r->num("#0.1", "z'");
+  EXPECT_NEAR(x * x + z * z, 1.0, 1e-9);
+  EXPECT_NEAR(x * xd + z * zd, 0.0, 1e-8);
+  EXPECT_NEAR(r->num("#0.1", "E"), -9.81 * std::cos(M_PI / 3), 1e-8);
+  EXPECT_NEAR(r->num("#0.1", "lambda1"), -9.81 * z + xd * xd + zd * zd, 1e-7);
+  EXPECT_GT(r->num("#0.1", "lambda1"), 0.0);
+}
+
+// 3.4: a coefficient of the system that reads one of its unknowns (here through a child's
+// field that the parent's equation sets to x'') is an algebraic loop under Reference 2015;
+// 2014 reads stored values and runs.
+TEST(Reference, ImplicitCoefficientReadingItsUnknownIsALoopIn2015) {
+  const char* model =
+      "model C() =\n"
+      "initially f = 0\n"
+      "model Main(simulator) =\n"
+      "initially c = create C(), x = 1, x' = 0, x'' = 0\n"
+      "always\n"
+      "  c.f = x'',\n"
+      "  implicit x'' (2 + c.f^2)*x'' + x = 0 end\n";
+  auto r = run(model, "reference-2015");
+  EXPECT_EQ(r->status, sim::RunStatus::Error);
+  EXPECT_NE(r->errorText().find("Algebraic loop detected"), std::string::npos) << r->errorText();
+  auto r14 = run(model, "reference-2014");
+  EXPECT_EQ(r14->status, sim::RunStatus::Finished) << r14->errorText();
+}
+
+// 3.6: the unknowns are equations like any other: an equation of its own for one of them
+// conflicts with the system.
+TEST(Reference, ImplicitUnknownWithAnotherEquationConflicts) {
+  const char* model =
+      "model Main(simulator) =\n"
+      "initially x = 1, x' = 0, x'' = 0\n"
+      "always\n"
+      "  implicit x'' x'' + x = 0 end,\n"
+      "  x'' = 1\n";
+  for (const char* sem : {"reference-2014", "reference-2015"}) {
+    auto r = run(model, sem);
+    EXPECT_EQ(r->status, sim::RunStatus::Error) << sem;
+    EXPECT_NE(r->errorText().find("Repeated continuous assignment to variable (x'')"),
+              std::string::npos)
+        << sem << ": " << r->errorText();
+  }
 }
 
 }  // namespace
