@@ -52,6 +52,7 @@ class Traditional : public Semantics {
   }
   StepStatus step(const CompiledModel& m, State& s) const override { return stepTraditional(m, s); }
   bool symbolicDifWithoutBta() const override { return true; }  // HEAD's Reference 2013
+  bool stallingSteps() const override { return true; }
 };
 
 class ForwardEuler : public Semantics {

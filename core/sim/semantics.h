@@ -112,7 +112,17 @@ class Semantics {
   // The real Acumen's version of this semantics rejects the 2016 derivative notation
   // (symbolicDifWithoutBTA); ours runs it after the symbolic pass and warns (FIX-20).
   virtual bool symbolicDifWithoutBta() const { return false; }
+  // HEAD's Reference interpreters take a continuous step whatever simulator.timeStep holds:
+  // `time := time + timeStep` may leave time where it is (a step of 0, or one too small to
+  // change time), and the step still integrates and applies the continuous assignments. A
+  // semantics that says so is given such steps (Simulation::checkTime), at most
+  // kMaxStalledSteps in a row; the others report them as errors.
+  virtual bool stallingSteps() const { return false; }
 };
+
+// Continuous steps in a row that leave simulator.time unchanged, for the semantics with
+// stallingSteps(): more is the error that time does not advance.
+inline constexpr uint64_t kMaxStalledSteps = 10000;
 
 class SemanticsRegistry {
  public:

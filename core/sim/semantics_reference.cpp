@@ -590,6 +590,7 @@ class Reference : public Semantics {
   bool specialized() const override { return year_ == Year::R2015; }
   bool runs2015Only() const override { return year_ == Year::R2015; }
   bool symbolicDifWithoutBta() const override { return year_ == Year::R2014; }
+  bool stallingSteps() const override { return true; }
 
  private:
   Year year_;

@@ -135,25 +135,35 @@ bool Simulation::checkTime() {
   if (!hv.isNumber())
     return timeError("timeStep", "simulator.timeStep must be a number, not " + formatValue(hv));
   double h = hv.asDouble();
-  if (!(std::isfinite(h) && h > 0))
+  const bool stall = semantics_.stallingSteps();
+  if (!(std::isfinite(h) && (h > 0 || (stall && h == 0))))
     return timeError("timeStep", "simulator.timeStep is " + formatDouble(h) +
-                                     "; it must be a positive finite number");
+                                     (stall ? "; it must be a finite number >= 0"
+                                            : "; it must be a positive finite number"));
   if (std::isnan(e)) return timeError("endTime", "simulator.endTime is nan");
   if (std::isnan(t)) return timeError("time", "simulator.time is nan");
   if (t < lastTime_)
     return timeError("time", "simulator.time moved backwards, from " + formatDouble(lastTime_) +
                                  " to " + formatDouble(t));
-  if (!(t + h > t))
+  const bool stalled = !(t + h > t);
+  if (!stalled) {
+    stalledSteps_ = 0;
+  } else if (!stall || ++stalledSteps_ > kMaxStalledSteps) {
     return timeError("timeStep", "simulator.timeStep = " + formatDouble(h) +
                                      " does not advance simulator.time = " + formatDouble(t) +
-                                     " (time + timeStep == time in double precision)");
+                                     " (time + timeStep == time in double precision)" +
+                                     (stall ? " for " + std::to_string(kMaxStalledSteps) +
+                                                  " continuous steps in a row"
+                                            : std::string()));
+  }
   uint64_t limit = s.limits.maxTimeSteps;
   double left = limit > timeSteps_ ? static_cast<double>(limit - timeSteps_) : 0.0;
   double needed = (e - t) / h;
   // The projection is judged once, before the first continuous step: a model that shrinks its
   // time step as it goes (Achilles and the tortoise) would otherwise be refused mid-run for steps
   // it never takes. After that only the steps actually taken count against the limit.
-  bool refuse = timeSteps_ == 0 ? needed > left : left <= 0.0;
+  // A step that leaves time unchanged projects nothing (the stall count bounds those).
+  bool refuse = timeSteps_ == 0 && !stalled ? needed > left : left <= 0.0;
   if (refuse) {
     // Blame what was set on the command line, else an absurd end time, else the time step.
     bool blameEnd = options_.endTime && !options_.timeStep   ? true

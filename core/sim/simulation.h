@@ -96,6 +96,7 @@ class Simulation {
 
   double lastTime_ = -std::numeric_limits<double>::infinity();  // after the last continuous step
   uint64_t timeSteps_ = 0;                                      // continuous steps so far
+  uint64_t stalledSteps_ = 0;  // continuous steps in a row that left time unchanged
 
   void emitRow();
   void applyOverrides();

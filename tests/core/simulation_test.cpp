@@ -136,3 +136,66 @@ TEST(Simulation, ErrorInMainsPrivateSection) {
   EXPECT_EQ(r->status, sim::RunStatus::Error);
   EXPECT_NE(r->errorText().find("operator / is not defined"), std::string::npos) << r->errorText();
 }
+
+// HEAD's Reference interpreters (2013, 2014, 2015) take a continuous step whatever the time
+// step: a step of 0 leaves time where it is and still runs the continuous phase (the recorded
+// Achilles-and-the-tortoise results depend on it). The counter k = k + 1 counts the continuous
+// steps: one of 0.25, three of 0, then 0.25 until the end rule (traditional: time > 1;
+// reference-2014: time >= 1, the equation written after each step from the store before it).
+TEST(Simulation, ReferenceSemanticsTakeZeroSteps) {
+  const char* model =
+      "model Main(simulator) =\n"
+      "initially k = 0, x = 0, x' = 1\n"
+      "always\n"
+      "  k = k + 1, x' = 1, simulator.endTime+ = 1,\n"
+      "  if k >= 1 && k < 4 then simulator.timeStep+ = 0 else simulator.timeStep+ = 0.25\n";
+  struct Case {
+    const char* sem;
+    double time, k;
+  };
+  for (Case c : {Case{"traditional", 1.25, 8}, Case{"reference-2014", 1.0, 7}}) {
+    auto r = run(model, c.sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << c.sem << ": " << r->errorText();
+    EXPECT_EQ(r->time(), c.time) << c.sem;
+    EXPECT_EQ(r->num("#0", "k"), c.k) << c.sem;
+    EXPECT_EQ(r->num("#0", "x"), c.time) << c.sem;  // the zero steps integrate nothing
+    EXPECT_EQ(r->sim->state().store().slot(Store::kSimulator, kSimTimeStep).asDouble(), 0.25);
+  }
+  // The solver semantics report a zero step at its assignment.
+  const char* zero =
+      "model Main(simulator) =\n"
+      "initially x = 0, x' = 1\n"
+      "always\n"
+      "  x' = 1,\n"
+      "  if x > 0.5 then simulator.timeStep+ = 0 noelse\n";
+  for (const char* sem : {"rk4", "dopri45", "bdf"}) {
+    auto r = run(zero, sem);
+    EXPECT_EQ(r->status, sim::RunStatus::Error) << sem;
+    EXPECT_NE(r->errorText().find("positive finite number"), std::string::npos)
+        << sem << ": " << r->errorText();
+    ASSERT_NE(r->sim->error(), nullptr) << sem;
+    EXPECT_EQ(r->file->lineCol(r->sim->error()->range.begin).line, 5u) << sem;
+  }
+}
+
+// A time step that stays 0 would make the Reference semantics loop for ever (HEAD does): after
+// kMaxStalledSteps continuous steps in a row that leave time unchanged the run stops.
+TEST(Simulation, ZeroStepsForeverAreAnError) {
+  auto r =
+      run("class Main(simulator)\n"
+          "  private n := 0 end\n"
+          "  n = n + 1;\n"
+          "  if simulator.time > 0.5  simulator.timeStep := 0  end\n"
+          "end\n");
+  ASSERT_EQ(r->status, sim::RunStatus::Error);
+  EXPECT_NE(r->errorText().find("does not advance simulator.time"), std::string::npos)
+      << r->errorText();
+  EXPECT_NE(r->errorText().find("for 10000 continuous steps in a row"), std::string::npos)
+      << r->errorText();
+  ASSERT_NE(r->sim->error(), nullptr);
+  LineCol at = r->file->lineCol(r->sim->error()->range.begin);
+  EXPECT_EQ(at.line, 4u);  // the assignment `simulator.timeStep := 0`
+  EXPECT_EQ(at.column, 28u);
+  // 50 steps of 0.01 (their sum is 0.5000000000000002 > 0.5), then the stalled ones.
+  EXPECT_EQ(r->num("#0", "n"), 50.0 + static_cast<double>(sim::kMaxStalledSteps));
+}
