@@ -48,7 +48,7 @@ enum class KOp : uint8_t {
   Not,        // on 1.0 / 0.0
   Select,     // d = c ? a : b
   FailNe,     // lane fails where c && !(a == b) (a conflicting second write)
-  FailIf,     // lane fails where a (a switch without a matching case)
+  FailIf,     // lane fails where a (fn 0: a switch without a matching case; 1: integer range)
   Pend,       // discrete assignment pends[a] where mask c
   Integrate,  // d = a + b*h (h in register c), the lane failing where d is not finite
   Block,      // when no lane has mask a, jump to the EndBlock at instruction b
@@ -66,6 +66,24 @@ struct KInstr {
 // builtins.cpp and a double's result agree).
 enum class KShape : uint8_t { Num, Vec, Str, Int };
 
+// A value built at commit from registers and constants, as the tree walk builds it: a `_3D`
+// scene (vectors of strings, numbers and vectors), an integer, a string or a boolean written by
+// an equation. Items in pre-order; a Vec item is followed by its `a` elements.
+struct KTItem {
+  enum Kind : uint8_t {
+    Num,    // a double register
+    Int,    // a register holding an integer (its exact double)
+    Bool,   // a register holding 0.0 / 1.0
+    Str,    // a register holding a Kernel::strings index
+    Const,  // Kernel::values[a]
+    Vec,    // a vector of the next `a` items (each with its own elements)
+  } kind = Num;
+  uint32_t a = 0;
+};
+struct KTemplate {
+  std::vector<KTItem> items;
+};
+
 // A field the kernel reads or writes: a slot of self, or field `name` of the object held in
 // self's slot `base`.
 struct KLoc {
@@ -81,6 +99,12 @@ struct KLoc {
   bool stamp = false;           // someone else may write it in the same traversal
   std::vector<uint32_t> final;  // registers holding the value at the end
   uint32_t dirty = 0;           // register: written on this lane (kAlways: on every lane)
+  // Written as built values (KTemplate), not as registers: per write, the template and the
+  // mask register of the lanes it is taken on (kAlways: every lane); a lane takes at most one
+  // (a second write fails the lane: the tree walk compares the values). `final` then lists
+  // every register the templates and masks read.
+  bool tree = false;
+  std::vector<std::pair<uint32_t, uint32_t>> trees;
 };
 
 // A discrete assignment: loc := value.
@@ -110,10 +134,17 @@ struct Kernel {
   std::vector<double> constRegs;  // constant values, in registers constRegIndex
   std::vector<uint32_t> constRegIndex;
   std::vector<std::string> strings;  // Str registers hold an index into this
+  std::vector<Value> stringValues;   // the same, as values (for KTItem::Str)
+  std::vector<KTemplate> templates;  // built values (KLoc::trees)
+  std::vector<Value> values;         // their constants (KTItem::Const)
+  // The most values one vector literal of the body builds, nested vectors' values included
+  // (the tree walk's max-vector-length check): a kernel over the limit is not used.
+  uint64_t maxVectorValues = 0;
   uint32_t regCount = 0;
   int32_t hReg = -1;                          // register of simulator.timeStep (integrations)
   std::vector<uint32_t> loadList, storeList;  // locations loaded; written or integrated
   bool batchable() const { return bases.empty(); }
+  bool hasTrees() const { return !templates.empty(); }
 };
 
 inline constexpr uint32_t kAlways = 0xffffffffu;  // KLoc::dirty: written on every lane
@@ -122,12 +153,18 @@ inline constexpr uint32_t kKernelLanes = 64;
 // Compiles class `cls`'s body for `ph`, with field shapes taken from object `sample`; nullopt
 // when the body uses anything the kernel does not do (the interpreter then runs it; `*at`, when
 // given, is set to the innermost statement it could not compile, empty for the appended
-// integration). `contDynNames[name]`: a continuous assignment somewhere writes `o.name` for
-// another object.
+// integration; `*why`, when given, to what it could not compile there, for the kernel report).
+// `contDynNames[name]`: a continuous assignment somewhere writes `o.name` for another object;
+// `changedNames[name]`: some class assigns a field of that name (in any phase, of itself or of
+// another object) or integrates it (a field of another object holding an integer is read as
+// an integer parameter only when no class changes a field of its name).
+// A vector literal of more than `maxVectorLength` values is left to the tree walk (its error).
 std::optional<Kernel> compileKernel(const CompiledModel& m, int32_t cls, Phase ph,
                                     bool skipIntegration, const Store& store, uint32_t sample,
                                     const std::vector<bool>& contDynNames,
-                                    SourceRange* at = nullptr);
+                                    const std::vector<bool>& changedNames,
+                                    SourceRange* at = nullptr, std::string* why = nullptr,
+                                    size_t maxVectorLength = SIZE_MAX);
 
 // A readable listing (tests and debugging).
 std::string disassembleKernel(const CompiledModel& m, const Kernel& k);

@@ -329,8 +329,15 @@ void Machine::runBody(uint32_t obj, Phase ph) {
     if (!ks->k.code.empty() || !ks->k.locs.empty()) runKernel1(*ks, obj);  // else nothing to do
     return;
   }
-  if (kernelsOn() && !kernels_.empty())  // (the kernel report: objects of uncompiled classes)
-    ++kernels_[kernelIndex(store.objects[obj].cls, ph)].lanesFailed;
+  // The kernel report: objects of uncompiled classes, and those run with kernels off.
+  ensureKernelSlots();
+  KernelSlot& ks = kernels_[kernelIndex(store.objects[obj].cls, ph)];
+  if (kernelsOn()) {
+    ++ks.lanesFailed;
+    ++ks.fell[static_cast<size_t>(Fallback::NotCompiled)];
+  } else {
+    ++ks.fell[static_cast<size_t>(kernelsOffReason())];
+  }
   runBodyGeneric(obj, ph);
 }
 

@@ -136,6 +136,47 @@ struct InitRecord {
   SourceRange range;  // the argument or the initialiser
 };
 
+// Why an object the accelerator was asked to run went through the tree walk instead (the kernel
+// report, Machine::kernelStats). The first five: no kernel ran at all; the rest: a kernel lane
+// that failed before any effect.
+enum class Fallback : uint8_t {
+  EngineReference,   // Engine::Reference: the interpreter alone
+  GuardSampling,     // a traversal recording guards for zero crossings (the solver semantics)
+  Body2012,          // Traditional 2012's local expansion and immediate writes
+  ForwardEuler,      // continuous writes deferred to the end of the traversal
+  Collect,           // Reference 2014/2015's collect mode
+  NotCompiled,       // the class body did not compile (KernelStat::stoppedAt says where, and why)
+  FieldKind,         // a field held another kind (or vector length, or string) than compiled
+  Reference,         // an object reference: not an object, dead, self, not a child, two names
+  TimeStep,          // simulator.timeStep not a double
+  WrittenElsewhere,  // a field another object wrote in this traversal (the conflict check)
+  Conflict,          // a second continuous write with another value
+  NanState,          // NaN or an infinity reaching a state variable
+  NanPair,           // a sum or product of two NaNs (which one comes out is the tree walk's)
+  NativeNan,         // native code's superset test: a NaN sum or product
+  NoCase,            // a switch without a matching case
+  IntRange,          // integer arithmetic leaving 32 bits (where it would wrap)
+  Count
+};
+inline constexpr size_t kFallbackCount = static_cast<size_t>(Fallback::Count);
+const char* fallbackText(Fallback f);
+inline bool kernelTried(Fallback f) {
+  return f >= Fallback::NotCompiled;
+}
+
+// One class and variant (discrete, continuous, derivatives) in the kernel report: the objects
+// each path completed and those the tree walk ran, by reason.
+struct KernelStat {
+  std::string cls, variant;
+  bool compiled = false;
+  uint64_t batch = 0, threaded = 0, native = 0;  // completed as batch lanes, single objects
+  uint64_t interpreted[kFallbackCount] = {};     // run by the tree walk, by reason
+  std::string stoppedAt;                         // not compiled: "line:column: statement: why"
+  size_t nativeBytes = 0;
+  uint64_t fellBack() const;  // tree walk runs of a tried kernel (NotCompiled included)
+  uint64_t kernelsOff() const;
+};
+
 class Machine {
  public:
   explicit Machine(const CompiledModel& m) : m_(&m) {}
@@ -293,6 +334,11 @@ class Machine {
     // that could not be compiled (empty: the appended integration).
     uint64_t lanesRun = 0, lanesFailed = 0;
     SourceRange offAt;
+    std::string offWhy;  // what could not be compiled at offAt
+    // The kernel report's detail: lanes completed by the batch, single-object (threaded) and
+    // native paths, and the objects the tree walk ran, by reason.
+    uint64_t batchLanes = 0, threadedLanes = 0, nativeLanes = 0;
+    uint64_t fell[kFallbackCount] = {};
     // The last single object's resolved fields, valid while the tree and its references
     // are unchanged.
     uint32_t cacheObj = kNoObject;
@@ -320,6 +366,7 @@ class Machine {
     std::vector<std::pair<Value*, const double*>> overwrites1;  // a number, on every run
     std::vector<std::pair<Value*, const double*>> fresh1;       // the same, not loaded
     std::vector<uint32_t> stampChecks1;  // Store1 entries to check against the write stamps
+    std::vector<std::pair<Value*, uint32_t>> treeStores1;  // built values: field, location
     // The native code's tables (kernel_jit.h, NativeArgs).
     std::vector<std::pair<const Value*, double*>> vecLoads1;
     std::vector<std::pair<const Value*, uint64_t>> bases1;   // base fields, the objects bound
@@ -342,14 +389,16 @@ class Machine {
   };
 
  public:
-  // Per class and variant: lanes run by kernels and lanes that fell back (tests, profiling).
+  // Per class and variant: lanes run by kernels and lanes that fell back (tests, profiling,
+  // acumen-cli run --stats); kernelReport is kernelStats as text.
+  std::vector<KernelStat> kernelStats() const;
   std::string kernelReport() const;
 
  private:
   std::vector<KernelSlot> kernels_;
-  std::vector<bool> contDynNames_;
-  std::vector<uint32_t> kAbs_, kObj_;  // per lane and location: absolute slot, object
-  std::vector<uint32_t> kBaseObj_;     // per lane and base
+  std::vector<bool> contDynNames_, changedNames_;  // per name (compileKernel)
+  std::vector<uint32_t> kAbs_, kObj_;              // per lane and location: absolute slot, object
+  std::vector<uint32_t> kBaseObj_;                 // per lane and base
   std::vector<std::pair<uint32_t, uint32_t>> kPend_;  // (lane, pend) in execution order
   uint8_t kFailed_[kKernelLanes] = {};
   bool kernelPrologueSelf(const Kernel& k, double* R, const uint32_t* bases, uint32_t n,
@@ -384,7 +433,16 @@ class Machine {
   void runKernel1(KernelSlot& ks, uint32_t obj);
   uint32_t runNative(KernelSlot& ks);
   bool kernelSetup(KernelSlot& ks, uint32_t stride, uint32_t lanes);
-  void runKernelFallback(KernelSlot& ks, uint32_t obj);
+  void runKernelFallback(KernelSlot& ks, uint32_t obj, Fallback why);
+  Fallback kernelsOffReason() const;
+  Fallback nativeFailure(KernelSlot& ks, uint32_t obj);
+  void ensureKernelSlots();
+  // Why lane `lane` of the code just run failed (its registers hold the values): the first
+  // failing test in program order, skipping the blocks no lane of the n took.
+  Fallback codeFailure(const Kernel& k, const double* R, uint32_t stride, uint32_t lane,
+                       uint32_t n) const;
+  Fallback kWhy_[kKernelLanes] = {};            // per lane of a batch: why its prologue failed
+  Fallback prologueWhy_ = Fallback::FieldKind;  // set by kernelPrologue when it fails
   void runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n,
                  uint32_t stride);
   // Per parent: for each child, the length of the run of childless siblings of its class
@@ -429,6 +487,7 @@ class Machine {
   bool kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj, bool native);
   void bindSingle(KernelSlot& ks, double* R);
   bool kernelCommit1(KernelSlot& ks);
+  void commitTrees1(KernelSlot& ks);  // the built values (KLoc::tree) of a single object
   void compileJit(KernelSlot& ks);
   static void nativePend(void* machine, uint32_t pend);
   JitPlan::Pend nativePendPlan(const KPend& p) const;

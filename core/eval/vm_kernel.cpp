@@ -13,10 +13,25 @@
 
 namespace acumen {
 
-Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t sample) {
+void Machine::ensureKernelSlots() {
   if (kernels_.empty()) {
     kernels_.resize(m_->classes.size() * 3);
     contDynNames_.assign(m_->names.size(), false);
+    changedNames_.assign(m_->names.size(), false);
+    auto changed = [&](int32_t name) {
+      if (name >= 0) changedNames_[static_cast<size_t>(name)] = true;
+    };
+    for (const ClassInfo& c : m_->classes) {
+      forEachStmt(c.body, [&](const CStmt& st) {
+        if (st.op == StmtOp::AssignSelf || st.op == StmtOp::CreateAssign)
+          if (st.slot >= 0) changed(m_->nameId(c.fields[static_cast<size_t>(st.slot)]));
+        if (st.op == StmtOp::AssignDyn || st.op == StmtOp::CreateAssign) changed(st.name);
+      });
+      for (const Integration& in : c.integrations)
+        changed(m_->nameId(c.fields[static_cast<size_t>(in.target)]));
+      for (size_t f = 0; f < c.fields.size(); ++f)
+        if (c.hasDerivative[f]) changed(m_->nameId(c.fields[f]));
+    }
     // Names some continuous assignment writes as a field of another object (`o.x = e`). A
     // field with any other name is written, in a continuous traversal, by its own object only,
     // so a kernel needs no conflict stamps for it.
@@ -26,12 +41,16 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
           contDynNames_[static_cast<size_t>(st.name)] = true;
       });
   }
+}
+
+Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t sample) {
+  ensureKernelSlots();
   bool skip = ph == Phase::Continuous && config.skipIntegration;
   KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
   if (ks.state == KernelSlot::Ready) return &ks;
   if (ks.state == KernelSlot::Off) return nullptr;
-  std::optional<Kernel> k =
-      compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_, &ks.offAt);
+  std::optional<Kernel> k = compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_,
+                                          changedNames_, &ks.offAt, &ks.offWhy, maxVectorLength);
   ++kernelsVersion_;  // (a recorded traversal did not know this kernel's state)
   if (!k) {
     ks.state = KernelSlot::Off;
@@ -57,6 +76,7 @@ bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32
   const size_t nb = k.bases.size(), nl = k.locs.size();
   uint32_t* bobj = kBaseObj_.data() + lane * nb;
   for (size_t b = 0; b < nb; ++b) {
+    prologueWhy_ = Fallback::Reference;
     const Value& ref = store.slots[sbase + static_cast<uint32_t>(k.bases[b].slot)];
     if (!ref.isObject()) return false;
     uint32_t o = ref.objectIndex();
@@ -79,6 +99,7 @@ bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32
       const ObjectRec& r = store.objects[o];
       // Writing the simulator's fields in a continuous step would change the time step the
       // integration reads; the tree walk does that in its order.
+      prologueWhy_ = Fallback::Reference;
       if (l.written && o == Store::kSimulator) return false;
       int32_t s = m_->classes[static_cast<size_t>(r.cls)].slotByName[static_cast<size_t>(l.name)];
       if (s < 0) return false;
@@ -86,6 +107,7 @@ bool Machine::kernelPrologue(const Kernel& k, double* R, uint32_t stride, uint32
     }
     abs[li] = a;
     objs[li] = o;
+    prologueWhy_ = Fallback::FieldKind;
     if (l.loaded && !loadLoc(k, l, R, stride, lane, store.slots[a])) return false;
   }
   return true;
@@ -119,8 +141,10 @@ bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj, bool nati
       bad |= static_cast<uint32_t>(src->kind()) ^ static_cast<uint32_t>(ValueKind::Double);
       *dst = src->rawDouble();
     }
+    prologueWhy_ = Fallback::FieldKind;
     if (bad) return false;
   }
+  prologueWhy_ = Fallback::FieldKind;
   for (const KernelSlot::Load1& l : ks.loads1)
     if (!(native && l.shape == KShape::Vec) && !loadLoc(k, k.locs[l.loc], R, 1, 0, *l.src))
       return false;
@@ -167,8 +191,13 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
   ks.stampChecks1.clear();
   ks.overwrites1.clear();
   ks.fresh1.clear();
+  ks.treeStores1.clear();
   for (uint32_t li : k.storeList) {
     const KLoc& l = k.locs[li];
+    if (l.tree) {  // built after the code (native or not), by commitTrees1
+      ks.treeStores1.push_back({slots + kAbs_[li], li});
+      continue;
+    }
     KernelSlot::Store1 st{slots + kAbs_[li],
                           R + l.final[0],
                           l.dirty == kAlways ? nullptr : R + l.dirty,
@@ -218,6 +247,53 @@ void storeVector(Value& dst, const KLoc& l, const double* R, size_t stride, uint
 }
 }  // namespace
 
+namespace {
+// The value of template t on one lane, built as the tree walk builds it (the same kinds, the
+// same bits); pos moves past the item.
+Value buildItem(const Kernel& k, const KTemplate& t, size_t& pos, const double* R, size_t stride,
+                uint32_t lane) {
+  const KTItem& it = t.items[pos++];
+  const double x = it.kind == KTItem::Const || it.kind == KTItem::Vec
+                       ? 0.0
+                       : R[static_cast<size_t>(it.a) * stride + lane];
+  switch (it.kind) {
+    case KTItem::Num:
+      return Value::real(x);
+    case KTItem::Int:
+      return Value::integer(static_cast<int32_t>(x));
+    case KTItem::Bool:
+      return Value::boolean(x != 0.0);
+    case KTItem::Str:
+      return k.stringValues[static_cast<size_t>(x)];
+    case KTItem::Const:
+      return k.values[it.a];
+    case KTItem::Vec: {
+      ValueVec es(it.a);
+      for (uint32_t j = 0; j < it.a; ++j) es[j] = buildItem(k, t, pos, R, stride, lane);
+      return Value::vector(std::move(es));
+    }
+  }
+  return Value();
+}
+
+// A built location's value into its field, on a lane where it is written (the one write
+// whose mask is set).
+void commitTree(const Kernel& k, const KLoc& l, Value& dst, const double* R, size_t stride,
+                uint32_t lane) {
+  for (const auto& [t, mask] : l.trees) {
+    if (mask != kAlways && R[static_cast<size_t>(mask) * stride + lane] == 0.0) continue;
+    size_t pos = 0;
+    dst = buildItem(k, k.templates[t], pos, R, stride, lane);
+    return;
+  }
+}
+}  // namespace
+
+void Machine::commitTrees1(KernelSlot& ks) {
+  for (const auto& [dst, li] : ks.treeStores1)
+    commitTree(ks.k, ks.k.locs[li], *dst, ks.regs.data(), 1, 0);
+}
+
 bool Machine::kernelCommit1(KernelSlot& ks) {
   for (uint32_t i : ks.stampChecks1) {
     const KernelSlot::Store1& st = ks.stores1[i];
@@ -237,6 +313,7 @@ bool Machine::kernelCommit1(KernelSlot& ks) {
     }
     if (st.stamp) eStamp_[st.abs] = eEpoch_;
   }
+  commitTrees1(ks);
   return true;
 }
 
@@ -332,10 +409,23 @@ void commitColumn(const KLoc& l, const double* src, const double* dirty, uint32_
 // Commits every lane at once when none of them fell back (the common case): the lanes are
 // independent, so the order of their commits does not matter.
 bool Machine::kernelCommitSelf(const Kernel& k, const double* R, uint32_t n) {
-  for (const KLoc& l : k.locs)  // stamped or vector fields: the per-lane commit
-    if ((l.written || l.integrated) && (l.stamp || l.shape != KShape::Num)) return false;
+  for (const KLoc& l : k.locs)  // stamped fields: the per-lane commit
+    if ((l.written || l.integrated) && l.stamp) return false;
   for (const KLoc& l : k.locs) {
     if (!(l.written || l.integrated)) continue;
+    if (l.tree || l.shape != KShape::Num) {  // vectors and built values, lane by lane
+      const size_t slot = static_cast<size_t>(l.slot);
+      for (uint32_t i = 0; i < n; ++i) {
+        if (l.dirty != kAlways && R[static_cast<size_t>(l.dirty) * kKernelLanes + i] == 0.0)
+          continue;
+        Value& v = kStride_ ? kFirst_[slot + i * kStride_] : kLanePtr_[i][slot];
+        if (l.tree)
+          commitTree(k, l, v, R, kKernelLanes, i);
+        else
+          storeVector(v, l, R, kKernelLanes, i);
+      }
+      continue;
+    }
     const double* src = R + static_cast<size_t>(l.final[0]) * kKernelLanes;
     const double* dirty =
         l.dirty == kAlways ? nullptr : R + static_cast<size_t>(l.dirty) * kKernelLanes;
@@ -500,7 +590,9 @@ bool Machine::kernelCommit(const Kernel& k, const double* R, uint32_t stride, ui
     const KLoc& l = k.locs[li];
     if (!dirty(l)) continue;
     Value& v = store.slots[abs[li]];
-    if (l.shape == KShape::Num) {
+    if (l.tree) {
+      commitTree(k, l, v, R, stride, lane);
+    } else if (l.shape == KShape::Num) {
       if (l.loaded)  // the prologue saw a Double here
         v.overwriteDouble(R[static_cast<size_t>(l.final[0]) * stride + lane]);
       else
@@ -715,30 +807,36 @@ void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
       ks.loads1.size() == ks.vecLoads1.size()) {
     if (uint32_t rc = runNative(ks); rc != kNativeRebind) {
       ++ks.lanesRun;
-      if (rc != kNativeOk) return runKernelFallback(ks, obj);
+      if (rc != kNativeOk) return runKernelFallback(ks, obj, nativeFailure(ks, obj));
       if (k.phase == Phase::Discrete) {
         size_t next = 0;
         kernelReplay(k, ks.regs.data(), 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
+      } else if (!ks.treeStores1.empty()) {
+        commitTrees1(ks);
       }
+      ++ks.nativeLanes;
       return;
     }
   }
   const bool native = ks.native != nullptr;
-  if (!kernelSetup(ks, 1, 1)) return runKernelFallback(ks, obj);
+  if (!kernelSetup(ks, 1, 1)) return runKernelFallback(ks, obj, Fallback::TimeStep);
   double* R = ks.regs.data();  // (laid out by kernelSetup)
-  if (!kernelPrologue1(ks, R, obj, native)) return runKernelFallback(ks, obj);
+  if (!kernelPrologue1(ks, R, obj, native)) return runKernelFallback(ks, obj, prologueWhy_);
   kPend_.clear();
   if (native) {
-    if (runNative(ks) != kNativeOk) return runKernelFallback(ks, obj);
+    if (runNative(ks) != kNativeOk) return runKernelFallback(ks, obj, nativeFailure(ks, obj));
   } else if (kernelCode1(ks)) {
-    return runKernelFallback(ks, obj);
+    return runKernelFallback(ks, obj, codeFailure(k, R, 1, 0, 1));
   }
   if (k.phase == Phase::Discrete) {
     size_t next = 0;
     kernelReplay(k, R, 1, 0, next, ks.cacheAbs.data(), ks.cacheObjs.data());
   } else if (!native && !kernelCommit1(ks)) {  // (the native code stores itself)
-    return runKernelFallback(ks, obj);
+    return runKernelFallback(ks, obj, Fallback::WrittenElsewhere);
+  } else if (native) {
+    commitTrees1(ks);  // (what the native code cannot build)
   }
+  ++(native ? ks.nativeLanes : ks.threadedLanes);
   if (!native && ks.jit == KernelSlot::JitUntried && ks.lanesRun >= jitThreshold) compileJit(ks);
 }
 
@@ -811,9 +909,68 @@ void Machine::configure(const EngineOptions& o) {
   printSink = o.print;
 }
 
-void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj) {
+void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj, Fallback why) {
   ++ks.lanesFailed;
+  ++ks.fell[static_cast<size_t>(why)];
   runBodyGeneric(obj, ks.k.phase);
+}
+
+// Native code failed a lane without saying why: the interpreted kernel on the same object
+// tells (its test is exact where the native one is a superset: a NaN sum or product). Rare,
+// so the cost does not matter; it has no effect (pends dropped, nothing committed).
+Fallback Machine::nativeFailure(KernelSlot& ks, uint32_t obj) {
+  if (!kernelSetup(ks, 1, 0)) return Fallback::TimeStep;
+  double* R = ks.regs.data();
+  if (!kernelPrologue1(ks, R, obj, false)) return prologueWhy_;
+  kPend_.clear();
+  const bool failed = kernelCode1(ks);
+  kPend_.clear();
+  if (!failed) {
+    for (uint32_t i : ks.stampChecks1) {
+      const KernelSlot::Store1& st = ks.stores1[i];
+      if ((!st.dirty || *st.dirty != 0.0) && eStamp_[st.abs] == eEpoch_)
+        return Fallback::WrittenElsewhere;
+    }
+    return Fallback::NativeNan;
+  }
+  return codeFailure(ks.k, R, 1, 0, 1);
+}
+
+Fallback Machine::codeFailure(const Kernel& k, const double* R, uint32_t stride, uint32_t lane,
+                              uint32_t n) const {
+  auto at = [&](uint32_t r) { return R[static_cast<size_t>(r) * stride + lane]; };
+  for (size_t pc = 0; pc < k.code.size(); ++pc) {
+    const KInstr& in = k.code[pc];
+    switch (in.op) {
+      case KOp::Add:
+      case KOp::Mul:
+        if (at(in.a) != at(in.a) && at(in.b) != at(in.b)) return Fallback::NanPair;
+        break;
+      case KOp::FailNe:
+        if ((in.c == kAlways || at(in.c) != 0.0) && !(at(in.a) == at(in.b)))
+          return Fallback::Conflict;
+        break;
+      case KOp::FailIf:
+        if (at(in.a) != 0.0)
+          return in.fn == 1   ? Fallback::IntRange
+                 : in.fn == 2 ? Fallback::Conflict
+                              : Fallback::NoCase;
+        break;
+      case KOp::Integrate:
+        if (!(at(in.d) - at(in.d) == 0.0)) return Fallback::NanState;
+        break;
+      case KOp::Block: {  // skipped only when no lane of the batch took it
+        bool taken = false;
+        for (uint32_t i = 0; i < n && !taken; ++i)
+          taken = R[static_cast<size_t>(in.a) * stride + i] != 0.0;
+        if (!taken) pc = in.b;
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  return Fallback::NativeNan;  // (not reached: a lane fails at one of the tests above)
 }
 
 void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* bases, uint32_t n,
@@ -827,8 +984,12 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   if (bases && k.bases.empty() && hOk && kernelPrologueSelf(k, R, bases, n, stride)) {
     kPend_.clear();
     if (!batchCodeFast(k, R, n)) {
-      if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, n)) return;
+      if (k.phase == Phase::Continuous && kernelCommitSelf(k, R, n)) {
+        ks.batchLanes += n;
+        return;
+      }
       if (k.phase == Phase::Discrete) {
+        ks.batchLanes += n;
         if (kPend_.empty()) return;
         for (const auto& [lane, p] : kPend_) {  // the assigned lanes' targets, then replay
           uint32_t li = k.pends[p].loc;
@@ -847,6 +1008,7 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   bool any = false;
   for (uint32_t i = 0; i < n; ++i) {
     kFailed_[i] = !hOk || !kernelPrologue(k, R, kKernelLanes, i, objs[i]);
+    kWhy_[i] = !hOk ? Fallback::TimeStep : kFailed_[i] ? prologueWhy_ : Fallback::Count;
     any = any || !kFailed_[i];
   }
   kPend_.clear();
@@ -854,45 +1016,148 @@ void Machine::runKernel(KernelSlot& ks, const uint32_t* objs, const uint32_t* ba
   sortPending(n);
   size_t next = 0;
   for (uint32_t i = 0; i < n; ++i) {
+    Fallback why = kWhy_[i];
     if (!kFailed_[i]) {
       if (k.phase == Phase::Discrete) {
         kernelReplay(k, R, kKernelLanes, i, next, kAbs_.data() + i * nl, kObj_.data() + i * nl);
+        ++ks.batchLanes;
         continue;
       }
-      if (kernelCommit(k, R, kKernelLanes, i)) continue;
+      if (kernelCommit(k, R, kKernelLanes, i)) {
+        ++ks.batchLanes;
+        continue;
+      }
+      why = Fallback::WrittenElsewhere;
+    } else if (why == Fallback::Count) {  // the prologue passed: the code failed the lane
+      why = codeFailure(k, R, kKernelLanes, i, n);
     }
     while (next < kPend_.size() && kPend_[next].first == i) ++next;
-    ++ks.lanesFailed;
-    runBodyGeneric(objs[i], k.phase);
+    runKernelFallback(ks, objs[i], why);
   }
 }
 
-std::string Machine::kernelReport() const {
-  std::string out;
+const char* fallbackText(Fallback f) {
+  static const char* texts[] = {
+      "engine reference",
+      "guard sampling",
+      "Traditional 2012",
+      "forward Euler",
+      "collect mode",
+      "not compiled",
+      "a field of another kind than compiled",
+      "an object reference",
+      "simulator.timeStep not a double",
+      "a field another object wrote",
+      "a second write with another value",
+      "NaN or infinity into a state variable",
+      "a sum or product of two NaNs",
+      "a NaN sum or product (native code)",
+      "no matching case",
+      "integer arithmetic beyond 32 bits",
+  };
+  static_assert(sizeof(texts) / sizeof(texts[0]) == kFallbackCount);
+  return texts[static_cast<size_t>(f)];
+}
+
+uint64_t KernelStat::fellBack() const {
+  uint64_t n = 0;
+  for (size_t i = 0; i < kFallbackCount; ++i)
+    if (kernelTried(static_cast<Fallback>(i))) n += interpreted[i];
+  return n;
+}
+
+uint64_t KernelStat::kernelsOff() const {
+  uint64_t n = 0;
+  for (size_t i = 0; i < kFallbackCount; ++i)
+    if (!kernelTried(static_cast<Fallback>(i))) n += interpreted[i];
+  return n;
+}
+
+Fallback Machine::kernelsOffReason() const {
+  if (!useKernels) return Fallback::EngineReference;
+  if (guards) return Fallback::GuardSampling;
+  if (config.body2012 || config.immediateDiscrete) return Fallback::Body2012;
+  if (config.deferContinuous) return Fallback::ForwardEuler;
+  return Fallback::Collect;
+}
+
+std::vector<KernelStat> Machine::kernelStats() const {
+  std::vector<KernelStat> out;
   static const char* variants[] = {"discrete", "continuous", "derivatives"};
   for (size_t i = 0; i < kernels_.size(); ++i) {
     const KernelSlot& ks = kernels_[i];
     const ClassInfo& c = m_->classes[i / 3];
-    if (ks.state == KernelSlot::Untried || c.isSimulator) continue;
-    out += c.name + " " + variants[i % 3] + ": ";
+    if (c.isSimulator) continue;
+    KernelStat st;
+    for (size_t f = 0; f < kFallbackCount; ++f) st.interpreted[f] = ks.fell[f];
+    if (ks.state == KernelSlot::Untried && st.kernelsOff() == 0) continue;
+    st.cls = c.name;
+    st.variant = variants[i % 3];
+    st.compiled = ks.state == KernelSlot::Ready;
+    st.batch = ks.batchLanes;
+    st.threaded = ks.threadedLanes;
+    st.native = ks.nativeLanes;
+    if (ks.native) st.nativeBytes = ks.native->bytes();
     if (ks.state == KernelSlot::Off) {
-      out += "not compiled, " + std::to_string(ks.lanesFailed) + " run by the interpreter";
       if (!ks.offAt.empty() && m_->source) {
         const LineCol lc = m_->source->lineCol(ks.offAt.begin);
         std::string text(m_->source->slice(ks.offAt));
         if (const size_t nl = text.find('\n'); nl != std::string::npos)
           text = text.substr(0, nl) + " ...";
-        out += " (stopped at " + std::to_string(lc.line) + ":" + std::to_string(lc.column) + ": " +
-               text + ")";
+        st.stoppedAt = std::to_string(lc.line) + ":" + std::to_string(lc.column) + ": " + text;
       } else if (ks.offAt.empty()) {
-        out += " (stopped at the appended integration)";
+        st.stoppedAt = "the appended integration";
       }
-      out += "\n";
+      if (!ks.offWhy.empty()) st.stoppedAt += (st.stoppedAt.empty() ? "" : ": ") + ks.offWhy;
+    }
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
+// One line per class and variant:
+//   Ball continuous: 400 lanes, 3 run by the interpreter (batch 397; 3 a field of another ...)
+//   Main continuous: not compiled, 2001 run by the interpreter (stopped at 9:3: ...: why)
+//   Ball derivatives: kernels off, 800 run by the interpreter (guard sampling)
+std::string Machine::kernelReport() const {
+  std::string out;
+  for (const KernelStat& st : kernelStats()) {
+    const uint64_t tried = st.batch + st.threaded + st.native + st.fellBack();
+    if (tried == 0 && st.kernelsOff() == 0) continue;  // an empty body: nothing ran
+    out += st.cls + " " + st.variant + ": ";
+    std::string off;
+    for (size_t f = 0; f < kFallbackCount; ++f)
+      if (!kernelTried(static_cast<Fallback>(f)) && st.interpreted[f])
+        off += (off.empty() ? "" : ", ") + std::string(fallbackText(static_cast<Fallback>(f))) +
+               " " + std::to_string(st.interpreted[f]);
+    if (tried == 0) {
+      out += "kernels off, " + std::to_string(st.kernelsOff()) + " run by the interpreter (" + off +
+             ")\n";
       continue;
     }
-    out += std::to_string(ks.lanesRun) + " lanes, " + std::to_string(ks.lanesFailed) +
-           " run by the interpreter";
-    if (ks.native) out += ", native code " + std::to_string(ks.native->bytes()) + " bytes";
+    if (!st.compiled) {
+      out += "not compiled, " + std::to_string(st.fellBack()) + " run by the interpreter";
+      if (!st.stoppedAt.empty()) out += " (stopped at " + st.stoppedAt + ")";
+    } else {
+      out += std::to_string(tried) + " lanes, " + std::to_string(st.fellBack()) +
+             " run by the interpreter";
+      if (st.nativeBytes) out += ", native code " + std::to_string(st.nativeBytes) + " bytes";
+      std::string detail;
+      auto path = [&](const char* name, uint64_t n) {
+        if (n) detail += (detail.empty() ? "" : ", ") + std::string(name) + " " + std::to_string(n);
+      };
+      path("batch", st.batch);
+      path("threaded", st.threaded);
+      path("native", st.native);
+      std::string why;
+      for (size_t f = 0; f < kFallbackCount; ++f)
+        if (kernelTried(static_cast<Fallback>(f)) && st.interpreted[f])
+          why += (why.empty() ? "" : ", ") + std::to_string(st.interpreted[f]) + " " +
+                 fallbackText(static_cast<Fallback>(f));
+      if (!why.empty()) detail += (detail.empty() ? "fell back: " : "; fell back: ") + why;
+      if (!detail.empty()) out += " (" + detail + ")";
+    }
+    if (!off.empty()) out += "; kernels off: " + std::to_string(st.kernelsOff()) + " (" + off + ")";
     out += "\n";
   }
   return out;

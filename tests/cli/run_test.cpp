@@ -160,6 +160,11 @@ TEST(CliRun, EngineOptionChoosesTheEngineAndStatsShowsIt) {
   EXPECT_NE(kernels.out.find(" lanes, "), std::string::npos) << kernels.out;
   EXPECT_EQ(kernels.out.find("native code"), std::string::npos) << kernels.out;
   EXPECT_EQ(reference.out.find(" lanes, "), std::string::npos) << reference.out;
+  EXPECT_NE(reference.out.find("continuous: kernels off, "), std::string::npos) << reference.out;
+  EXPECT_NE(reference.out.find("(engine reference "), std::string::npos) << reference.out;
+  // Under kernels: which path ran each class's lanes.
+  EXPECT_NE(kernels.out.find("Ball continuous: "), std::string::npos) << kernels.out;
+  EXPECT_NE(kernels.out.find("(threaded "), std::string::npos) << kernels.out;  // one ball
   Result plain = final("");  // the default is native, without a report
   ASSERT_EQ(plain.status, 0) << plain.out;
   EXPECT_EQ(plain.out.find(" lanes, "), std::string::npos);

@@ -170,6 +170,9 @@ TEST(Examples, KernelFallbacksUnderEverySemantics) {
                            {"force_controller_pid.acm", "mass"}};
   const std::regex line(R"((\S+) (discrete|continuous|derivatives): (\d+) lanes, (\d+) run by)");
   const std::regex off(R"((\S+) (discrete|continuous|derivatives): not compiled, (\d+) run by)");
+  // Objects run while kernels were off for a whole traversal (guard sampling, the semantics
+  // that use the tree walk only).
+  const std::regex kernelsOffLine(R"(kernels off(?:, |: )(\d+))");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(std::string(ACUMEN_SOURCE_DIR) + "/examples"))
     if (e.path().extension() == ".acm") files.push_back(e.path());
@@ -187,11 +190,12 @@ TEST(Examples, KernelFallbacksUnderEverySemantics) {
       auto r = run(ss.str(), id, o);
       if (!r->sim) continue;
       const std::string report = r->sim->state().machine.kernelReport();
-      uint64_t lanes = 0, fallback = 0;
+      uint64_t lanes = 0, fallback = 0, offLanes = 0;
       std::string offClasses;
       std::istringstream rs(report);
       for (std::string l; std::getline(rs, l);) {
         std::smatch m;
+        if (std::regex_search(l, m, kernelsOffLine)) offLanes += std::stoull(m[1]);
         if (std::regex_search(l, m, line)) {
           const uint64_t run = std::stoull(m[3]), failed = std::stoull(m[4]);
           lanes += run;
@@ -209,13 +213,16 @@ TEST(Examples, KernelFallbacksUnderEverySemantics) {
       }
       const bool kernelsOff = id == "forward-euler" || id == "sequential-2012" ||
                               id == "reference-2014" || id == "reference-2015";
-      if (kernelsOff) {
-        EXPECT_EQ(report, "") << file << " " << id;
+      if (kernelsOff) {  // every object by the tree walk, reported as such
+        EXPECT_EQ(lanes + fallback, 0u) << file << " " << id << "\n" << report;
+        EXPECT_GT(offLanes, 0u) << file << " " << id << "\n" << report;
       }
-      std::printf("%-34s %-16s %s lanes %8llu, run by the interpreter %8llu%s%s\n", file.c_str(),
-                  id.c_str(), r->status == sim::RunStatus::Finished ? "ok   " : "error",
-                  static_cast<unsigned long long>(lanes), static_cast<unsigned long long>(fallback),
-                  offClasses.empty() ? "" : "; not compiled:", offClasses.c_str());
+      std::printf(
+          "%-34s %-16s %s lanes %8llu, run by the interpreter %8llu, kernels off %8llu%s%s\n",
+          file.c_str(), id.c_str(), r->status == sim::RunStatus::Finished ? "ok   " : "error",
+          static_cast<unsigned long long>(lanes), static_cast<unsigned long long>(fallback),
+          static_cast<unsigned long long>(offLanes),
+          offClasses.empty() ? "" : "; not compiled:", offClasses.c_str());
     }
   }
   EXPECT_EQ(checked, 6u * 4u);  // every listed class under the four kernel semantics

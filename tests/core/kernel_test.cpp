@@ -535,6 +535,90 @@ TEST(KernelDifferential, NativeRebindsWhenAReferenceChanges) {
       "end\n");
 }
 
+// Continuous bodies that write `_3D` (nested vectors of strings, numbers and vectors built from
+// fields each step), integers, strings and booleans: built values (KTemplate), committed as the
+// tree walk writes them. Sibling balls run as batches, Main (reading another object's fields) as
+// a single object, with native code; both kernels must have run (lanes, no fallback after the
+// first steps).
+TEST(KernelDifferential, BuiltValuesRunAsKernels) {
+  const std::string text =
+      mainWith("v := create Viewer()",
+               "  if not(done)  for i = 1:6  create Ball(0.5 + i*0.037)  end;  done := true  end",
+               3) +
+      "class Viewer()\n"
+      "  private b := create Ball(0.7); m := 0; label := \"\"; up := false; _3D := [] end\n"
+      "  _3D = [[\"Box\", [b.x, 0, b.x'], [0.16, 0.16, 0.05], [0.2, 0.2, 0.25],\n"
+      "          [b.x, -b.x', 0]], [\"Text\", [0, 0, 1], 0.1, red, [0, 0, 0], label]];\n"
+      "  m = 3;\n"
+      "  if b.x' > 0  label = \"up\"; up = true  else  label = \"down\"; up = false  end\n"
+      "end\n"
+      "class Ball(x)\n"
+      "  private x' := 0; x'' := 0; _3D := []; k := 2 end\n"
+      "  x'' = -9.81;\n"
+      "  if x < 0 && x' < 0  x' := -0.9*x'  end;\n"
+      "  if x > 0.3\n"
+      "    _3D = [\"Sphere\", [0, k, x + 0.1], 0.1, [1, 0.5, 0], [0, 0, 0]]\n"
+      "  else\n"
+      "    _3D = [[\"Cylinder\", [x, 0, 0], [0.02, x*x], [0, 0, 1], [k, 0, 0]], []]\n"
+      "  end\n"
+      "end\n";
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    ASSERT_TRUE(p.kernels->sim);
+    EXPECT_EQ(p.kernels->status, sim::RunStatus::Finished) << p.kernels->errorText();
+    const std::string report = p.kernels->sim->state().machine.kernelReport();
+    SCOPED_TRACE(std::string(s) + "\n" + report);
+    const char* variant = std::string(s) == "traditional" ? "continuous" : "derivatives";
+    for (const char* cls : {"Ball", "Viewer"}) {
+      Lanes l = lanesOf(report, cls, variant);
+      EXPECT_TRUE(l.compiled) << cls;
+      EXPECT_GT(l.run, 250u) << cls;
+      EXPECT_LE(l.failed, 14u) << cls;  // the first steps, while x' and x'' are integers
+    }
+    // The value itself: the tree walk's kinds (the integer k stays an integer).
+    const Value ball = p.kernels->field("#0.3", "_3D");
+    ASSERT_TRUE(ball.isVector()) << s;
+    EXPECT_TRUE(ball.size() == 5 || ball.size() == 2) << s;
+  }
+  auto n = runWith(text, "traditional", true, {}, true);
+  const std::vector<KernelStat> stats = n->sim->state().machine.kernelStats();
+  bool viewerNative = false;
+  for (const KernelStat& st : stats)
+    if (st.cls == "Viewer" && st.variant == "continuous") viewerNative = st.native > 250;
+  EXPECT_TRUE(viewerNative) << n->sim->state().machine.kernelReport();
+  const Value label = n->field("#0.1", "label");
+  ASSERT_TRUE(label.isString());
+  EXPECT_TRUE(label.str() == "up" || label.str() == "down");
+  EXPECT_TRUE(n->field("#0.1", "m").isInt());
+  EXPECT_TRUE(n->field("#0.1", "up").isBool());
+}
+
+// A second write of a built value with another value: the lane fails and the tree walk reports
+// the repeated assignment, with its message and position.
+TEST(KernelDifferential, BuiltValueWrittenTwice) {
+  expectSame(mainWith("x := 0.0; x' := 1.0; _3D := []",
+                      "  x' = 1.0;\n"
+                      "  _3D = [\"Sphere\", [x, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]];\n"
+                      "  if x > 0.5  _3D = [\"Box\", [x, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]]  end"),
+             "traditional");
+  expectSame(
+      mainWith("x := 0.0; x' := 1.0; _3D := []",
+               "  x' = 1.0;\n"
+               "  _3D = [\"Sphere\", [1, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]];\n"
+               "  if x > 0.5  _3D = [\"Sphere\", [1, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]]  end"),
+      "traditional");
+}
+
+// A vector literal over max-vector-length: the kernel is not used, the tree walk's error stands.
+TEST(KernelDifferential, BuiltValueOverTheVectorLimit) {
+  sim::SimulationOptions opts;
+  opts.limits.maxVectorLength = 4;
+  expectSame(mainWith("x := 0.0; x' := 1.0; _3D := []",
+                      "  x' = 1.0;\n"
+                      "  _3D = [\"Sphere\", [x, 0, 0], 0.1, [1, 0, 0], [0, 0, 0]]"),
+             "traditional", opts);
+}
+
 // ---------------------------------------------------------------------------------------------
 // 2. Kernels are really used.
 
@@ -559,7 +643,9 @@ TEST(KernelUse, ManyBallsRunAsKernels) {
   EXPECT_GT(c.failed + d.failed, 0u);  // the integer start values did fall back
 
   auto t = runWith(ballsModel(balls), "traditional", false);
-  EXPECT_EQ(t->sim->state().machine.kernelReport(), "");
+  EXPECT_EQ(t->sim->state().machine.kernelReport().find(" lanes, "), std::string::npos);
+  EXPECT_NE(t->sim->state().machine.kernelReport().find("Ball continuous: kernels off, "),
+            std::string::npos);
   EXPECT_EQ(firstDifference(*r, *t), "");
 }
 
@@ -592,6 +678,132 @@ TEST(KernelUse, NativeCodeForSingleObjects) {
   EXPECT_NEAR(r->num("#0", "e"), 1.0, 0.05);
   auto t = runWith(text, "traditional", false);
   EXPECT_EQ(firstDifference(*r, *t), "");
+}
+
+// The kernel report's numbers (Machine::kernelStats, acumen-cli run --stats) on a small model:
+// each object of each class is counted once per traversal, by the path that completed it or
+// by why the tree walk ran it instead.
+TEST(KernelStats, CountsEachPathAndEachReason) {
+  const std::string text =
+      "class Ball(x)\n"
+      "  private x' := 0; x'' := 0 end\n"  // integer start values: the first step falls back
+      "  x'' = -9.8\n"
+      "end\n"
+      "class Spin(a)\n"
+      "  private a' := 1.0 end\n"
+      "  a' = -a\n"
+      "end\n"
+      "class Loop(n)\n"
+      "  private s := 0.0 end\n"
+      "  for i = 1:n  s = n*0.5  end\n"  // a for: not compiled
+      "end\n"
+      "class Main(simulator)\n"
+      "  private b1 := create Ball(1.0); b2 := create Ball(2.0); b3 := create Ball(3.0);\n"
+      "    sp := create Spin(1.0); l := create Loop(2) end\n"
+      "  simulator.endTime := 3\n"
+      "end\n";
+  auto find = [](const std::vector<KernelStat>& stats, const std::string& cls,
+                 const std::string& variant) -> const KernelStat* {
+    for (const KernelStat& s : stats)
+      if (s.cls == cls && s.variant == variant) return &s;
+    return nullptr;
+  };
+  auto at = [](const KernelStat& s, Fallback f) { return s.interpreted[static_cast<size_t>(f)]; };
+  auto r = runWith(text, "traditional", true);
+  ASSERT_EQ(r->status, sim::RunStatus::Finished) << r->errorText();
+  const std::string report = r->sim->state().machine.kernelReport();
+  SCOPED_TRACE(report);
+  const std::vector<KernelStat> stats = r->sim->state().machine.kernelStats();
+  const KernelStat* spin = find(stats, "Spin", "continuous");
+  const KernelStat* ball = find(stats, "Ball", "continuous");
+  const KernelStat* loop = find(stats, "Loop", "continuous");
+  ASSERT_TRUE(spin && ball && loop);
+  // One Spin per continuous traversal, never falling back: the continuous traversals.
+  EXPECT_EQ(spin->fellBack(), 0u);
+  const uint64_t steps = spin->threaded + spin->native;
+  EXPECT_GE(steps, 300u);  // 3 s at the default time step 0.01
+  EXPECT_LE(steps, 302u);
+  // A single object: the threaded interpreter until native code, after 200 runs.
+  EXPECT_EQ(spin->threaded, 200u);
+  EXPECT_EQ(spin->native, steps - 200);
+  EXPECT_EQ(spin->batch, 0u);
+  EXPECT_GT(spin->nativeBytes, 0u);
+  // Three childless sibling balls: batch lanes, but the first step, where x' is the integer 0.
+  EXPECT_TRUE(ball->compiled);
+  EXPECT_EQ(ball->batch, 3 * steps - 3);
+  EXPECT_EQ(at(*ball, Fallback::FieldKind), 3u);
+  EXPECT_EQ(ball->fellBack(), 3u);
+  EXPECT_EQ(ball->threaded + ball->native, 0u);
+  // The for loop: not compiled, every object run by the tree walk, and the report says why.
+  EXPECT_FALSE(loop->compiled);
+  EXPECT_EQ(at(*loop, Fallback::NotCompiled), steps);
+  EXPECT_NE(loop->stoppedAt.find("11:3: for i = 1:n"), std::string::npos) << loop->stoppedAt;
+  EXPECT_NE(loop->stoppedAt.find("a statement the kernels do not compile: for"), std::string::npos)
+      << loop->stoppedAt;
+  EXPECT_NE(report.find("Ball continuous: " + std::to_string(3 * steps) +
+                        " lanes, 3 run by the interpreter (batch " + std::to_string(3 * steps - 3) +
+                        "; fell back: 3 a field of another kind than compiled)"),
+            std::string::npos);
+  EXPECT_NE(report.find("Loop continuous: not compiled, " + std::to_string(steps) +
+                        " run by the interpreter (stopped at 11:3:"),
+            std::string::npos);
+
+  // The reference engine: every object by the tree walk, counted as "kernels off".
+  auto t = runWith(text, "traditional", false);
+  ASSERT_EQ(t->status, sim::RunStatus::Finished) << t->errorText();
+  const std::vector<KernelStat> off = t->sim->state().machine.kernelStats();
+  const KernelStat* ballOff = find(off, "Ball", "continuous");
+  ASSERT_TRUE(ballOff);
+  EXPECT_EQ(at(*ballOff, Fallback::EngineReference), 3 * steps);
+  EXPECT_EQ(ballOff->fellBack(), 0u);
+  EXPECT_EQ(ballOff->batch + ballOff->threaded + ballOff->native, 0u);
+  EXPECT_NE(t->sim->state().machine.kernelReport().find(
+                "Ball continuous: kernels off, " + std::to_string(3 * steps) +
+                " run by the interpreter (engine reference " + std::to_string(3 * steps) + ")"),
+            std::string::npos)
+      << t->sim->state().machine.kernelReport();
+  EXPECT_EQ(firstDifference(*r, *t), "");
+}
+
+// Why lanes fall back, one reason at a time: NaN reaching a state variable and a switch without
+// a matching case (the tree walk then reports the error), an integer leaving 32 bits.
+TEST(KernelStats, NamesTheReasonOfEachFallback) {
+  auto reasonOf = [](const std::string& text, const char* cls, const char* variant, Fallback f,
+                     bool native) {
+    auto r = runWith(text, "traditional", true, {}, native);
+    const std::vector<KernelStat> stats = r->sim->state().machine.kernelStats();
+    for (const KernelStat& s : stats)
+      if (s.cls == cls && s.variant == variant) return s.interpreted[static_cast<size_t>(f)];
+    return uint64_t{0};
+  };
+  const std::string nan =
+      "class Main(simulator)\n"
+      "  private x := 1.0; x' := 1.0; t := 0.0; t' := 1.0 end\n"
+      "  simulator.endTime := 1;\n"
+      "  t' = 1.0;\n"
+      "  if t > 0.5  x' = 0.0/0.0  else  x' = 1.0  end\n"
+      "end\n";
+  for (bool native : {false, true})
+    EXPECT_EQ(reasonOf(nan, "Main", "continuous", Fallback::NanState, native), 1u) << native;
+  const std::string noCase =
+      "class Main(simulator)\n"
+      "  private m := \"a\"; y := 0.0; t := 0.0; t' := 1.0 end\n"
+      "  simulator.endTime := 1;\n"
+      "  t' = 1.0;\n"
+      "  if t > 0.5  m := \"b\"  end;\n"
+      "  switch m  case \"a\"  y = 1.0  end\n"
+      "end\n";
+  EXPECT_EQ(reasonOf(noCase, "Main", "discrete", Fallback::NoCase, false), 1u);  // an error
+  const std::string wide =
+      "class J(n)\n"
+      "  private w := 0.0 end\n"
+      "  w = n*n*0.5\n"
+      "end\n"
+      "class Main(simulator)\n"
+      "  private j := create J(100000) end\n"
+      "  simulator.endTime := 0.1\n"
+      "end\n";
+  EXPECT_GT(reasonOf(wide, "J", "continuous", Fallback::IntRange, false), 5u);
 }
 
 TEST(KernelUse, DerivativeKernelUnderRk4) {
