@@ -372,7 +372,6 @@ class KernelCompiler {
     KLoc& l = k_.locs[li];
     if (l.integrated) unsupported("a state variable written by an equation");
     if (!cur_[li].empty()) unsupported("a field written with values of two shapes");
-    if (l.stamp) unsupported("a built value written to a field other objects write");
     KTemplate t;
     items(t.items, v);
     if (t.items.size() > 4096) unsupported("a built value of more than 4096 parts");

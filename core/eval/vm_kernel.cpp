@@ -289,9 +289,31 @@ void commitTree(const Kernel& k, const KLoc& l, Value& dst, const double* R, siz
 }
 }  // namespace
 
+namespace {
+// A built value of a field other objects write (`s.p = [0, 0, p]`) on a single object (`ks`, a
+// KernelSlot): false when another object wrote it in this traversal and this lane writes it too
+// (`taken`: known after the code; before native code runs it is not, and any such write makes
+// the lane fall back, which is as exact).
+template <class Slot>
+bool treeStampsClear(const Slot& ks, const uint32_t* eStamp, uint32_t eEpoch, bool taken) {
+  const double* R = ks.regs.data();
+  for (const auto& [dst, li] : ks.treeStores1) {
+    const KLoc& l = ks.k.locs[li];
+    if (!l.stamp || eStamp[ks.cacheAbs[li]] != eEpoch) continue;
+    if (!taken || l.dirty == kAlways || R[l.dirty] != 0.0) return false;
+  }
+  return true;
+}
+}  // namespace
+
 void Machine::commitTrees1(KernelSlot& ks) {
-  for (const auto& [dst, li] : ks.treeStores1)
-    commitTree(ks.k, ks.k.locs[li], *dst, ks.regs.data(), 1, 0);
+  const double* R = ks.regs.data();
+  for (const auto& [dst, li] : ks.treeStores1) {
+    const KLoc& l = ks.k.locs[li];
+    if (l.dirty != kAlways && R[l.dirty] == 0.0) continue;
+    commitTree(ks.k, l, *dst, R, 1, 0);
+    if (l.stamp) eStamp_[ks.cacheAbs[li]] = eEpoch_;
+  }
 }
 
 bool Machine::kernelCommit1(KernelSlot& ks) {
@@ -299,6 +321,7 @@ bool Machine::kernelCommit1(KernelSlot& ks) {
     const KernelSlot::Store1& st = ks.stores1[i];
     if ((!st.dirty || *st.dirty != 0.0) && eStamp_[st.abs] == eEpoch_) return false;
   }
+  if (!ks.treeStores1.empty() && !treeStampsClear(ks, eStamp_.data(), eEpoch_, true)) return false;
   const double* R = ks.regs.data();
   for (const auto& [dst, src] : ks.overwrites1) dst->overwriteDouble(*src);
   for (const auto& [dst, src] : ks.fresh1) dst->setReal(*src);
@@ -805,6 +828,10 @@ void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
   if (ks.native && ks.cacheObj == obj && ks.cacheVersion == store.structureVersion &&
       ks.cacheSlots == store.slots.data() && ks.lanes == 1 &&
       ks.loads1.size() == ks.vecLoads1.size()) {
+    if (!ks.treeStores1.empty() && !treeStampsClear(ks, eStamp_.data(), eEpoch_, false)) {
+      ++ks.lanesRun;
+      return runKernelFallback(ks, obj, Fallback::WrittenElsewhere);
+    }
     if (uint32_t rc = runNative(ks); rc != kNativeRebind) {
       ++ks.lanesRun;
       if (rc != kNativeOk) return runKernelFallback(ks, obj, nativeFailure(ks, obj));
@@ -824,6 +851,8 @@ void Machine::runKernel1(KernelSlot& ks, uint32_t obj) {
   if (!kernelPrologue1(ks, R, obj, native)) return runKernelFallback(ks, obj, prologueWhy_);
   kPend_.clear();
   if (native) {
+    if (!ks.treeStores1.empty() && !treeStampsClear(ks, eStamp_.data(), eEpoch_, false))
+      return runKernelFallback(ks, obj, Fallback::WrittenElsewhere);
     if (runNative(ks) != kNativeOk) return runKernelFallback(ks, obj, nativeFailure(ks, obj));
   } else if (kernelCode1(ks)) {
     return runKernelFallback(ks, obj, codeFailure(k, R, 1, 0, 1));

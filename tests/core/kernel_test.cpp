@@ -593,6 +593,50 @@ TEST(KernelDifferential, BuiltValuesRunAsKernels) {
   EXPECT_TRUE(n->field("#0.1", "up").isBool());
 }
 
+// A built value written into another object's field (the paper's mass_1d: `s.p = [0, 0, p]`,
+// integers and a double), which that object reads for its own `_3D`: the write is stamped, the
+// reader sees it in traversal order, and a second writer of the same field in one traversal
+// makes the tree walk report the conflict.
+TEST(KernelDifferential, BuiltValueWrittenIntoAnotherObject) {
+  const std::string model =
+      "class S(m)\n"
+      "  private p := [0, 0, 1]; _3D := [] end\n"
+      "  _3D = [[\"Sphere\", p, 0.03*sqrt(m), [1, 1, 1], [0, 0, 0]]]\n"
+      "end\n"
+      "class M(p0)\n"
+      "  private p := p0; p' := 0; p'' := 0; s := create S(10) end\n"
+      "  p'' = -9.81;\n"
+      "  if p < 0 && p' < 0  p' := -0.9*p'  end;\n"
+      "  s.p = [0, 0, p]\n"
+      "end\n";
+  const std::string text =
+      mainWith("", "  if not(done)  for i = 1:3  create M(1 + i*0.5)  end;  done := true  end") +
+      model;
+  for (const char* s : kSemantics) {
+    Pair p = expectSame(text, s);
+    ASSERT_TRUE(p.kernels->sim);
+    EXPECT_EQ(p.kernels->status, sim::RunStatus::Finished) << p.kernels->errorText();
+    const std::string report = p.native->sim->state().machine.kernelReport();
+    Lanes l = lanesOf(report, "M", std::string(s) == "traditional" ? "continuous" : "derivatives");
+    EXPECT_TRUE(l.compiled) << s << "\n" << report;
+    EXPECT_GT(l.run, 2 * l.failed + 100) << s << "\n" << report;
+  }
+  // Two writers of one field in a traversal: the repeated assignment error, as the tree walk.
+  const std::string two =
+      mainWith("s := create S(1); a := 0; b := 0",
+               "  if not(done)  a := create W(s, 1.0);  b := create W(s, 2.0);  done := true  end") +
+      "class W(t, q)\n"
+      "  private q' := 0.5 end\n"
+      "  q' = 0.5;\n"
+      "  t.p = [0, 0, q]\n"
+      "end\n" +
+      model;
+  Pair p = expectSame(two, "traditional");
+  ASSERT_TRUE(p.tree->sim);
+  EXPECT_NE(p.tree->errorText().find("repeated continuous assignment"), std::string::npos)
+      << p.tree->errorText();
+}
+
 // A second write of a built value with another value: the lane fails and the tree walk reports
 // the repeated assignment, with its message and position.
 TEST(KernelDifferential, BuiltValueWrittenTwice) {
