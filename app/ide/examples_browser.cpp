@@ -1,3 +1,6 @@
+// The core header before any Qt header (Qt's `slots` macro, see model_checker.cpp).
+#include "core/lang/parser.h"
+
 #include "app/ide/examples_browser.h"
 
 #include <QCoreApplication>
@@ -241,7 +244,14 @@ ExamplesBrowser::ExamplesBrowser(const QString& examplesDir, QWidget* parent,
     auto* it = new QListWidgetItem(fi.completeBaseName(), m_list);
     it->setData(Qt::UserRole, path);
     QString about = summary(text);
-    it->setToolTip(about.isEmpty() ? fi.fileName() : fi.fileName() + QStringLiteral(": ") + about);
+    // Both dialects side by side (issue 12 item 9): the tooltip says which one a model uses.
+    FileHeader header = readFileHeader(SourceFile(
+        path.toStdString(), std::string(text.constData(), static_cast<size_t>(text.size()))));
+    QString dialect = header.dialect == Dialect::Acumen2015
+                          ? tr("2015 dialect, model ... initially ... always")
+                          : tr("2013 dialect, class ... end");
+    it->setToolTip(fi.fileName() + QStringLiteral(" (") + dialect + QStringLiteral(")") +
+                   (about.isEmpty() ? QString() : QStringLiteral(": ") + about));
     m_items.insert(path, it);
     QImage img = m_renderer->cached(path);
     if (!img.isNull()) {

@@ -52,6 +52,7 @@ class ExamplesBrowserTest : public QObject {
   Q_OBJECT
  private slots:
   void thumbnailsAreRenderedInTheBackgroundAndCached();
+  void theExamplesOfBothDialectsAreShownSideBySide();
 };
 
 void ExamplesBrowserTest::thumbnailsAreRenderedInTheBackgroundAndCached() {
@@ -120,6 +121,42 @@ void ExamplesBrowserTest::thumbnailsAreRenderedInTheBackgroundAndCached() {
     QVERIFY(pixelsNear(blue, 20, 20, 230) > 400);
     QCOMPARE(pixelsNear(blue, 230, 20, 20), 0);
   }
+}
+
+// Issue 12 item 9: the examples folder holds the bouncing ball, the quadcopter and the
+// Lagrangian pendulum in both dialects; the browser lists every model, says which dialect each
+// one uses, and draws the 2015 ones (each run under its own default semantics, Reference 2015)
+// as scenes, not error cards.
+void ExamplesBrowserTest::theExamplesOfBothDialectsAreShownSideBySide() {
+  QDir examples(QStringLiteral(ACUMEN_SOURCE_DIR "/examples"));
+  const int all =
+      static_cast<int>(examples.entryList({QStringLiteral("*.acm")}, QDir::Files).size());
+  QTemporaryDir cache;
+  {
+    ExamplesBrowser b(examples.path(), nullptr, cache.path());
+    QCOMPARE(b.list()->count(), all);
+    for (const char* f : {"bouncing_ball", "quadcopter", "lagrange_pendulum"}) {
+      QString old = QString::fromLatin1(f) + QStringLiteral(".acm");
+      QString modern = QString::fromLatin1(f) + QStringLiteral("_2015.acm");
+      QVERIFY2(b.item(old) && b.item(modern), f);
+      QVERIFY2(b.item(old)->toolTip().contains(QStringLiteral("(2013 dialect")), f);
+      QVERIFY2(b.item(modern)->toolTip().contains(QStringLiteral("(2015 dialect")), f);
+    }
+  }
+  // Thumbnails of the three 2015 models, from a folder of their own (not all 28 drawn).
+  QTemporaryDir models;
+  const char* modern[] = {"bouncing_ball_2015.acm", "quadcopter_2015.acm",
+                          "lagrange_pendulum_2015.acm"};
+  for (const char* f : modern) QVERIFY(QFile::copy(example(f), models.filePath(f)));
+  ExamplesBrowser b(models.path(), nullptr, cache.path());
+  QTRY_VERIFY_WITH_TIMEOUT(b.renderer()->pending() == 0 && b.renderer()->rendered() == 3, 180000);
+  for (const char* f : modern) {
+    QImage img = b.thumbnail(QString::fromLatin1(f));
+    QCOMPARE(img.size(), ThumbnailRenderer::kSize);
+    QVERIFY2(img.pixelColor(5, 5) != QColor(236, 240, 246), f);  // a scene, not a card
+  }
+  // The pendulum's red bob is drawn.
+  QVERIFY(pixelsNear(b.thumbnail(QStringLiteral("lagrange_pendulum_2015.acm")), 230, 20, 20) > 10);
 }
 
 QTEST_MAIN(ExamplesBrowserTest)
