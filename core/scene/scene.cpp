@@ -201,11 +201,14 @@ bool readEntry(const Value& e, uint32_t objectKey, uint32_t index, const SceneCo
   // 2013 entries have 5 or 6 elements (10.3); the 2015 dialect's named-attribute shapes desugar
   // to 7 (kind, centre, size, colour, rotation, coordinates, transparency) or, for Text and OBJ,
   // 8 with the content sixth (DIALECT-2015 2.5).
-  const std::string lengths =
-      "an entry must have 5 or 6 elements (7, or 8 for Text and OBJ, in "
-      "the 2015 form), but " +
-      describeValue(e) + " has " + std::to_string(e.size());
-  if (e.size() < 5 || e.size() > 8) return fail(ctx, field, lengths, diag);
+  // (The message is made only for an entry that fails: describing every entry cost more
+  // than reading it.)
+  const auto lengths = [&] {
+    return "an entry must have 5 or 6 elements (7, or 8 for Text and OBJ, in the 2015 form), "
+           "but " +
+           describeValue(e) + " has " + std::to_string(e.size());
+  };
+  if (e.size() < 5 || e.size() > 8) return fail(ctx, field, lengths(), diag);
   const ValueVec& el = e.elems();
   s = Shape{};
   s.id = {objectKey, index};
@@ -213,7 +216,7 @@ bool readEntry(const Value& e, uint32_t objectKey, uint32_t index, const SceneCo
     return fail(ctx, field, describeValue(el[0]) + " is not a shape kind", diag);
   const bool hasContent = s.kind == ShapeKind::Text || s.kind == ShapeKind::OBJ;
   const bool form2015 = e.size() >= 7;
-  if (form2015 && e.size() != (hasContent ? 8u : 7u)) return fail(ctx, field, lengths, diag);
+  if (form2015 && e.size() != (hasContent ? 8u : 7u)) return fail(ctx, field, lengths(), diag);
   const char* sizeProblem = "";
   if (!readSize(s.kind, el[2], s.size, &sizeProblem))
     return fail(ctx, field, std::string(sizeProblem) + ", not " + describeValue(el[2]), diag);
