@@ -9,7 +9,7 @@
 #    OSMesa; in the IDE it must be the system's libGL (GLVND dispatches to the current GLX
 #    context; OSMesa's entry points do not), which is why the IDE links only the scene graph.
 # No Qt in either.
-set(ACUMEN_SCENE_GRAPH_SOURCES scene_graph.cpp shapes.cpp image.cpp image_compare.cpp frame_request.cpp)
+set(ACUMEN_SCENE_GRAPH_SOURCES scene_graph.cpp shapes.cpp shape_batch.cpp image.cpp image_compare.cpp frame_request.cpp)
 list(TRANSFORM ACUMEN_SCENE_GRAPH_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(acumen_scene_graph STATIC ${ACUMEN_SCENE_GRAPH_SOURCES})
 add_library(acumen::scene_graph ALIAS acumen_scene_graph)

@@ -12,6 +12,7 @@
 #include <osg/Material>
 #include <osg/ShadeModel>
 
+#include "render/shape_batch.h"
 #include "render/shapes.h"
 
 namespace acumen::render {
@@ -196,6 +197,22 @@ SceneGraph::SceneGraph()
   grid_->setNewChildDefaultValue(false);  // the grid is optional, off until asked for
   root_->addChild(grid_.get());
   root_->addChild(shapes_.get());
+  // The batches: one material whose ambient and diffuse follow each shape's colour
+  // (GL_COLOR_MATERIAL), otherwise the per-shape material of updateSlot().
+  for (int b = 0; b < 3; ++b) {
+    batches_[b] = new ShapeBatch;
+    batches_[b]->setUnits(factory_->batchUnits());
+    batches_[b]->setSorted(b != static_cast<int>(Blend::Opaque));
+    batches_[b]->setNodeMask(0);
+    osg::StateSet* bs = batches_[b]->getOrCreateStateSet();
+    osg::ref_ptr<osg::Material> m = new osg::Material;
+    m->setColorMode(osg::Material::AMBIENT_AND_DIFFUSE);
+    m->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.4f, 0.4f, 0.4f, 1.0f));
+    m->setShininess(osg::Material::FRONT_AND_BACK, 30.0f);
+    bs->setAttributeAndModes(m.get());
+    setBlend(bs, static_cast<Blend>(b));
+    shapes_->addChild(batches_[b].get());
+  }
 }
 
 SceneGraph::~SceneGraph() = default;
@@ -241,6 +258,12 @@ void SceneGraph::setGridVisible(bool on) {
 
 bool SceneGraph::gridVisible() const {
   return grid_->getNewChildDefaultValue();
+}
+
+size_t SceneGraph::batchedDrawnLastFrame() const {
+  size_t n = 0;
+  for (const auto& b : batches_) n += b->drawnLastFrame();
+  return n;
 }
 
 const osg::MatrixTransform* SceneGraph::nodeOf(scene::ShapeId id) const {
@@ -293,10 +316,32 @@ void SceneGraph::updateSlot(Slot& slot, const scene::Shape& s) {
   slot.fresh = false;
 }
 
+namespace {
+bool isUnitKind(ShapeKind k) {
+  return k != ShapeKind::Text && k != ShapeKind::OBJ;
+}
+}  // namespace
+
 bool SceneGraph::update(const scene::Scene& s) {
   ++generation_;
   bool ok = true;
+  size_t units = 0;
+  for (const scene::Shape& shape : s.shapes) units += isUnitKind(shape.kind);
+  // In batch mode the unit shapes' nodes are not marked seen, so they go below.
+  batched_ = units > 0 && units >= batchThreshold_;
+  for (auto& b : batches_) b->clear();
+  batchedCount_ = 0;
   for (const scene::Shape& shape : s.shapes) {
+    if (batched_ && isUnitKind(shape.kind)) {
+      const float a = shape.transparent ? 0.1f : std::clamp(shape.opacity, 0.0f, 1.0f);
+      const Blend blend = a >= 1.0f           ? Blend::Opaque
+                          : shape.transparent ? Blend::Transparent
+                                              : Blend::Ghost;
+      const osg::Vec4 c(float(shape.colour[0]), float(shape.colour[1]), float(shape.colour[2]), a);
+      batches_[static_cast<int>(blend)]->add(static_cast<int>(shape.kind), shapeMatrix(shape), c);
+      ++batchedCount_;
+      continue;
+    }
     std::unique_ptr<Slot>& slot = nodes_[shape.id.key()];
     if (!slot) {
       slot = std::make_unique<Slot>();
@@ -321,8 +366,13 @@ bool SceneGraph::update(const scene::Scene& s) {
       ++it;
     }
   }
+  for (auto& b : batches_) {
+    b->finish();
+    b->setNodeMask(b->size() ? ~0u : 0u);
+  }
   if (removed) {
     shapes_->removeChildren(0, shapes_->getNumChildren());
+    for (auto& b : batches_) shapes_->addChild(b.get());
     for (auto& [key, slot] : nodes_) shapes_->addChild(slot->xf.get());
   }
   setAxesVisible(s.showAxes);

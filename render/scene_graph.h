@@ -28,6 +28,7 @@
 namespace acumen::render {
 
 class ShapeFactory;  // shapes.h
+class ShapeBatch;    // shape_batch.h
 
 // Background of 10.6 (light grey).
 osg::Vec4 backgroundColour();
@@ -78,9 +79,22 @@ class SceneGraph {
   double axesLength() const { return axesLength_; }
   double gridSpacing() const { return gridSpacing_; }
 
-  size_t shapeCount() const { return nodes_.size(); }
-  // The node of a shape currently shown (nullptr if none), for tests that check node reuse.
+  // A frame with at least this many Box, Cylinder, Cone and Sphere shapes draws them through
+  // three ShapeBatch drawables (opaque, "transparent", ghosts) instead of a node per shape:
+  // the same pixels, without a MatrixTransform, StateSet and Material per shape (issue 17:
+  // 10^6 shapes). Text and OBJ shapes always have their own nodes. 0 batches every frame.
+  static constexpr size_t kDefaultBatchThreshold = 2000;
+  void setBatchThreshold(size_t n) { batchThreshold_ = n; }
+  // Whether the last update() drew its unit shapes in batches.
+  bool batched() const { return batched_; }
+
+  size_t shapeCount() const { return nodes_.size() + batchedCount_; }
+  // The node of a shape currently shown (nullptr if none, or if it is drawn in a batch), for
+  // tests that check node reuse.
   const osg::MatrixTransform* nodeOf(scene::ShapeId id) const;
+  // How many batched shapes the last frame drew (the rest were culled as OSG would cull their
+  // nodes: outside the view or smaller than 2 pixels), for the tests.
+  size_t batchedDrawnLastFrame() const;
 
   // Non-fatal problems so far (missing font -> fallback, unreadable OBJ ...), each once.
   const std::vector<std::string>& warnings() const;
@@ -98,6 +112,10 @@ class SceneGraph {
   std::unique_ptr<ShapeFactory> factory_;
   std::unordered_map<uint64_t, std::unique_ptr<Slot>> nodes_;
   uint64_t generation_ = 0;
+  osg::ref_ptr<ShapeBatch> batches_[3];  // by Blend: opaque, transparent, ghost
+  size_t batchThreshold_ = kDefaultBatchThreshold;
+  size_t batchedCount_ = 0;
+  bool batched_ = false;
 };
 
 }  // namespace acumen::render

@@ -75,6 +75,16 @@ osg::ref_ptr<osg::Node> makeUnit(scene::ShapeKind k) {
   return lod;
 }
 
+// The geometry of a unit drawable without its (white) colour array, sharing its vertices and
+// normals: the batch gives each shape its colour through GL_COLOR_MATERIAL.
+osg::ref_ptr<osg::Geometry> colourless(osg::Node* n) {
+  auto* d = n->asGeometry();
+  if (!d) return nullptr;
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry(*d, osg::CopyOp::SHALLOW_COPY);
+  g->setColorArray(nullptr);
+  return g;
+}
+
 }  // namespace
 
 ShapeFactory::ShapeFactory(std::string fontPath) : fontPath_(std::move(fontPath)) {}
@@ -90,6 +100,24 @@ osg::Node* ShapeFactory::unitShape(scene::ShapeKind k) {
   if (i > 3) return nullptr;
   if (!unit_[i]) unit_[i] = makeUnit(k);
   return unit_[i].get();
+}
+
+const BatchUnit* ShapeFactory::batchUnits() {
+  if (!batch_[0].levels.empty()) return batch_;
+  for (int i = 0; i < 4; ++i) {
+    osg::Node* unit = unitShape(static_cast<scene::ShapeKind>(i));
+    BatchUnit& b = batch_[i];
+    b.bound = unit->getBound();
+    if (auto* lod = dynamic_cast<osg::LOD*>(unit)) {
+      b.lod = true;
+      for (unsigned c = 0; c < lod->getNumChildren(); ++c)
+        b.levels.push_back(
+            {colourless(lod->getChild(c)), lod->getMinRange(c), lod->getMaxRange(c)});
+    } else {
+      b.levels.push_back({colourless(unit), 0.0f, 1e30f});
+    }
+  }
+  return batch_;
 }
 
 osg::Vec3d ShapeFactory::unitScale(const scene::Shape& s) {

@@ -12,6 +12,7 @@
 #include <osgText/Font>
 
 #include "core/scene/scene.h"
+#include "render/shape_batch.h"
 
 namespace acumen::render {
 
@@ -26,6 +27,8 @@ class ShapeFactory {
   //   Box: cube of edge 1; Cylinder: radius 1, y from -1/2 to 1/2; Cone: base radius 1 at
   //   y = -1/2, apex at y = +1/2; Sphere: radius 1.
   osg::Node* unitShape(scene::ShapeKind k);
+  // The same four unit shapes (Box, Cylinder, Cone, Sphere) as a ShapeBatch draws them.
+  const BatchUnit* batchUnits();
   // The scale that turns the unit shape into the shape of `s` (Text and OBJ: s uniform).
   static osg::Vec3d unitScale(const scene::Shape& s);
 
@@ -48,6 +51,7 @@ class ShapeFactory {
  private:
   void warnOnce(const std::string& w);
   osg::ref_ptr<osg::Node> unit_[4];
+  BatchUnit batch_[4];
   std::map<std::string, osg::ref_ptr<osg::Node>> objs_;
   osg::ref_ptr<osgText::Font> font_;
   std::string fontPath_;

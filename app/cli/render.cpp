@@ -111,7 +111,7 @@ class FrameSink : public sim::RowListener {
  public:
   FrameSink(const CompiledModel& m, const Options& o, std::string objDir)
       : builder_(m, std::move(objDir)), opt_(o), renderer_(o.width, o.height) {
-    a_.showAxes = b_.showAxes = current_.showAxes = o.axes;
+    a_.showAxes = b_.showAxes = o.axes;
   }
   bool rendererOk() const { return renderer_.ok(); }
   const std::string& rendererError() const { return renderer_.error(); }
@@ -126,11 +126,12 @@ class FrameSink : public sim::RowListener {
       ta_ = tb_;
       haveA_ = true;
     }
-    if (!builder_.build(row, current_, diag_)) {
+    // Straight into b_: a row at the same time replaces it, and a failed build ends the run
+    // (no third scene: at 10^6 shapes each one is 150 MB).
+    if (!builder_.build(row, b_, diag_)) {
       failed_ = sceneError_ = true;
       return;
     }
-    std::swap(b_, current_);
     tb_ = row.time();
     haveB_ = true;
   }
@@ -197,7 +198,7 @@ class FrameSink : public sim::RowListener {
   const Options& opt_;
   render::OffscreenRenderer renderer_;
   render::SceneGraph graph_;
-  scene::Scene a_, b_, current_;
+  scene::Scene a_, b_;
   double ta_ = 0, tb_ = 0;
   bool haveA_ = false, haveB_ = false, done_ = false, failed_ = false, sceneError_ = false;
   Diagnostic diag_;

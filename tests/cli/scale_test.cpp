@@ -129,6 +129,54 @@ TEST(Scale, ALargeLiteral3DIsCheckedInLittleMemoryPerEntry) {
   EXPECT_EQ(code, 0);
 }
 
+// --- render of 10^5 shapes -------------------------------------------------------------------
+
+// `objects` objects of a class whose literal `_3D` holds 1000 shapes of the four unit kinds.
+std::string manyShapes(int objects) {
+  static const char* kinds[] = {"Sphere", "Box", "Cylinder", "Cone"};
+  std::string m = "class Row(j)\n  private _3D := [";
+  for (int i = 0; i < 1000; ++i) {
+    const std::string k = kinds[i % 4];
+    m += (i ? ",\n    [\"" : "[\"") + k + "\", [" + std::to_string(i) + ", j, 0], " +
+         (k == "Sphere" ? "0.4"
+          : k == "Box"  ? "[0.6, 0.6, 0.6]"
+                        : "[0.3, 0.6]") +
+         ", [" + std::to_string((i % 10) / 10.0) + ", 0.3, 0.5], [0, 0, 0]]";
+  }
+  m += "] end\nend\nclass Main(simulator)\n  private ";
+  for (int r = 0; r < objects; ++r)
+    m += "r" + std::to_string(r) + " := create Row(" + std::to_string(r) + "); ";
+  m += "\n  end\n  simulator.endTime := 0.01; simulator.timeStep := 0.01\nend\n";
+  return m;
+}
+
+TEST(Scale, RenderOfManyShapesTakesLittleMemoryPerShape) {
+  // Before (issue 17): a MatrixTransform, StateSet and Material per shape; render of 10^6
+  // shapes took 37 s CPU and 2.4 GB, 10^5 shapes 2.3 KB each above a small model. Now unit
+  // shapes are drawn in batches (render/shape_batch.h): 10^6 in 5 s CPU, 0.77 GB.
+  if (!ACUMEN_HAS_RENDER) GTEST_SKIP() << "built without the render layer";
+  ACUMEN_SKIP_TIMED_UNDER_SANITIZERS();  // ASan's shadow memory inflates the RSS
+  const fs::path small = kTmp / "shapes1k.acm", large = kTmp / "shapes100k.acm";
+  std::ofstream(small, std::ios::binary) << manyShapes(1);
+  std::ofstream(large, std::ios::binary) << manyShapes(100);
+  const std::string png = (kTmp / "shapes.png").string();
+  int code = -1;
+  const long base =
+      peakBytes({"render", small.string(), "--at", "0", "--size", "64x48", "--out", png}, code);
+  ASSERT_EQ(code, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const long bytes =
+      peakBytes({"render", large.string(), "--at", "0", "--size", "64x48", "--out", png}, code);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(code, 0);
+  ASSERT_TRUE(fs::exists(png));
+  const double perShape = static_cast<double>(bytes - base) / 99000;
+  std::printf("render: %.0f bytes per shape above 10^3 shapes (%ld MB peak), %.1f s\n", perShape,
+              bytes >> 20, secs);
+  EXPECT_LT(perShape, 1500);  // 1040 measured; one node per shape: 2520
+  EXPECT_LT(secs, 60);        // 1.6 s on a loaded 2-core machine (nodes: 5.8 s)
+}
+
 // --- `_3D` checked during run ------------------------------------------------------------------
 
 const std::string kBad3D =
