@@ -21,6 +21,7 @@
 #include "app/cli/command.h"
 #include "app/engine_environment.h"
 #include "core/scene/frames.h"
+#include "core/sim/limits.h"
 #include "core/sim/pipeline.h"
 #include "core/sim/simulation.h"
 #include "core/sim/trace.h"
@@ -50,6 +51,10 @@ constexpr const char* kRenderHelp =
     "  --semantics ID      the semantics (see 'acumen-cli semantics'); default traditional\n"
     "  --end-time T        override simulator.endTime\n"
     "  --no-axes           hide the axes and the unit cube (the Axis check box, 10.8)\n"
+    "  --max-discrete-steps N, --max-objects N, --max-object-depth N,\n"
+    "  --max-vector-length N, --max-time-steps N, --max-nesting-depth N,\n"
+    "  --max-expansion-nodes N\n"
+    "                      the limits of the run, as for 'acumen-cli run' (see its --help)\n"
     "  --help              show this help\n"
     "\n"
     "Exit status: 0 ok, 1 error in the model (syntax, run time or _3D), 2 usage error or a\n"
@@ -102,6 +107,7 @@ struct Options {
   int width = 640, height = 480;
   bool axes = true;
   sim::SimulationOptions sim;
+  FrontEndOptions frontEnd;
 };
 
 // Receives the rows and emits each frame once the row nearest its time is known
@@ -221,7 +227,17 @@ int parseArgs(const std::vector<std::string>& args, Options& o, bool& help) {
     };
     double d = 0;
     std::string v;
-    if (a == "--help" || a == "-h") {
+    if (int rc = frontEndLimitOption(args, i, "render", o.frontEnd); rc >= 0) {
+      if (rc) return rc;
+    } else if (const sim::LimitInfo* limit = runLimitFlag(a)) {
+      // The limits of core/sim/limits.h, as `run` reads them.
+      uint64_t n = 0;
+      if (!value(v) || !parseCount(v, static_cast<double>(limit->max), n))
+        return usageError("render: " + a + " needs a whole number from 1 to " +
+                          limitMaxText(limit->max) + (v.empty() ? std::string() : ", not " + v));
+      FrontEndOptions unused;
+      limit->set(unused, o.sim.limits, n);
+    } else if (a == "--help" || a == "-h") {
       help = true;
       return 0;
     } else if (a == "--at") {
@@ -301,6 +317,7 @@ int runRender(const std::vector<std::string>& args) {
   auto loadedSource = std::make_shared<SourceFile>();
   if (int rc = loadModelFile(o.file, *loadedSource)) return rc;
   RunRequest request;
+  request.frontEnd = o.frontEnd;
   request.semantics = semantics;
   request.simulation = o.sim;
   request.simulation.engine = app::engineOptionsFromEnvironment();

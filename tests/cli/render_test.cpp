@@ -110,6 +110,25 @@ TEST(CliRender, UsageErrors) {
   EXPECT_NE(r.err.find("/nonexistent-dir/a.png"), std::string::npos) << r.err;
 }
 
+// The limits of `run` are options of `render` too (issue 17 item 4): a model whose `_3D`
+// holds more values than --max-vector-length can still be drawn by raising it.
+TEST(CliRender, TheRunLimitsAreOptions) {
+  const std::string out = kOut + "limits.png";
+  const std::string args = kModels + "appear.acm --at 0.75 --out " + out + " --size 80x60";
+  Result low = run(args + " --max-vector-length 4");
+  EXPECT_EQ(low.status, 1);
+  EXPECT_NE(low.err.find("limit max-vector-length: --max-vector-length"), std::string::npos)
+      << low.err;
+  EXPECT_EQ(run(args + " --max-vector-length 1000").status, 0);
+  Result nesting = run(args + " --max-nesting-depth 1");
+  EXPECT_EQ(nesting.status, 1);
+  EXPECT_NE(nesting.err.find("limit max-nesting-depth"), std::string::npos) << nesting.err;
+  Result bad = run(args + " --max-objects nan");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("render: --max-objects needs a whole number"), std::string::npos)
+      << bad.err;
+}
+
 // Each malformed form of 10.10: exit 1, file:line:col of the `_3D` assignment (line 8, column
 // 3 in these files), Appendix B's message, the object and the simulated time.
 struct Bad {
