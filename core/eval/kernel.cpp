@@ -286,9 +286,9 @@ class KernelCompiler {
     if (!l.loaded) {
       const Value* v = sampleValue(l);
       if (!v) unsupported("a field the sample object lacks");
-      if (v->isInt() && cur_[li].empty() &&
-          !(l.slot >= 0 ? changed_[static_cast<size_t>(l.slot)]
-                        : l.name < 0 || changedNames_[static_cast<size_t>(l.name)])) {
+      const bool changed = l.slot >= 0 ? changed_[static_cast<size_t>(l.slot)]
+                                       : l.name < 0 || changedNames_[static_cast<size_t>(l.name)];
+      if (v->isInt() && cur_[li].empty() && !changed) {
         l.shape = KShape::Int;
         l.width = 1;
       } else if (v->isNumber()) {
@@ -297,6 +297,12 @@ class KernelCompiler {
       } else if (v->isVector() && v->size() >= 1 && v->size() <= 64) {
         for (const Value& e : v->elems())
           if (!e.isNumber()) unsupported("a vector field holding other than numbers");
+        // Integer elements (p = [0, 0, h]) are read as integers in a field this class does
+        // not change (another object may write it: when the kinds it writes keep failing, the
+        // kernel is compiled again with them, Machine::runKernelFallback).
+        if (cur_[li].empty() && !changed)
+          for (size_t e = 0; e < v->size(); ++e)
+            if (v->elems()[e].isInt()) l.intElems |= uint64_t{1} << e;
         l.shape = KShape::Vec;
         l.width = static_cast<uint32_t>(v->size());
       } else if (v->isString()) {
@@ -315,7 +321,7 @@ class KernelCompiler {
     KVal r;
     r.kind = l.shape == KShape::Vec ? KVal::Vec : l.shape == KShape::Str ? KVal::Str : KVal::Num;
     for (uint32_t i = 0; i < l.width; ++i)
-      r.e.push_back({l.init + i, false, 0, l.shape == KShape::Int});
+      r.e.push_back({l.init + i, false, 0, l.shape == KShape::Int || ((l.intElems >> i) & 1)});
     return r;
   }
   KVal current(uint32_t li) {

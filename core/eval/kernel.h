@@ -92,6 +92,7 @@ struct KLoc {
   int32_t name = -1;  // interned name (both kinds, for stamps and messages)
   KShape shape = KShape::Num;
   uint32_t width = 1;           // elements of a vector
+  uint64_t intElems = 0;        // Vec: bit e set where element e is loaded as an integer
   uint32_t init = 0;            // first register of the loaded value (width registers)
   bool loaded = false;          // read (or selected) somewhere: loaded and guarded first
   bool written = false;         // continuous equation writes it (committed, stamped)

@@ -339,6 +339,11 @@ class Machine {
     // native paths, and the objects the tree walk ran, by reason.
     uint64_t batchLanes = 0, threadedLanes = 0, nativeLanes = 0;
     uint64_t fell[kFallbackCount] = {};
+    // Compiled again with another object's shapes when most lanes fail a field's kind (a
+    // vector holding integers the first sample did not have): at most twice.
+    bool recompile = false;
+    uint8_t recompiles = 0;
+    uint64_t lanesAtCompile = 0, kindFailsAtCompile = 0;
     // The last single object's resolved fields, valid while the tree and its references
     // are unchanged.
     uint32_t cacheObj = kNoObject;
@@ -419,7 +424,7 @@ class Machine {
     if (!kernelsOn()) return nullptr;
     if (!kernels_.empty()) {
       KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
-      if (ks.state == KernelSlot::Ready) return &ks;
+      if (ks.state == KernelSlot::Ready && !ks.recompile) return &ks;
       if (ks.state == KernelSlot::Off) return nullptr;
     }
     return kernelCompile(cls, ph, sample);

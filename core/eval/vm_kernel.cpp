@@ -47,6 +47,17 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
   ensureKernelSlots();
   bool skip = ph == Phase::Continuous && config.skipIntegration;
   KernelSlot& ks = kernels_[kernelIndex(cls, ph)];
+  if (ks.state == KernelSlot::Ready && ks.recompile) {  // a fresh slot, the counts kept
+    KernelSlot fresh;
+    fresh.lanesRun = ks.lanesRun;
+    fresh.lanesFailed = ks.lanesFailed;
+    fresh.batchLanes = ks.batchLanes;
+    fresh.threadedLanes = ks.threadedLanes;
+    fresh.nativeLanes = ks.nativeLanes;
+    std::copy(std::begin(ks.fell), std::end(ks.fell), std::begin(fresh.fell));
+    fresh.recompiles = static_cast<uint8_t>(ks.recompiles + 1);
+    ks = std::move(fresh);
+  }
   if (ks.state == KernelSlot::Ready) return &ks;
   if (ks.state == KernelSlot::Off) return nullptr;
   std::optional<Kernel> k = compileKernel(*m_, cls, ph, skip, store, sample, contDynNames_,
@@ -67,6 +78,8 @@ Machine::KernelSlot* Machine::kernelCompile(int32_t cls, Phase ph, uint32_t samp
   if (kernelDump) std::fputs(disassembleKernel(*m_, ks.k).c_str(), stderr);
   ks.state = KernelSlot::Ready;
   ks.lanes = 0;
+  ks.lanesAtCompile = ks.lanesRun;
+  ks.kindFailsAtCompile = ks.fell[static_cast<size_t>(Fallback::FieldKind)];
   return &ks;
 }
 
@@ -146,7 +159,8 @@ bool Machine::kernelPrologue1(KernelSlot& ks, double* R, uint32_t obj, bool nati
   }
   prologueWhy_ = Fallback::FieldKind;
   for (const KernelSlot::Load1& l : ks.loads1)
-    if (!(native && l.shape == KShape::Vec) && !loadLoc(k, k.locs[l.loc], R, 1, 0, *l.src))
+    if (!(native && l.shape == KShape::Vec && k.locs[l.loc].intElems == 0) &&
+        !loadLoc(k, k.locs[l.loc], R, 1, 0, *l.src))
       return false;
   return true;
 }
@@ -181,7 +195,7 @@ void Machine::bindSingle(KernelSlot& ks, double* R) {
       ks.plan.loads.push_back(k.locs[li].init);
       continue;
     }
-    if (k.locs[li].shape == KShape::Vec) {
+    if (k.locs[li].shape == KShape::Vec && k.locs[li].intElems == 0) {  // (else the C++ side)
       ks.vecLoads1.push_back({slots + kAbs_[li], R + k.locs[li].init});
       ks.plan.vecLoads.push_back({k.locs[li].init, k.locs[li].width});
     }
@@ -356,6 +370,15 @@ bool Machine::loadLoc(const Kernel& k, const KLoc& l, double* R, uint32_t stride
       if (!v.isVector()) return false;
       const ValueVec& es = v.elems();
       if (es.size() != l.width) return false;
+      if (l.intElems) {
+        for (uint32_t e = 0; e < l.width; ++e) {
+          const bool isInt = (l.intElems >> e) & 1;
+          if (isInt ? !es[e].isInt() : !es[e].isDouble()) return false;
+          dst[static_cast<size_t>(e) * stride] =
+              isInt ? static_cast<double>(es[e].asInt()) : es[e].asDouble();
+        }
+        return true;
+      }
       for (uint32_t e = 0; e < l.width; ++e) {
         if (!es[e].isDouble()) return false;
         dst[static_cast<size_t>(e) * stride] = es[e].asDouble();
@@ -941,6 +964,16 @@ void Machine::configure(const EngineOptions& o) {
 void Machine::runKernelFallback(KernelSlot& ks, uint32_t obj, Fallback why) {
   ++ks.lanesFailed;
   ++ks.fell[static_cast<size_t>(why)];
+  if (why == Fallback::FieldKind && ks.recompiles < 2 && !ks.recompile) {
+    // Most lanes since the kernel was compiled failed a field's kind: compile it again with the
+    // shapes of the next object that runs it (kernelCompile), after this traversal's batch.
+    const uint64_t fails =
+        ks.fell[static_cast<size_t>(Fallback::FieldKind)] - ks.kindFailsAtCompile;
+    if (fails >= 2 && fails * 2 >= ks.lanesRun - ks.lanesAtCompile) {
+      ks.recompile = true;
+      ++kernelsVersion_;  // (recorded traversals call the kernel without asking for it)
+    }
+  }
   runBodyGeneric(obj, ks.k.phase);
 }
 

@@ -203,7 +203,8 @@ TEST(Examples, KernelFallbacksUnderEverySemantics) {
           for (const Expect& e : steady) {
             if (file != e.file || m[1] != e.cls || m[2] == "discrete") continue;
             EXPECT_GT(run, 0u) << file << " " << id << "\n" << report;
-            EXPECT_LE(failed * 100, run) << file << " " << id << "\n" << report;
+            // (the first steps: integer start values, and one recompilation with the kinds seen)
+            EXPECT_LE(failed * 50, run) << file << " " << id << "\n" << report;
             ++checked;
           }
         } else if (std::regex_search(l, m, off)) {

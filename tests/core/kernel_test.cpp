@@ -620,11 +620,18 @@ TEST(KernelDifferential, BuiltValueWrittenIntoAnotherObject) {
     Lanes l = lanesOf(report, "M", std::string(s) == "traditional" ? "continuous" : "derivatives");
     EXPECT_TRUE(l.compiled) << s << "\n" << report;
     EXPECT_GT(l.run, 2 * l.failed + 100) << s << "\n" << report;
+    // S reads p = [0, 0, p] (integers and a double): compiled again with those kinds after
+    // its first guess (all integers, p's initial value) failed.
+    Lanes r = lanesOf(report, "S", std::string(s) == "traditional" ? "continuous" : "derivatives");
+    EXPECT_TRUE(r.compiled) << s << "\n" << report;
+    EXPECT_LE(r.failed, 12u) << s << "\n" << report;
+    EXPECT_GT(r.run, 100u) << s << "\n" << report;
   }
   // Two writers of one field in a traversal: the repeated assignment error, as the tree walk.
   const std::string two =
-      mainWith("s := create S(1); a := 0; b := 0",
-               "  if not(done)  a := create W(s, 1.0);  b := create W(s, 2.0);  done := true  end") +
+      mainWith(
+          "s := create S(1); a := 0; b := 0",
+          "  if not(done)  a := create W(s, 1.0);  b := create W(s, 2.0);  done := true  end") +
       "class W(t, q)\n"
       "  private q' := 0.5 end\n"
       "  q' = 0.5;\n"
