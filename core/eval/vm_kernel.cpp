@@ -290,6 +290,27 @@ Value buildItem(const Kernel& k, const KTemplate& t, size_t& pos, const double* 
   return Value();
 }
 
+// The same value written over `dst` in place where dst is a vector no other value shares with
+// the item's length (the steady state of a `_3D` that is not traced): no allocation, the same
+// kinds and bits as a new value; anything else gets a new value.
+void updateItem(const Kernel& k, const KTemplate& t, size_t& pos, const double* R, size_t stride,
+                uint32_t lane, Value& dst) {
+  const KTItem& it = t.items[pos];
+  if (it.kind == KTItem::Vec) {
+    ValueVec* es = dst.uniqueElems();
+    if (es && es->size() == it.a) {
+      ++pos;
+      for (uint32_t j = 0; j < it.a; ++j) updateItem(k, t, pos, R, stride, lane, (*es)[j]);
+      return;
+    }
+  } else if (it.kind == KTItem::Num && dst.isDouble()) {
+    ++pos;
+    dst.overwriteDouble(R[static_cast<size_t>(it.a) * stride + lane]);
+    return;
+  }
+  dst = buildItem(k, t, pos, R, stride, lane);
+}
+
 // A built location's value into its field, on a lane where it is written (the one write
 // whose mask is set).
 void commitTree(const Kernel& k, const KLoc& l, Value& dst, const double* R, size_t stride,
@@ -297,7 +318,7 @@ void commitTree(const Kernel& k, const KLoc& l, Value& dst, const double* R, siz
   for (const auto& [t, mask] : l.trees) {
     if (mask != kAlways && R[static_cast<size_t>(mask) * stride + lane] == 0.0) continue;
     size_t pos = 0;
-    dst = buildItem(k, k.templates[t], pos, R, stride, lane);
+    updateItem(k, k.templates[t], pos, R, stride, lane, dst);
     return;
   }
 }
