@@ -1,7 +1,9 @@
-// acumen: the IDE. `acumen [FILE] [--run] [--semantics ID] [--screenshot OUT.png --at T
-// --size WxH]`. With --screenshot it opens FILE, runs it, seeks the 3D view to the frame
-// nearest T, grabs the whole window (the screen's size, or WxH) to OUT.png and quits (exit 0 on
-// success, 1 when the model failed, including an invalid _3D, 2 on a usage error). It leaves
+// acumen: the IDE. `acumen [FILE] [--run] [--semantics ID] [--compare ID,ID...] [--screenshot
+// OUT.png --at T --size WxH]`. With --screenshot it opens FILE, runs it (under every semantics
+// of --compare at once, as Semantics > Compare with... does), seeks the 3D view to the frame
+// nearest T (default: the last), grabs the whole window (the screen's size, or WxH) to
+// OUT.png, says on stdout what it wrote (size, the time of the 3D frame) and quits (exit 0 on
+// success, 1 when a run failed, including an invalid _3D, 2 on a usage error). It leaves
 // recent files, settings and backups untouched.
 #include <QApplication>
 #include <QCommandLineParser>
@@ -18,6 +20,8 @@
 #include "app/ide/scene_view.h"
 
 using acumen::ide::MainWindow;
+using acumen::ide::Renderer;
+using acumen::ide::SceneView;
 
 namespace {
 
@@ -33,11 +37,17 @@ struct CommandLine {
                           QStringLiteral("Save a picture of the window to this PNG and quit."),
                           QStringLiteral("out.png")};
   QCommandLineOption at{QStringLiteral("at"),
-                        QStringLiteral("Simulated time shown in the 3D view for --screenshot."),
+                        QStringLiteral("Simulated time shown in the 3D view for --screenshot "
+                                       "(default: the end of the run)."),
                         QStringLiteral("T")};
   QCommandLineOption size{QStringLiteral("size"),
                           QStringLiteral("Window size for --screenshot (default: the screen's)."),
                           QStringLiteral("WxH")};
+  QCommandLineOption compare{
+      QStringLiteral("compare"),
+      QStringLiteral("Run under two or more semantics at once (Semantics > Compare with...), "
+                     "the first the main run, e.g. traditional,dopri45."),
+      QStringLiteral("ids")};
   QCommandLineOption software3d{
       QStringLiteral("software-3d"),
       QStringLiteral("Draw the 3D view with the software renderer (OSMesa, in the helper "
@@ -49,7 +59,7 @@ struct CommandLine {
     parser.addVersionOption();
     parser.addPositionalArgument(QStringLiteral("file"),
                                  QStringLiteral("The model to open (.acm)."));
-    parser.addOptions({run, semantics, shot, at, size, software3d});
+    parser.addOptions({run, semantics, compare, shot, at, size, software3d});
   }
 };
 
@@ -135,9 +145,23 @@ int main(int argc, char** argv) {
                   : screen             ? screen->availableGeometry().size()
                                        : QSize(1600, 1000));
   }
+  if (cli.isSet(semantics) && cli.isSet(line.compare)) {
+    std::fprintf(stderr, "acumen: --semantics and --compare exclude each other\n");
+    return 2;
+  }
   if (cli.isSet(semantics) && !window.selectSemantics(cli.value(semantics))) {
     std::fprintf(stderr, "acumen: unknown semantics '%s'\n", qPrintable(cli.value(semantics)));
     return 2;
+  }
+  if (cli.isSet(line.compare)) {
+    const QStringList ids = cli.value(line.compare).split(QLatin1Char(','), Qt::SkipEmptyParts);
+    if (!window.compareWith(ids)) {
+      std::fprintf(stderr,
+                   "acumen: --compare needs two or more distinct semantics ids (see the "
+                   "Semantics menu), not '%s'\n",
+                   qPrintable(cli.value(line.compare)));
+      return 2;
+    }
   }
   window.show();
   if (!files.isEmpty() && !window.loadFile(files.first())) {
@@ -149,6 +173,61 @@ int main(int argc, char** argv) {
   if (!cli.isSet(run) && !scripted) return app.exec();
 
   int exitCode = 0;
+  // The picture, once every run (the compared ones too) has ended.
+  auto grabWhenIdle = [&] {
+    auto* poll = new QTimer(&window);
+    poll->setInterval(20);
+    QObject::connect(poll, &QTimer::timeout, &window, [&, poll] {
+      const QVector<acumen::ide::RunController*> others = window.compareRunners();
+      if (std::any_of(others.begin(), others.end(),
+                      [](const acumen::ide::RunController* r) { return r->isActive(); }))
+        return;
+      poll->stop();
+      poll->deleteLater();
+      const QStringList ids = window.comparedSemantics();
+      for (int k = 0; k < others.size(); ++k) {
+        const auto& out = others[k]->outcome();
+        if (out.ran && !out.failed && out.diagnostics.isEmpty()) continue;
+        exitCode = 1;
+        for (const auto& d : out.diagnostics)
+          std::fprintf(stderr, "[%s] %s\n", qPrintable(ids.value(k + 1)),
+                       qPrintable(d.rendered.trimmed()));
+      }
+      acumen::ide::SceneView* scene = window.sceneView();
+      // The picture shows editor, plot and 3D scene together when there is a scene.
+      if (scene->hasFrames()) window.setSceneBesidePlot(true);
+      // The frame nearest --at, else the last one (where playback ends; a 2013 model's
+      // first frame is empty, its _3D fields still at their initial []).
+      if (atTime >= 0)
+        scene->seekTime(atTime);
+      else if (scene->hasFrames())
+        scene->seekFrame(scene->frameCount() - 1);
+      const bool frames = scene->hasFrames();
+      window.plotView()->setTimeCursor(frames ? scene->currentTime() : std::max(0.0, atTime));
+      if (frames && !scene->usesOpenGL() && SceneView::defaultRenderer() != Renderer::Software)
+        std::fprintf(stderr, "acumen: %s\n", qPrintable(scene->rendererDescription()));
+      // Let the layout settle and the views repaint before grabbing.
+      QTimer::singleShot(300, &window, [&] {
+        QString out = cli.value(shot);
+        QDir().mkpath(QFileInfo(out).absolutePath());
+        const QPixmap picture = window.grab();
+        if (!picture.save(out, "PNG")) {
+          std::fprintf(stderr, "acumen: cannot write %s\n", qPrintable(out));
+          exitCode = 1;
+        } else {
+          const QSize px = picture.size();
+          std::printf("acumen: wrote %s (%dx%d)", qPrintable(out), px.width(), px.height());
+          if (window.sceneView()->hasFrames())
+            std::printf(", 3D frame at t = %.10g", window.sceneView()->currentTime());
+          std::printf("\n");
+          std::fflush(stdout);
+        }
+        window.setSaveChoiceForTests(MainWindow::SaveChoice::Discard);
+        app.exit(exitCode);
+      });
+    });
+    poll->start();
+  };
   QTimer::singleShot(0, &window, [&] {
     window.runToEnd([&](bool ok) {
       if (!scripted) return;
@@ -157,23 +236,7 @@ int main(int argc, char** argv) {
         for (const auto& d : window.runner()->outcome().diagnostics)
           std::fprintf(stderr, "%s\n", qPrintable(d.rendered.trimmed()));
       }
-      // The picture shows editor, plot and 3D scene together when there is a scene.
-      if (window.sceneView()->hasFrames()) window.setSceneBesidePlot(true);
-      if (atTime >= 0) window.sceneView()->seekTime(atTime);
-      const bool frames = window.sceneView()->hasFrames();
-      window.plotView()->setTimeCursor(frames ? window.sceneView()->currentTime()
-                                              : std::max(0.0, atTime));
-      // Let the layout settle and the views repaint before grabbing.
-      QTimer::singleShot(300, &window, [&] {
-        QString out = cli.value(shot);
-        QDir().mkpath(QFileInfo(out).absolutePath());
-        if (!window.grab().save(out, "PNG")) {
-          std::fprintf(stderr, "acumen: cannot write %s\n", qPrintable(out));
-          exitCode = 1;
-        }
-        window.setSaveChoiceForTests(MainWindow::SaveChoice::Discard);
-        app.exit(exitCode);
-      });
+      grabWhenIdle();
     });
   });
   return app.exec();
