@@ -317,10 +317,12 @@ void SceneView::updateFraming() {
     if (r && r->hasScene()) b.add(r->sceneBounds());
   }
   m_fit = scene::framingOf(b);
-  if (!m_fit.ok) {
-    m_info->setText(
-        tr("%1 frames. Default camera: %2.").arg(m_frames).arg(QString::fromStdString(m_fit.why)));
-  }
+  // The reason of an earlier fit goes when this one succeeds (the first rows of a 2013 model
+  // show no shapes yet: their _3D fields are still the initial []).
+  m_info->setText(m_fit.ok ? tr("%1 frames").arg(m_frames)
+                           : tr("%1 frames. Default camera: %2.")
+                                 .arg(m_frames)
+                                 .arg(QString::fromStdString(m_fit.why)));
 }
 
 void SceneView::setGridVisible(bool on) {

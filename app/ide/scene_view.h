@@ -91,6 +91,7 @@ class SceneView : public QWidget {
                      const QVector<Ghost>& ghosts);
   int ghostCount() const { return static_cast<int>(m_ghosts.size()); }
   QLabel* legend() const { return m_legend; }
+  QLabel* info() const { return m_info; }  // under the view: frames, the default camera's why
   // A compared run has new rows or ended: redraw (coalesced) and, at its end, frame again.
   void ghostsChanged(bool finished);
   // How a ghost's shapes are drawn: the colour mixed toward the run's colour, and blended.

@@ -2,13 +2,18 @@
 // desktop's OpenGL in a QOpenGLWidget (llvmpipe under Xvfb), the software path (OSMesa in the
 // helper process) when it is forced, both showing the same scene, and the runs of "Compare
 // with..." drawn as ghosted copies in the run's colour beside the solid main run.
+#include <QCheckBox>
 #include <QLabel>
 #include <QOpenGLWidget>
 #include <QSettings>
+#include <QTemporaryDir>
+#include <QToolButton>
 #include <QtTest>
 #include <algorithm>
 #include <cmath>
 
+#include "app/ide/console_widget.h"
+#include "app/ide/icons.h"
 #include "app/ide/main_window.h"
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
@@ -92,6 +97,25 @@ QPointF project(const SceneView* v, const scene::Vec3& p, QSize px) {
       render::viewMatrix(scene::Camera{}, &v->framing(), aspect) * render::projectionMatrix(aspect);
   const osg::Vec3d ndc = osg::Vec3d(p[0], p[1], p[2]) * m;
   return QPointF((ndc.x() + 1) / 2 * px.width(), (1 - ndc.y()) / 2 * px.height());
+}
+
+// A model of one Thing whose `_3D` is `scene` (the Thing has a clock t for its time).
+QString writeModel(const QTemporaryDir& dir, const QString& name, const QString& scene) {
+  const QString path = dir.filePath(name);
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return {};
+  f.write(QStringLiteral("class Thing()\n"
+                         "  private t := 0; t' := 1; _3D := [] end\n"
+                         "  t' = 1;\n"
+                         "  _3D = %1\n"
+                         "end\n"
+                         "class Main(simulator)\n"
+                         "  private a := create Thing() end\n"
+                         "  simulator.endTime := 1\n"
+                         "end\n")
+              .arg(scene)
+              .toUtf8());
+  return path;
 }
 
 void runBall(MainWindow& w) {
@@ -207,6 +231,141 @@ class SceneViewTest : public QObject {
     QCOMPARE(v->exportFrames(dir.path(), 2, false, &error), 21);
     QVERIFY(QImage(dir.filePath(QStringLiteral("frame_00002.png"))).size() == img.size());
     saveShot(&w, QStringLiteral("scene_view_software"));
+  }
+
+  // Fit, as the user reaches it: after an orbit, the Fit button and the Home key (with the
+  // view focused) each bring the ball back to where the framed camera draws it; the Fit
+  // button's icon is not the plot's Reset Zoom icon (they looked alike).
+  void theFitButtonAndTheHomeKeyFrameTheRunAgain() {
+    MainWindow w;
+    runBall(w);
+    SceneView* v = w.sceneView();
+    v->seekTime(1.0);
+    QPointF framed;
+    QVERIFY(yellowCentroid(v->currentImage(), framed));
+    auto orbit = [&] {
+      QTest::mousePress(v->canvas(), Qt::LeftButton, {}, QPoint(100, 100));
+      QTest::mouseMove(v->canvas(), QPoint(180, 140));
+      QTest::mouseRelease(v->canvas(), Qt::LeftButton, {}, QPoint(180, 140));
+      QPointF moved;
+      QVERIFY(yellowCentroid(v->currentImage(), moved, 5));
+      QVERIFY(std::hypot(moved.x() - framed.x(), moved.y() - framed.y()) > 5);
+    };
+    auto backToFramed = [&](const char* how) {
+      QPointF back;
+      QVERIFY2(yellowCentroid(v->currentImage(), back), how);
+      QVERIFY2(std::hypot(back.x() - framed.x(), back.y() - framed.y()) < 1.5, how);
+    };
+    auto* fit = v->findChild<QToolButton*>(QStringLiteral("fitButton"));
+    QVERIFY(fit && fit->isVisible());
+    orbit();
+    QTest::mouseClick(fit, Qt::LeftButton);
+    backToFramed("the Fit button");
+    orbit();
+    // The key works in the active window with the view focused (as after a click into it).
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    v->canvas()->setFocus();
+    QTest::keyClick(v->canvas(), Qt::Key_Home);
+    backToFramed("the Home key");
+    auto* reset = w.plotView()->findChild<QToolButton*>(QStringLiteral("resetZoomButton"));
+    QVERIFY(reset);
+    const QImage a = fit->icon().pixmap(24, 24).toImage(),
+                 b = reset->icon().pixmap(24, 24).toImage();
+    QVERIFY(!a.isNull() && !b.isNull());
+    QVERIFY2(a != b, "Fit and Reset Zoom have the same icon");
+  }
+
+  // The grid: ticking it draws lines on the ground plane, below the scene (pixels change in
+  // the lower half of the view, where the floor is, and nothing on the ball).
+  void theGridIsDrawnUnderTheScene() {
+    MainWindow w;
+    runBall(w);
+    SceneView* v = w.sceneView();
+    v->seekTime(1.0);
+    const QImage without = v->currentImage();
+    QVERIFY(!v->gridVisible());
+    QCheckBox* grid = nullptr;
+    for (QCheckBox* c : v->findChildren<QCheckBox*>())
+      if (c->text() == QStringLiteral("Grid")) grid = c;
+    QVERIFY(grid && grid->isVisible());
+    QTest::mouseClick(grid, Qt::LeftButton);
+    QVERIFY(v->gridVisible());
+    const QImage with = v->currentImage();
+    QCOMPARE(with.size(), without.size());
+    int changed = 0;
+    for (int y = 0; y < with.height(); ++y)
+      for (int x = 0; x < with.width(); ++x) changed += with.pixel(x, y) != without.pixel(x, y);
+    QVERIFY2(changed > with.width(), qPrintable(QString::number(changed)));
+    QPointF a, b;
+    QVERIFY(yellowCentroid(without, a));
+    QVERIFY(yellowCentroid(with, b));
+    QVERIFY(std::hypot(a.x() - b.x(), a.y() - b.y()) < 0.5);  // the same camera
+    saveShot(v, QStringLiteral("scene_view_grid"));
+  }
+
+  // Bad input: a run that shows no shapes, or a scene too large to frame, keeps the default
+  // camera and says why under the view (and still draws); a NaN position is the positioned
+  // error of the `_3D` line in the console and in place of the view, and the run stops.
+  void unframableScenesUseTheDefaultCameraAndSayWhy() {
+    QTemporaryDir dir;
+    MainWindow w;
+    w.resize(1200, 900);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    SceneView* v = w.sceneView();
+    struct Case {
+      const char* file;
+      const char* scene;
+      const char* why;
+    };
+    for (const Case& c : {Case{"empty.acm", "[]", "Default camera: the run shows no shapes"},
+                          Case{"huge.acm", "[\"Sphere\", [0,0,0], 10^12, [1,1,0], [0,0,0]]",
+                               "Default camera: the scene is too large to frame"}}) {
+      const QString path =
+          writeModel(dir, QString::fromLatin1(c.file), QString::fromLatin1(c.scene));
+      QVERIFY(w.loadFile(path));
+      QVERIFY(runAll(w));
+      w.resultTabs()->setCurrentWidget(v);
+      v->pause();
+      QVERIFY2(v->hasFrames(), c.file);
+      QVERIFY(!v->framing().ok);
+      QVERIFY2(v->info()->text().contains(QString::fromLatin1(c.why)),
+               qPrintable(v->info()->text()));
+      QVERIFY(v->info()->isVisible());
+      QVERIFY2(!v->currentImage().isNull(), c.file);  // the default camera still draws
+      QVERIFY(v->canvas()->isVisible());
+    }
+    const QString nan =
+        writeModel(dir, QStringLiteral("nan.acm"),
+                   QStringLiteral("[\"Sphere\", [0/0,0,0], 0.1, [1,0,0], [0,0,0]]"));
+    QVERIFY(w.loadFile(nan));
+    QVERIFY(runAll(w));
+    QVERIFY(w.runner()->outcome().failed);
+    bool positioned = false;
+    for (int i = 0; i < w.console()->count(); ++i) {
+      const QListWidgetItem* item = w.console()->item(i);
+      positioned |= item->text().contains(QStringLiteral("nan.acm:4:3")) &&
+                    item->text().contains(QStringLiteral("the position must be finite")) &&
+                    item->data(ConsoleWidget::kBeginRole).toInt() >= 0;
+    }
+    QVERIFY2(positioned, "no positioned _3D error in the console");
+    saveShot(&w, QStringLiteral("scene_view_nan_error"));
+    // A run whose first frame shows nothing yet (2013: the _3D fields start as []): one step
+    // gives the default camera and its reason; once the run goes on to its end the fit
+    // succeeds and the reason goes (it stayed under the view, stale).
+    QVERIFY(w.loadFile(example("bouncing_ball.acm")));
+    QSignalSpy rows(w.runner(), &RunController::rowsAppended);
+    w.step();
+    QVERIFY(rows.wait(10000));
+    QTest::qWait(50);
+    QCOMPARE(v->frameCount(), 1);
+    QVERIFY2(v->info()->text().contains(QStringLiteral("Default camera: the run shows no shapes")),
+             qPrintable(v->info()->text()));
+    QVERIFY(runAll(w));  // resumes
+    QVERIFY(v->frameCount() > 1000);
+    QVERIFY(v->framing().ok);
+    QCOMPARE(v->info()->text(), QStringLiteral("%1 frames").arg(v->frameCount()));
   }
 
   // Compare with...: at a time where traditional's and dopri45's balls are at different
