@@ -294,8 +294,11 @@ void SceneGraph::updateSlot(Slot& slot, const scene::Shape& s) {
   }
   slot.xf->setMatrix(shapeMatrix(s));
 
-  // OBJ keeps its file's materials: the entry's colour and "transparent" are ignored (10.4).
-  const bool useMaterial = s.kind != ShapeKind::OBJ;
+  // OBJ keeps its file's materials: the entry's colour and "transparent" are ignored (10.4),
+  // except in a ghost (opacity < 1: a compared run in the IDE), whose colour and opacity
+  // override the file's materials so that the copy is tinted like every other ghost.
+  const bool objGhost = s.kind == ShapeKind::OBJ && !s.transparent && s.opacity < 1.0f;
+  const bool useMaterial = s.kind != ShapeKind::OBJ || objGhost;
   const float a = !useMaterial ? 1.0f : s.transparent ? 0.1f : std::clamp(s.opacity, 0.0f, 1.0f);
   const Blend blend = !useMaterial || a >= 1.0f ? Blend::Opaque
                       : s.transparent           ? Blend::Transparent
@@ -306,8 +309,12 @@ void SceneGraph::updateSlot(Slot& slot, const scene::Shape& s) {
     slot.material->setDiffuse(osg::Material::FRONT_AND_BACK, c);
     slot.material->setAmbient(osg::Material::FRONT_AND_BACK, c);
     slot.material->setSpecular(osg::Material::FRONT_AND_BACK, osg::Vec4(0.4f, 0.4f, 0.4f, a));
-    if (!ss->getAttribute(osg::StateAttribute::MATERIAL))
-      ss->setAttributeAndModes(slot.material.get());
+    const osg::StateAttribute::OverrideValue mode =
+        objGhost ? osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE
+                 : osg::StateAttribute::ON;
+    const osg::StateSet::RefAttributePair* now =
+        ss->getAttributePair(osg::StateAttribute::MATERIAL);
+    if (!now || now->second != mode) ss->setAttributeAndModes(slot.material.get(), mode);
   } else if (ss->getAttribute(osg::StateAttribute::MATERIAL)) {
     ss->removeAttribute(osg::StateAttribute::MATERIAL);
   }

@@ -207,6 +207,47 @@ TEST_F(Shapes, ObjModelWithItsMaterials) {
   EXPECT_GT(roof[2], roof[0] + 50);
 }
 
+// A ghost of an OBJ (a compared run in the IDE: opacity < 1) is tinted like the other ghosts:
+// its colour overrides the file's materials (red walls, blue roof) and it is blended with the
+// background; the solid OBJ next to it keeps its materials.
+TEST_F(Shapes, ObjGhostIsTintedAndBlended) {
+  scene::Scene s;
+  s.camera = front();
+  s.showAxes = false;
+  const std::string house = std::string(ACUMEN_SOURCE_DIR) + "/tests/data/golden/_3D/house.obj";
+  scene::Shape ghost =
+      shape(ShapeKind::OBJ, {0, 0, 0}, {1, 0, 0}, {0.1, 0.8, 0.1}, {kPi / 2, 0, 0}, house, 1);
+  ghost.opacity = 0.55f;
+  s.shapes.push_back(ghost);
+  const Image img = draw(s);  // a copy: the renderer reuses its image
+  Box2 b = extent(img);
+  ASSERT_GT(b.n, 100);
+  const double unitPx = kW / (2 * 5 * std::tan(22.5 * kPi / 180));
+  const int x = kW / 2, wallY = static_cast<int>(b.y1 - 0.3 * unitPx),
+            roofY = static_cast<int>(b.y0 + 0.3 * unitPx);
+  for (int y : {wallY, roofY}) {
+    const uint8_t* p = img.pixel(x, y);
+    EXPECT_GT(p[1], p[0] + 30) << y;  // green, not the red wall
+    EXPECT_GT(p[1], p[2] + 30) << y;  // nor the blue roof
+  }
+  // Blended: a fainter ghost is nearer the grey background (204) at the same pixels.
+  s.shapes[0].opacity = 0.2f;
+  const Image faint = draw(s);
+  for (int y : {wallY, roofY}) {
+    int strong = 0, weak = 0;
+    for (int c = 0; c < 3; ++c) {
+      strong += std::abs(img.pixel(x, y)[c] - 204);
+      weak += std::abs(faint.pixel(x, y)[c] - 204);
+    }
+    EXPECT_LT(weak + 40, strong) << y;
+  }
+  // The same house solid: its own materials again (the red wall).
+  s.shapes[0].opacity = 1.0f;
+  const Image& solid = draw(s);
+  const uint8_t* wall = solid.pixel(x, wallY);
+  EXPECT_GT(wall[0], wall[1] + 50);
+}
+
 TEST_F(Shapes, UnreadableObjIsAWarningNotACrash) {
   scene::Scene s;
   s.shapes.push_back(
