@@ -69,8 +69,8 @@ QVariant EventTableModel::data(const QModelIndex& index, int role) const {
       if (!g) return tr("(no guard)");
       return tr("line %1: %2").arg(g->line).arg(g->text);
     }
-    case Assignments:
-      return log->assignmentsText(e);
+    case Assignments:  // readable in the cell, every digit in the tooltip
+      return log->assignmentsText(e, role == Qt::ToolTipRole ? 0 : kShownDigits);
   }
   return {};
 }

@@ -22,6 +22,8 @@ class EventTableModel : public QAbstractTableModel {
   Q_OBJECT
  public:
   enum Column { Time, Object, Guard, Assignments, ColumnCount };
+  // Significant digits of the values in the Assignments cells (the tooltip has them all).
+  static constexpr int kShownDigits = 6;
   explicit EventTableModel(RunController* runner, QObject* parent = nullptr);
   int rowCount(const QModelIndex& parent = {}) const override;
   int columnCount(const QModelIndex& parent = {}) const override;

@@ -64,6 +64,10 @@ int32_t EventLog::findGuard(int32_t cls, SourceRange r) {
   Found f;
   if (cls >= 0 && size_t(cls) < m_model.classes.size())
     innermost(m_model.classes[size_t(cls)].body, r, f);
+  // An assignment to another object's field (bouncing_ball's `m.p' := ...` writes the
+  // mass_1d) sits in the class of the object that ran it: the one whose body holds it.
+  for (size_t c = 0; !f.stmt && c < m_model.classes.size(); ++c)
+    if (int32_t(c) != cls) innermost(m_model.classes[c].body, r, f);
   int32_t g = -1;
   auto known = m_guardOfStmt.find({f.stmt, f.branch});
   if (f.stmt && known != m_guardOfStmt.end()) {
@@ -191,11 +195,14 @@ QString EventLog::fieldName(uint32_t object, int32_t slot) const {
              : QString();
 }
 
-QString EventLog::assignmentsText(const Event& e) const {
+QString EventLog::assignmentsText(const Event& e, int digits) const {
   QString out;
-  auto show = [](const Value& v) {
-    return v.isNumber() ? QString::fromStdString(formatDouble(v.asDouble()))
-                        : QString::fromStdString(formatValue(v));
+  // Acumen's number format, of the value rounded to `digits` significant digits (0: exact).
+  auto show = [digits](const Value& v) {
+    if (!v.isNumber()) return QString::fromStdString(formatValue(v));
+    double x = v.asDouble();
+    if (digits > 0 && std::isfinite(x)) x = QString::number(x, 'g', digits).toDouble();
+    return QString::fromStdString(formatDouble(x));
   };
   for (uint32_t k = 0; k < e.assignmentCount; ++k) {
     const Assignment& a = m_assignments[e.firstAssignment + k];

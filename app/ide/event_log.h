@@ -53,7 +53,9 @@ class EventLog {
   QString objectName(uint32_t object) const;  // "#0.1 : Ball"
   QString className(uint32_t object) const;
   QString fieldName(uint32_t object, int32_t slot) const;
-  QString assignmentsText(const Event& e) const;  // "h' = -3.2 -> 2.24; bounces = 0 -> 1"
+  // "h' = -3.2 -> 2.24; bounces = 0 -> 1", each number rounded to `digits` significant
+  // digits (0: exact, every digit Acumen prints).
+  QString assignmentsText(const Event& e, int digits = 0) const;
   const std::vector<Warning>& warnings() const { return m_warnings; }
   // The objects seen, in the order they first had an event.
   const std::vector<uint32_t>& objects() const { return m_objectOrder; }

@@ -166,6 +166,7 @@ class PlotCanvas : public QWidget {
   bool overlay() const { return m_overlay; }
   void setStyle(Style s);
   void setTimeCursor(double t);
+  double timeCursor() const { return m_cursorTime; }  // NaN when none is drawn
   void resetView();
   void undo();
   void zoomBy(double factor);

@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QHeaderView>
 #include <QLabel>
+#include <QRegularExpression>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -30,6 +31,17 @@ bool runAndWait(MainWindow& w, int timeoutMs = 240000) {
 
 QString cell(EventTableModel* m, int row, int col) {
   return m->data(m->index(row, col), Qt::DisplayRole).toString();
+}
+
+// The tooltip of a cell: for the assignments, every digit of the values.
+QString tip(EventTableModel* m, int row, int col) {
+  return m->data(m->index(row, col), Qt::ToolTipRole).toString();
+}
+
+// The values of "f = BEFORE -> AFTER" (one assignment).
+QStringList values(const QString& assignment, const QString& field) {
+  if (!assignment.startsWith(field + QStringLiteral(" = "))) return {};
+  return assignment.mid(field.size() + 3).split(QStringLiteral(" \u2192 "));
 }
 
 QString writeModel(QTemporaryDir& dir, const QString& text) {
@@ -74,11 +86,18 @@ class EventInspectorTest : public QObject {
     QCOMPARE(cell(m, 0, EventTableModel::Object), QStringLiteral("#0.1 : Ball"));
     QCOMPARE(cell(m, 0, EventTableModel::Guard), QStringLiteral("line 8: if h < 0 && h' < 0"));
     // h' before the impact is about -sqrt(2 g h0) = -6.26, after it 0.7 times that, positive.
+    // The cell shows six significant digits; the tooltip every digit.
     QString a = cell(m, 0, EventTableModel::Assignments);
     QVERIFY2(a.startsWith(QStringLiteral("h' = -6.")), qPrintable(a));
-    QStringList parts = a.mid(5).split(QStringLiteral(" \u2192 "));
+    QStringList shown = values(a, QStringLiteral("h'"));
+    QCOMPARE(shown.size(), 2);
+    for (const QString& v : shown)
+      QVERIFY2(v.count(QRegularExpression(QStringLiteral("[0-9]"))) <= 6, qPrintable(a));
+    QStringList parts = values(tip(m, 0, EventTableModel::Assignments), QStringLiteral("h'"));
     QCOMPARE(parts.size(), 2);
     QVERIFY(std::abs(parts[1].toDouble() + 0.7 * parts[0].toDouble()) < 1e-9);
+    QVERIFY(std::abs(shown[0].toDouble() - parts[0].toDouble()) <
+            1e-5 * std::abs(parts[0].toDouble()));
     // The ball ends up chattering on the floor: the inspector says so.
     QVERIFY(ins->warnings()->isVisible());
     QVERIFY2(ins->warnings()->text().contains(QStringLiteral("Chattering")) ||
@@ -94,6 +113,8 @@ class EventInspectorTest : public QObject {
     double t = cell(m, 2, EventTableModel::Time).toDouble();
     QCOMPARE(w.editor()->textCursor().selectedText(), QStringLiteral("h < 0 && h' < 0"));
     QVERIFY(std::abs(w.sceneView()->currentTime() - t) < 0.011);
+    QVERIFY2(std::abs(w.plotView()->canvas()->timeCursor() - t) < 0.011,
+             qPrintable(QString::number(w.plotView()->canvas()->timeCursor())));
     QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
     w.grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/event_inspector.png"));
 
@@ -106,6 +127,33 @@ class EventInspectorTest : public QObject {
     QCOMPARE(m->rowCount(), ball);
     f->setCurrentIndex(0);
     QCOMPARE(m->rowCount(), ball + 1);  // and Main's
+  }
+
+  // examples/bouncing_ball.acm: the impact is an assignment of the bouncing_ball to its
+  // mass_1d's field (`m.p' := -0.9 * m.p'`). The row names the object written, and the guard
+  // is found in the class that holds the assignment. First impact: a fall of 3 m takes
+  // sqrt(2 * 3 / 9.81) = 0.782 s, so the guard first holds at 0.79 with the step 0.01.
+  void aGuardOfAnotherClassIsFound() {
+    MainWindow w;
+    w.resize(1400, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.loadFile(QStringLiteral(ACUMEN_SOURCE_DIR "/examples/bouncing_ball.acm")));
+    QVERIFY(w.selectSemantics(QStringLiteral("traditional")));
+    QVERIFY(runAndWait(w));
+    EventTableModel* m = w.eventInspector()->model();
+    QComboBox* f = w.eventInspector()->filter();
+    f->setCurrentIndex(f->findText(QStringLiteral("#0.1.0 : mass_1d")));
+    QVERIFY(m->rowCount() > 5);
+    QVERIFY2(std::abs(cell(m, 0, EventTableModel::Time).toDouble() - 0.785) < 0.011,
+             qPrintable(cell(m, 0, EventTableModel::Time)));
+    for (int row = 0; row < m->rowCount(); ++row)
+      QCOMPARE(cell(m, row, EventTableModel::Guard),
+               QStringLiteral("line 38: if m.p < 0 && m.p' < 0"));
+    QStringList hv = values(tip(m, 0, EventTableModel::Assignments), QStringLiteral("p'"));
+    QCOMPARE(hv.size(), 2);
+    QVERIFY(std::abs(hv[1].toDouble() + 0.9 * hv[0].toDouble()) < 1e-9);
+    QVERIFY2(std::abs(hv[0].toDouble() + std::sqrt(2 * 9.81 * 3)) < 0.1, qPrintable(hv[0]));
   }
 
   // Reference 2014 and 2015 report their discrete steps too (a 2015 file's default): the
@@ -126,9 +174,9 @@ class EventInspectorTest : public QObject {
       QVERIFY2(std::abs(cell(m, 0, EventTableModel::Time).toDouble() - 0.64) < 0.011,
                qPrintable(sem + ": " + cell(m, 0, EventTableModel::Time)));
       QCOMPARE(cell(m, 0, EventTableModel::Guard), QStringLiteral("line 8: if h < 0 && h' < 0"));
-      QString a = cell(m, 0, EventTableModel::Assignments);
+      QString a = tip(m, 0, EventTableModel::Assignments);
       QVERIFY2(a.startsWith(QStringLiteral("h' = -6.")), qPrintable(sem + ": " + a));
-      QStringList parts = a.mid(5).split(QStringLiteral(" \u2192 "));
+      QStringList parts = values(a, QStringLiteral("h'"));
       QCOMPARE(parts.size(), 2);
       QVERIFY(std::abs(parts[1].toDouble() + 0.7 * parts[0].toDouble()) < 1e-9);
       f->setCurrentIndex(0);

@@ -210,6 +210,14 @@ class MainWindowTest : public QObject {
       RunData::Reader r(w.runner()->data());
       if (r->hasScene()) QVERIFY(w.sceneView()->frameCount() > 0);
     }
+    // A model with _3D ends on its 3D tab (10.9); one without (example_1bb) on the plot.
+    QTabWidget* tabs = w.resultTabs();
+    if (w.sceneView()->hasFrames()) {
+      QCOMPARE(tabs->currentWidget(), static_cast<QWidget*>(w.sceneView()));
+    } else {
+      QCOMPARE(tabs->currentWidget(), static_cast<QWidget*>(w.plotView()));
+      QVERIFY(w.plotView()->seriesCount() > 0);
+    }
     saveShot(&w, QStringLiteral("example_") + QFileInfo(path).completeBaseName());
   }
 
