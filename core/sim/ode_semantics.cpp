@@ -31,6 +31,7 @@ class ModelSystem final : public OdeSystem {
     y0_.resize(vars_.size());
     readContinuous(s_, vars_, y0_.data());
     status_ = countSweeps(t);
+    rowSweeps_ = -1;
     if (status_ != StepStatus::Ok) return status_;
     status_ = guards(t, y0_.data());
     keys_.clear();
@@ -87,6 +88,39 @@ class ModelSystem final : public OdeSystem {
       text += " in the guard at " + m_.source->name() + ":" +
               std::to_string(m_.source->lineCol(r.begin).line);
     return text + " (object " + s_.machine.describeObject(keys_[j].object) + ")";
+  }
+
+  // The row's state (rule 4 of core/sim/README.md, "Non-2013 semantics": the algebraic
+  // variables recomputed at that state). `derivative` repeats the traversal until the
+  // derivatives settle, but an algebraic field that reads one written later in the traversal
+  // (examples/bouncing_ball's energy bars read their mass's e_k) would still hold a value made
+  // from the solver's last stage, which may lie a whole step ahead of the row: under dopri45 its
+  // kinetic-energy bar showed 3.0 at t = 0.12, where 0.07 is right. So the row repeats the
+  // traversal until no field changes. The extra sweeps that takes at the first row after a
+  // restart (at most kMaxSweeps; one traversal finds out that none are needed) are used at every
+  // row until the next restart, as the derivative sweeps are. (Not in the solved-loop case: its
+  // Newton solution is the row's state.)
+  bool rowState(double t, const double* y, double* dydt) {
+    if (!derivative(t, y, dydt)) return false;
+    if (solve_ || rowSweeps_ == 0) return true;
+    if (rowSweeps_ > 0) {
+      for (int k = 0; k < rowSweeps_; ++k) {
+        status_ = evalDerivatives(m_, s_, vars_, t, y, dydt);
+        if (status_ != StepStatus::Ok) return false;
+      }
+      return true;
+    }
+    const GrowArray<Value>& slots = s_.store().slots;
+    for (rowSweeps_ = 0; rowSweeps_ < kMaxSweeps; ++rowSweeps_) {
+      before_.assign(slots.begin(), slots.end());
+      status_ = evalDerivatives(m_, s_, vars_, t, y, dydt);
+      if (status_ != StepStatus::Ok) return false;
+      bool same = slots.size() == before_.size();
+      for (std::size_t i = 0; i < before_.size() && same; ++i)
+        same = Value::sameBits(before_[i], slots[i]);
+      if (same) break;
+    }
+    return true;
   }
 
   int sweeps() const { return sweeps_; }
@@ -300,7 +334,9 @@ class ModelSystem final : public OdeSystem {
     return evalGuards(m_, s_, vars_, t, y, samples_);
   }
   int sweeps_ = 1;
-  bool solve_ = false;  // the algebraic loop is solved (countSweeps)
+  int rowSweeps_ = -1;  // extra sweeps of a row's state (rowState); -1: measure at the next row
+  std::vector<Value> before_;  // the store's slots before a measuring sweep
+  bool solve_ = false;         // the algebraic loop is solved (countSweeps)
   std::vector<ContinuousVar>
       unknowns_;  // its unknowns x^(k): {object, slot, slot of x^(k-1), element}
   std::vector<double> u_, f_, fj_, jac_;  // Newton's iterate, F(u), F(u + h e_j), I - J
@@ -382,7 +418,7 @@ class OdeSemantics final : public Semantics {
     for (std::size_t i = 0; i < run.system.size(); ++i)
       if (!std::isfinite(run.driver->y()[i])) return nonFinite(s, run, i);
     // The row's state: the stop point with its algebraic variables, time set exactly.
-    if (!run.system.derivative(run.driver->t(), run.driver->y(), run.dydt.data()))
+    if (!run.system.rowState(run.driver->t(), run.driver->y(), run.dydt.data()))
       return run.system.status();
     finishContinuousStep(s, run.driver->t());
     if (a == Advance::Event) run.dirty = true;

@@ -161,6 +161,42 @@ end
   }
 }
 
+// A row holds its algebraic fields at the row's own state (core/sim/README.md, non-2013 rule
+// 4), even when one reads a field written later in the traversal: Main copies its child's
+// e = x^2 before the child computes it. dopri45 and bdf take steps much longer than the 0.01 of
+// the rows, so without the row's extra sweep the copy showed e at the solver's last stage, up to
+// a whole step ahead (examples/bouncing_ball's energy bar at twice its value). Every
+// @Continuous row: copy == e == x^2 bit for bit, and x = t.
+TEST(OdeSemantics, RowsHoldAlgebraicFieldsAtTheRowsState) {
+  const char* model = R"(class Cell()
+  private x := 0; x' := 1; e := 0 end
+  e = x * x
+end
+class Main(simulator)
+  private c := create Cell(); copy := 0 end
+  simulator.endTime := 2; simulator.timeStep := 0.01;
+  copy = c.e
+end
+)";
+  for (const char* sem : {"rk4", "dopri45", "bdf"}) {
+    auto r = run(model, sem);
+    ASSERT_EQ(r->status, sim::RunStatus::Finished) << sem << ": " << r->errorText();
+    Series copy = series(*r, "#0", "copy"), e = series(*r, "#0.1", "e"),
+           x = series(*r, "#0.1", "x");
+    ASSERT_EQ(copy.t.size(), e.t.size());
+    ASSERT_EQ(x.t.size(), e.t.size());
+    size_t rows = 0;
+    for (size_t i = 0; i < e.t.size(); ++i) {
+      if (e.type[i] != ResultType::Continuous || e.t[i] == 0) continue;
+      ++rows;
+      EXPECT_NEAR(x.v[i], e.t[i], 1e-9) << sem << " at " << e.t[i];
+      EXPECT_EQ(e.v[i], x.v[i] * x.v[i]) << sem << " at " << e.t[i];
+      EXPECT_EQ(copy.v[i], e.v[i]) << sem << " at " << e.t[i];
+    }
+    EXPECT_GE(rows, 199u) << sem;
+  }
+}
+
 // Two accelerations that read each other (x'' = -x - y''/2, y'' = -y - x''/2, the shape of the
 // paper's double pendulum): the traversal alone never settles (each sweep shrinks the error by
 // 4), so the evaluation solves the loop; the exact solution is two normal modes,
