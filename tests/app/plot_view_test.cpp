@@ -205,21 +205,17 @@ class PlotViewTest : public QObject {
     QCOMPARE(c->drawnStrips().size(), 2);
     QRect second = c->drawnStrips()[1].rect;
     QTest::mouseClick(c, Qt::LeftButton, {}, second.center());
-    c->repaint();
-    QCOMPARE(c->drawnStrips().size(), 1);
+    QTRY_COMPARE(c->drawnStrips().size(), 1);
     QCOMPARE(c->drawnStrips()[0].title, QStringLiteral("(#0.1 : Ball).h'"));
     QVERIFY(c->drawnStrips()[0].rect.height() > 2 * second.height());
     QVERIFY(c->drawnStrips()[0].tickLabels.size() >= 5);  // a tall strip gets more ticks
     saveShot(w.plotView(), QStringLiteral("plot_zoomed_strip"));
     QTest::mouseClick(c, Qt::LeftButton, {}, c->drawnStrips()[0].rect.center());
-    c->repaint();
-    QCOMPARE(c->drawnStrips().size(), 2);
+    QTRY_COMPARE(c->drawnStrips().size(), 2);
     QTest::mouseClick(c, Qt::LeftButton, {}, c->drawnStrips()[0].rect.center());
-    c->repaint();
-    QCOMPARE(c->drawnStrips().size(), 1);
+    QTRY_COMPARE(c->drawnStrips().size(), 1);
     QTest::keyClick(c, Qt::Key_Backspace);
-    c->repaint();
-    QCOMPARE(c->drawnStrips().size(), 2);
+    QTRY_COMPARE(c->drawnStrips().size(), 2);
   }
 
   // Export at a chosen size: the PNG has that size, the SVG and the PDF carry the strip titles
