@@ -20,38 +20,14 @@
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
 #include "app/ide/table_view.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
 
 const QString kBallP = QStringLiteral("(#0.1.0 : mass_1d).p");
-
-QString example(const char* name) {
-  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
-}
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
-
-bool allIdle(const MainWindow& w) {
-  if (w.runner()->isActive()) return false;
-  for (RunController* r : w.compareRunners())
-    if (r->isActive()) return false;
-  return true;
-}
-
-// Runs and waits until every run of the comparison has ended.
-bool runAll(MainWindow& w) {
-  w.runOrPause();
-  QElapsedTimer t;
-  t.start();
-  while (!allIdle(w) && t.elapsed() < 120000) QTest::qWait(20);
-  QTest::qWait(50);  // the queued finished handlers
-  return allIdle(w);
-}
 
 const PlotCanvas::DrawnStrip* strip(const PlotCanvas* c, const QString& title) {
   for (const auto& s : c->drawnStrips())

@@ -18,8 +18,10 @@
 #include "app/ide/derived_pane.h"
 #include "app/ide/formula_layout.h"
 #include "app/ide/main_window.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
 
@@ -35,11 +37,6 @@ const char* kPendulum =
     "class Main(simulator)\n"
     "  private p := create Pendulum(1, 2, 0.5) end\n"
     "end\n";
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
 
 // Dark (ink) pixels inside `r` of `img`.
 int inkIn(const QImage& img, const QRectF& r) {

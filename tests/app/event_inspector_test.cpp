@@ -17,17 +17,12 @@
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
 #include "app/ide/scene_view.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
-
-bool runAndWait(MainWindow& w, int timeoutMs = 240000) {
-  QSignalSpy done(w.runner(), &RunController::finished);
-  w.runOrPause();
-  if (w.runner()->state() == RunController::State::Idle && done.isEmpty()) return false;
-  return done.wait(timeoutMs) || !done.isEmpty();
-}
 
 QString cell(EventTableModel* m, int row, int col) {
   return m->data(m->index(row, col), Qt::DisplayRole).toString();

@@ -9,19 +9,12 @@
 #include <QtTest>
 
 #include "app/ide/examples_browser.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
-
-QString example(const char* name) {
-  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
-}
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
 
 bool writeFile(const QString& path, const QByteArray& text) {
   QFile f(path);

@@ -19,21 +19,14 @@
 #include "app/ide/run_controller.h"
 #include "app/ide/scene_view.h"
 #include "app/ide/table_view.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
 
-QString example(const char* name) {
-  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
-}
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
-
-bool runAndWait(MainWindow& w) {
+bool runToEndAndWait(MainWindow& w) {
   bool done = false, ok = false;
   w.runToEnd([&](bool r) {
     done = true;
@@ -66,7 +59,7 @@ void InstructorTest::presentationModeShowsOnlyTheSceneWithALargeOverlay() {
   w.show();
   QVERIFY(QTest::qWaitForWindowExposed(&w));
   QVERIFY(w.loadFile(example("bouncing_ball.acm")));
-  QVERIFY(runAndWait(w));
+  QVERIFY(runToEndAndWait(w));
   SceneView* scene = w.sceneView();
   scene->seekTime(2.5);
   double normalFont = QFontInfo(scene->font()).pointSizeF();

@@ -18,8 +18,10 @@
 #include "app/ide/limits_dialog.h"
 #include "app/ide/main_window.h"
 #include "app/ide/run_controller.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
 
@@ -30,13 +32,6 @@ const char* kGrowing =
     "  private end\n"
     "  create B()\n"
     "end\n";
-
-bool runAndWait(MainWindow& w, int timeoutMs = 60000) {
-  QSignalSpy done(w.runner(), &RunController::finished);
-  w.runOrPause();
-  if (w.runner()->state() == RunController::State::Idle && done.isEmpty()) return false;
-  return done.wait(timeoutMs) || !done.isEmpty();
-}
 
 QString consoleText(MainWindow& w) {
   QStringList lines;

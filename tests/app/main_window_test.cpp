@@ -29,27 +29,15 @@
 #include "app/ide/run_controller.h"
 #include "app/ide/scene_view.h"
 #include "app/ide/table_view.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
 
 QString dataFile(const char* name) {
   return QStringLiteral(ACUMEN_TEST_DATA "/") + name;
-}
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
-
-// Runs the loaded model to its end; fails the test on a timeout.
-bool runAndWait(MainWindow& w, int timeoutMs = 60000) {
-  QSignalSpy done(w.runner(), &RunController::finished);
-  w.runOrPause();
-  if (w.runner()->state() == RunController::State::Idle && done.isEmpty())
-    return false;  // static errors: nothing ran
-  return done.wait(timeoutMs) || !done.isEmpty();
 }
 
 QStringList examples() {

@@ -17,26 +17,12 @@
 #include "app/ide/main_window.h"
 #include "app/ide/plot_view.h"
 #include "app/ide/run_controller.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
-
-QString example(const char* name) {
-  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
-}
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
-
-bool runAndWait(MainWindow& w, int timeoutMs = 120000) {
-  QSignalSpy done(w.runner(), &RunController::finished);
-  w.runOrPause();
-  if (w.runner()->state() == RunController::State::Idle && done.isEmpty()) return false;
-  return done.wait(timeoutMs) || !done.isEmpty();
-}
 
 // Opens `path` in a window that shows the plot tab, runs it and paints the plot.
 bool openAndRun(MainWindow& w, const QString& path) {

@@ -19,36 +19,13 @@
 #include "app/ide/run_controller.h"
 #include "app/ide/scene_view.h"
 #include "render/scene_graph.h"
+#include "tests/app/app_test_support.h"
 
 using namespace acumen;
 using namespace acumen::ide;
+using namespace acumen::ide::testing;
 
 namespace {
-
-QString example(const char* name) {
-  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
-}
-
-void saveShot(QWidget* w, const QString& name) {
-  QDir().mkpath(QStringLiteral(ACUMEN_SCREENSHOT_DIR));
-  QVERIFY(w->grab().save(QStringLiteral(ACUMEN_SCREENSHOT_DIR "/") + name + ".png"));
-}
-
-bool allIdle(const MainWindow& w) {
-  if (w.runner()->isActive()) return false;
-  for (RunController* r : w.compareRunners())
-    if (r->isActive()) return false;
-  return true;
-}
-
-bool runAll(MainWindow& w) {
-  w.runOrPause();
-  QElapsedTimer t;
-  t.start();
-  while (!allIdle(w) && t.elapsed() < 120000) QTest::qWait(20);
-  QTest::qWait(100);  // the queued finished handlers
-  return allIdle(w);
-}
 
 // The yellow ball of bouncing_ball.acm: colour [m/3, 2+sin(m), 2-m/2] clamped = [1, 1, 0].
 bool yellow(QColor c) {

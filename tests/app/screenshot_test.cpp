@@ -15,16 +15,14 @@
 #include <cmath>
 
 #include "app/ide/plot_view.h"
+#include "tests/app/app_test_support.h"
 
 using acumen::ide::PlotView;
+using acumen::ide::testing::example;
 
 namespace {
 
 const QString kIde = QStringLiteral(ACUMEN_BINARY_DIR "/app/ide/acumen");
-
-QString example(const char* name) {
-  return QStringLiteral(ACUMEN_SOURCE_DIR "/examples/") + name;
-}
 
 struct Outcome {
   int code = -1;
